@@ -1,0 +1,85 @@
+# Controller FMUs: the learner core, the shared FMI layer and the models.
+# Each FMU is staged in $(BUILD)/stage/<id>/ (sources/, binaries/linux64/,
+# modelDescription.xml generated from the model's variable table), then
+# zipped into $(BUILD)/fmus/<id>.fmu.
+
+CF := controller_fmu
+LEARNER_SRC := $(addprefix $(CF)/learner/,gl_rng.c gl_learner.c gl_gait_table.c gl_atron_actions.c gl_iteration.c)
+LEARNER_HDR := $(wildcard $(CF)/learner/*.h)
+FMI_SRC     := $(CF)/fmi/fmi2_functions.c $(CF)/fmi/fmu_variables.c
+FMI_HDR     := $(CF)/fmi/fmu_model.h $(CF)/models/model_common.h
+CORE_CFLAGS  = $(ALL_CFLAGS) -Wpedantic -I$(CF)/learner -I$(CF)/fmi -I$(CF)/models
+# fmpy ships the FMI 2.0 headers; found lazily, once the venv exists.
+FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
+
+FMU_IDS := atron_basic atron_gait_table mtran_gait_table
+FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
+
+MODEL_SRC_atron_basic      := $(CF)/models/atron_basic/atron_basic.c
+MODEL_CFG_atron_basic      :=
+MODEL_SRC_atron_gait_table := $(CF)/models/gait_table/gait_table.c
+MODEL_CFG_atron_gait_table := $(CF)/models/atron_gait_table/config.h
+MODEL_SRC_mtran_gait_table := $(CF)/models/gait_table/gait_table.c
+MODEL_CFG_mtran_gait_table := $(CF)/models/mtran_gait_table/config.h
+
+.PHONY: fmus embedded-size
+fmus: $(FMUS)
+	@for f in $(FMUS); do echo "fmu: $$f"; done
+
+# $(1) = FMU id
+define FMU_RULES
+$(1)_STAGE := $(BUILD)/stage/$(1)
+$(1)_SRCS  := $(LEARNER_SRC) $(FMI_SRC) $(MODEL_SRC_$(1))
+$(1)_FILES := $$($(1)_SRCS) $(LEARNER_HDR) $(FMI_HDR) $(MODEL_CFG_$(1))
+
+$$($(1)_STAGE)/sources.stamp: $$($(1)_FILES)
+	@rm -rf $$($(1)_STAGE)/sources && mkdir -p $$($(1)_STAGE)/sources
+	@cp $$^ $$($(1)_STAGE)/sources/
+	@touch $$@
+
+$$($(1)_STAGE)/binaries/linux64/$(1).so: $$($(1)_STAGE)/sources.stamp | $(PY)
+	@mkdir -p $$(@D)
+	@echo "CC   $$@"
+	$(Q)$(CC) $(CSTD) $(WARN) -Wpedantic $(CFLAGS) -fPIC -fvisibility=hidden -shared -static-libgcc \
+	  -Wl,--no-undefined -Wl,-rpath,'$$$$ORIGIN' -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) \
+	  -o $$@ $$(addprefix $$($(1)_STAGE)/sources/,$$(notdir $$($(1)_SRCS))) -lm
+
+$(BUILD)/tools/fmu_xml_$(1): $$($(1)_STAGE)/sources.stamp $(CF)/fmi/fmu_xml.c
+	@mkdir -p $$(@D)
+	@echo "CC   $$@"
+	$(Q)$(CC) $(CSTD) $(WARN) $(CFLAGS) -I$$($(1)_STAGE)/sources -o $$@ $(CF)/fmi/fmu_xml.c \
+	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) -lm
+
+$$($(1)_STAGE)/modelDescription.xml: $(BUILD)/tools/fmu_xml_$(1)
+	@echo "GEN  $$@"
+	$(Q)$$< $$(notdir $$($(1)_SRCS)) > $$@.tmp && mv $$@.tmp $$@
+
+# Zipped from a copy with fixed timestamps and no extra attributes, so the
+# same sources give the same .fmu bytes.
+$(BUILD)/fmus/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so
+	@echo "ZIP  $$@"
+	@mkdir -p $$(@D) && rm -rf $$@.tmp $(BUILD)/zip/$(1) && mkdir -p $(BUILD)/zip/$(1)
+	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources $(BUILD)/zip/$(1)/ && \
+	  cd $(BUILD)/zip/$(1) && find . -exec touch -h -d '2000-01-01 00:00:00 UTC' {} + && \
+	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources
+	@mv $$@.tmp $$@
+endef
+$(foreach f,$(FMU_IDS),$(eval $(call FMU_RULES,$(f))))
+
+# ---- C unit tests of the learner core and the FMI layer (Criterion) ----
+UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/test_*.c))
+C_TESTS += $(UNIT_TESTS)
+
+$(BUILD)/tests/test_fmi: tests/unit/test_fmi.c $(FMUS) $(LEARNER_HDR)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< -ldl -lcriterion
+
+$(BUILD)/tests/test_%: tests/unit/test_%.c $(LEARNER_SRC) $(LEARNER_HDR)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CORE_CFLAGS) -o $@ $< $(LEARNER_SRC) -lcriterion -lm
+
+# ---- the core on a module-class microcontroller ----
+embedded-size:
+	@tools/embedded_size.sh

@@ -1,0 +1,70 @@
+/* The contract between the shared FMI 2.0 layer and one controller model.
+ *
+ * A model is described by a constant table of variable groups (a scalar or
+ * an array of up to three dimensions) laid over its plain-old-data struct.
+ * The FMI layer derives everything else from that table: value references,
+ * structured names, range checks, get/set, modelDescription.xml and the
+ * GUID.  Because the model data holds no pointers, an FMU state is a byte
+ * copy of it that restores in any process. */
+#ifndef FMU_MODEL_H
+#define FMU_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef enum { FMU_REAL, FMU_INTEGER } fmu_type;
+typedef enum { FMU_PARAMETER, FMU_INPUT, FMU_OUTPUT, FMU_LOCAL } fmu_causality;
+
+typedef struct {
+    const char *name;        /* arrays get structured names: q[2,1,3] */
+    uint8_t dim[3];          /* extents; {0} for a scalar */
+    fmu_type type;           /* double or int32_t elements, row-major */
+    fmu_causality causality;
+    size_t offset;           /* offsetof(model data, first element) */
+    double start;            /* parameters and inputs */
+    const double *starts;    /* optional per-element start values */
+    double min, max;         /* inclusive; checked on every set */
+    uint8_t min_open;        /* min itself is not allowed */
+    const char *unit;        /* NULL, or a unit declared in fmu_xml.c */
+    const char *description;
+} fmu_var_group;
+
+typedef struct {
+    const char *identifier;  /* modelIdentifier and .so name */
+    const char *name;
+    const char *description;
+    const fmu_var_group *groups;
+    size_t n_groups;
+    size_t data_size;
+    double default_step;     /* preferred communication step, s */
+    /* Checks across variables once parameters are final; returns 0 or -1
+     * with a message "variable = value: reason; allowed: ..." in msg. */
+    int (*check)(const void *data, char *msg, size_t len);
+    /* Initialise state and outputs at start_time from the parameters. */
+    void (*setup)(void *data, double start_time);
+    /* Advance from time to time + h using the current inputs. */
+    void (*step)(void *data, double time, double h);
+} fmu_model;
+
+/* Each FMU defines exactly one model (a constant, not mutable state). */
+extern const fmu_model fmu_the_model;
+
+/* Variable lookup, shared by the FMI layer and the XML generator. */
+typedef struct {
+    const fmu_var_group *group;
+    uint32_t index[3];       /* element position within the group */
+    size_t offset;           /* of the element within model data */
+} fmu_var;
+
+size_t fmu_group_count(const fmu_var_group *g);
+size_t fmu_var_count(const fmu_model *m);
+/* Returns 0 and fills *v for a valid value reference, -1 otherwise. */
+int    fmu_var_lookup(const fmu_model *m, uint32_t vr, fmu_var *v);
+/* Structured name of a variable, e.g. "entry[3,1]" (1-based indices). */
+void   fmu_var_name(const fmu_var *v, char *buf, size_t len);
+double fmu_var_start(const fmu_var *v);
+/* "{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}", a hash of the whole interface,
+ * so any change of variables changes the GUID. buf needs 39 bytes. */
+void   fmu_guid(const fmu_model *m, char *buf);
+
+#endif

@@ -1,0 +1,63 @@
+#include "gl_atron_actions.h"
+
+/* Wrap to (-pi, pi]: deltas between two steps are small, so loops are cheap
+ * and need no libm (the core builds freestanding). */
+static gl_real wrap_pi(gl_real a)
+{
+    while (a > GL_PI)
+        a -= GL_TWO_PI;
+    while (a <= -GL_PI)
+        a += GL_TWO_PI;
+    return a;
+}
+
+/* Nearest multiple of 2 pi. */
+static gl_real nearest_turn(gl_real a)
+{
+    gl_real turns = a / GL_TWO_PI;
+    int32_t n = (int32_t)(turns + (turns >= 0 ? (gl_real)0.5 : (gl_real)-0.5));
+    return (gl_real)n * GL_TWO_PI;
+}
+
+void gl_atron_rhythm_init(gl_atron_rhythm *r, gl_real angle)
+{
+    *r = (gl_atron_rhythm){0};
+    r->last_angle = angle;
+    r->unwrapped = angle;
+    r->origin = nearest_turn(angle);
+}
+
+void gl_atron_rhythm_begin(gl_atron_rhythm *r)
+{
+    r->origin = nearest_turn(r->unwrapped);
+    r->given_up = 0;
+}
+
+gl_real gl_atron_progress(const gl_atron_rhythm *r, int direction)
+{
+    return (gl_real)direction * (r->unwrapped - r->origin) / GL_TWO_PI;
+}
+
+static gl_command hold(gl_real angle)
+{
+    return (gl_command){GL_MODE_POSITION, angle};
+}
+
+gl_command gl_atron_command(gl_atron_rhythm *r, gl_atron_action action,
+                            gl_real angle, gl_real phase, gl_real speed)
+{
+    r->unwrapped += wrap_pi(angle - r->last_angle);
+    r->last_angle = angle;
+    if (action == GL_ATRON_HOME_STOP)
+        return hold(0);
+
+    int dir = action == GL_ATRON_LEFT_ROTATE ? 1 : -1;
+    gl_real progress = gl_atron_progress(r, dir);
+    if (progress < phase - GL_ATRON_LAG)
+        r->given_up = 1;
+    if (r->given_up || progress >= 1)
+        return hold(0);
+    if (progress > phase + GL_ATRON_LEAD)
+        return (gl_command){GL_MODE_VELOCITY, 0};
+    return (gl_command){GL_MODE_VELOCITY, (gl_real)dir * speed};
+}

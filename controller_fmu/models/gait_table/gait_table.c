@@ -1,0 +1,156 @@
+/* GaitTable: the paper's gait-table learning strategy on one module.
+ *
+ * The module owns `actuators` columns of a gait table with `rows` rows; one
+ * learning process per entry picks a set-point (gl_gait_table.h).  Every
+ * actuator is commanded in position mode to pose + set-point of the row
+ * active at the current phase of the iteration.  The defaults for each
+ * module type come from the FMU's config.h. */
+#include "config.h"
+#include "fmu_model.h"
+#include "gl_actuator.h"
+#include "gl_gait_table.h"
+#include "gl_iteration.h"
+#include "model_common.h"
+
+typedef struct {
+    /* parameters */
+    int32_t module_id, seed, team_seed, strategy, connectors, actuators, rows, n_setpoints;
+    double alpha, epsilon, period, timeout;
+    double setpoint[GL_MAX_ACTIONS];
+    double pose[GL_MAX_ACTUATORS];
+    /* inputs */
+    double reward;
+    int32_t reward_iteration;
+    int32_t msg_in[GL_MAX_CONNECTORS];
+    /* outputs */
+    int32_t iteration;
+    int32_t mode[GL_MAX_ACTUATORS];
+    double command[GL_MAX_ACTUATORS];
+    int32_t entry[GL_MAX_ROWS][GL_MAX_ACTUATORS];
+    int32_t msg_out[GL_MAX_CONNECTORS];
+    /* locals */
+    double q[GL_MAX_ROWS][GL_MAX_ACTUATORS][GL_MAX_ACTIONS];
+    /* state */
+    gl_table_config cfg;
+    gl_iteration_config icfg;
+    gl_iteration clock;
+    gl_gait_table table;
+} table_data;
+
+#define OFF(f) offsetof(table_data, f)
+
+static const double default_setpoints[GL_MAX_ACTIONS] = DEFAULT_SETPOINTS;
+static const double default_pose[GL_MAX_ACTUATORS] = {0};
+
+static const fmu_var_group groups[] = {
+    PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number; selects this module's random streams"),
+    PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "seed of the trial"),
+    PARAM_INT("team_seed", OFF(team_seed), 1, 0, 2147483647,
+              "seed shared by all modules of the robot (blind random search only)"),
+    PARAM_INT("strategy", OFF(strategy), GL_STRATEGY_PAPER, 0, 3,
+              "0 = paper, 1 = ASE repeat rule, 2 = random, 3 = blind random search"),
+    PARAM_INT("connectors", OFF(connectors), DEFAULT_CONNECTORS, 0, GL_MAX_CONNECTORS,
+              "connectors used for messages"),
+    PARAM_INT("actuators", OFF(actuators), DEFAULT_ACTUATORS, 1, GL_MAX_ACTUATORS,
+              "gait-table columns owned by this module"),
+    PARAM_INT("rows", OFF(rows), DEFAULT_ROWS, 1, GL_MAX_ROWS, "gait-table rows per iteration"),
+    PARAM_INT("setpoints", OFF(n_setpoints), DEFAULT_N_SETPOINTS, 1, GL_MAX_ACTIONS,
+              "number of set-points an entry chooses from"),
+    PARAM_REAL_OPEN("alpha", OFF(alpha), DEFAULT_ALPHA, 0, 1, NULL, "EMA smoothing factor, (0, 1]"),
+    PARAM_REAL("epsilon", OFF(epsilon), DEFAULT_EPSILON, 0, 1, NULL,
+               "exploration probability per entry; blind search: probability of a new random table"),
+    PARAM_REAL_OPEN("period", OFF(period), DEFAULT_PERIOD, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10, NULL,
+               "start the next iteration alone after T * (1 + this) without reward or SYNC"),
+    PARAM_REALS("setpoint", OFF(setpoint), default_setpoints, -GL_PI, GL_PI, "rad",
+                "set-point values (only the first `setpoints` are used)", GL_MAX_ACTIONS),
+    PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
+                "initial pose of each actuator; set-points are relative to it", GL_MAX_ACTUATORS),
+    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration the reward belongs to; -1 = none yet"),
+    INPUT_MSG("msg_in", OFF(msg_in)),
+    OUTPUT_INT("iteration", OFF(iteration), "current learning iteration", 0),
+    OUTPUT_INT("mode", OFF(mode), "actuator mode: 1 = position (unused actuators 0)", GL_MAX_ACTUATORS),
+    OUTPUT_REAL("command", OFF(command), "rad", "target angle of each actuator", GL_MAX_ACTUATORS),
+    OUTPUT_INT("entry", OFF(entry), "chosen set-point index of gait-table entry [row, actuator]",
+               GL_MAX_ROWS, GL_MAX_ACTUATORS),
+    OUTPUT_MSG("msg_out", OFF(msg_out)),
+    LOCAL_REAL("q", OFF(q), "m/s", "value estimate of entry [row, actuator] for set-point [s]",
+               GL_MAX_ROWS, GL_MAX_ACTUATORS, GL_MAX_ACTIONS),
+};
+
+static gl_table_config table_config(const table_data *d)
+{
+    gl_table_config c = {
+        .learner = {(gl_strategy)d->strategy, (gl_real)d->alpha, (gl_real)d->epsilon,
+                    (uint8_t)d->n_setpoints},
+        .actuators = (uint8_t)d->actuators,
+        .rows = (uint8_t)d->rows,
+        .team_seed = (uint32_t)d->team_seed,
+    };
+    for (int s = 0; s < GL_MAX_ACTIONS; s++)
+        c.setpoint[s] = (gl_real)d->setpoint[s];
+    for (int k = 0; k < GL_MAX_ACTUATORS; k++)
+        c.pose[k] = (gl_real)d->pose[k];
+    return c;
+}
+
+static int check(const void *p, char *msg, size_t len)
+{
+    gl_table_config c = table_config(p);
+    return model_check_learner(&c.learner, msg, len);
+}
+
+static void publish(table_data *d, double now)
+{
+    gl_real phase = gl_iteration_phase(&d->clock, &d->icfg, (gl_real)now);
+    for (int k = 0; k < GL_MAX_ACTUATORS; k++) {
+        bool used = k < d->actuators;
+        d->mode[k] = used ? GL_MODE_POSITION : 0;
+        d->command[k] = used ? gl_table_target(&d->table, &d->cfg, (uint8_t)k, phase) : 0;
+    }
+    for (int r = 0; r < d->rows; r++)
+        for (int k = 0; k < d->actuators; k++) {
+            const gl_learner *l = &d->table.entry[r * d->actuators + k];
+            d->entry[r][k] = l->action;
+            for (int s = 0; s < d->n_setpoints; s++)
+                d->q[r][k][s] = l->q[s];
+        }
+    d->iteration = d->clock.iteration;
+    int32_t msg = gl_iteration_message(&d->clock);
+    for (int c = 0; c < GL_MAX_CONNECTORS; c++)
+        d->msg_out[c] = c < d->connectors ? msg : 0;
+}
+
+static void setup(void *p, double start_time)
+{
+    table_data *d = p;
+    d->cfg = table_config(d);
+    d->icfg = (gl_iteration_config){(gl_real)d->period, (gl_real)d->timeout};
+    gl_iteration_init(&d->clock, (gl_real)start_time);
+    gl_table_init(&d->table, &d->cfg, (uint32_t)d->seed, (uint32_t)d->module_id);
+    publish(d, start_time);
+}
+
+static void step(void *p, double time, double h)
+{
+    table_data *d = p;
+    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
+                                      d->msg_in, (unsigned)d->connectors);
+    if (b == GL_BOUNDARY_REWARD)
+        gl_table_reward(&d->table, &d->cfg, (gl_real)d->reward, d->clock.iteration);
+    publish(d, time + h);
+}
+
+const fmu_model fmu_the_model = {
+    .identifier = MODEL_IDENTIFIER,
+    .name = MODEL_NAME,
+    .description = MODEL_DESCRIPTION,
+    .groups = groups,
+    .n_groups = sizeof groups / sizeof groups[0],
+    .data_size = sizeof(table_data),
+    .default_step = DEFAULT_STEP,
+    .check = check,
+    .setup = setup,
+    .step = step,
+};

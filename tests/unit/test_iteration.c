@@ -1,0 +1,86 @@
+/* The iteration clock: reward boundaries, SYNC from neighbours, timeouts. */
+#include <criterion/criterion.h>
+
+#include "gl_iteration.h"
+
+static const gl_iteration_config cfg = {7.0, 0.2};
+static const int32_t none[8] = {0};
+
+Test(iteration, message_word_round_trip)
+{
+    int32_t m = GL_MSG(GL_MSG_SYNC, 123456);
+    cr_assert_eq(GL_MSG_TYPE(m), GL_MSG_SYNC);
+    cr_assert_eq(GL_MSG_PAYLOAD(m), 123456);
+    cr_assert_neq(m, 0, "a SYNC for iteration 0 must not read as 'no message'");
+    cr_assert_neq(GL_MSG(GL_MSG_SYNC, 0), 0);
+}
+
+Test(iteration, reward_ends_the_iteration_it_names)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 3.5, -1, none, 8), GL_BOUNDARY_NONE);
+    cr_assert_float_eq(gl_iteration_phase(&it, &cfg, 3.5), 0.5, 1e-12);
+    cr_assert_eq(gl_iteration_message(&it), 0);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 7.0, 0, none, 8), GL_BOUNDARY_REWARD);
+    cr_assert_eq(it.iteration, 1);
+    cr_assert_eq(gl_iteration_message(&it), GL_MSG(GL_MSG_SYNC, 1), "a new iteration is announced");
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 7.05, 0, none, 8), GL_BOUNDARY_NONE,
+                 "the same reward held on the input is not a second boundary");
+    cr_assert_eq(gl_iteration_message(&it), 0, "the announcement lasts one step");
+}
+
+Test(iteration, lost_reward_is_recovered_from_a_neighbour)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    int32_t msgs[8] = {0};
+    msgs[3] = GL_MSG(GL_MSG_SYNC, 1);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 7.05, -1, msgs, 8), GL_BOUNDARY_NO_REWARD);
+    cr_assert_eq(it.iteration, 1);
+    cr_assert_float_eq(it.start, 7.05, 1e-12);
+    cr_assert_eq(gl_iteration_message(&it), GL_MSG(GL_MSG_SYNC, 1), "and relayed");
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 7.10, -1, msgs, 8), GL_BOUNDARY_NONE,
+                 "a SYNC for the current iteration is no boundary");
+    /* The late reward for iteration 0 must not be learned from any more. */
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 7.15, 0, none, 8), GL_BOUNDARY_NONE);
+}
+
+Test(iteration, connectors_beyond_the_count_are_ignored)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    int32_t msgs[8] = {0};
+    msgs[7] = GL_MSG(GL_MSG_SYNC, 1);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 1.0, -1, msgs, 6), GL_BOUNDARY_NONE);
+}
+
+Test(iteration, silence_starts_the_next_iteration_on_schedule)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 8.3, -1, none, 8), GL_BOUNDARY_NONE);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 8.4, -1, none, 8), GL_BOUNDARY_NO_REWARD);
+    cr_assert_eq(it.iteration, 1);
+    cr_assert_float_eq(it.start, 7.0, 1e-12, "placed where the boundary should have been");
+    cr_assert_float_eq(gl_iteration_phase(&it, &cfg, 10.5), 0.5, 1e-12);
+}
+
+Test(iteration, a_module_that_fell_behind_catches_up)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 21.0, 2, none, 8), GL_BOUNDARY_REWARD);
+    cr_assert_eq(it.iteration, 3);
+    int32_t msgs[8] = {GL_MSG(GL_MSG_SYNC, 9)};
+    cr_assert_eq(gl_iteration_tick(&it, &cfg, 21.1, 2, msgs, 8), GL_BOUNDARY_NO_REWARD);
+    cr_assert_eq(it.iteration, 9);
+}
+
+Test(iteration, phase_is_clipped)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 2.0);
+    cr_assert_eq(gl_iteration_phase(&it, &cfg, 1.0), 0);
+    cr_assert_eq(gl_iteration_phase(&it, &cfg, 100.0), 1);
+}
