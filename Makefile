@@ -17,7 +17,7 @@ ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) $(SAN)
 # Test binaries (Criterion) that `make test-c` runs; each fragment appends.
 C_TESTS :=
 
-.PHONY: all help deps fmus test test-c test-py clean
+.PHONY: all help deps fmus test test-c test-py test-asan run synthetic bench clean
 all: fmus
 
 help:
@@ -47,6 +47,21 @@ test-c: $(C_TESTS)
 
 test-py: fmus | $(PY)
 	$(PY) -m pytest -q tests/python
+
+# The C tests (and the FMU binaries they load) under AddressSanitizer and
+# UndefinedBehaviorSanitizer, in a build folder of their own.
+ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+test-asan: deps
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c
+
+# Main job (until the co-simulation host lands): one standalone learning
+# trial of AtronBasic FMUs on the synthetic millipede, printing its curve.
+run: deps fmus
+	$(PY) tools/synthetic_millipede.py --curve 12
+
+# The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.
+synthetic: deps fmus
+	$(PY) tools/synthetic_millipede.py --out $(BUILD)/synthetic
 
 clean:
 	rm -rf $(BUILD)

@@ -157,9 +157,11 @@ def plot(results: list[dict], baseline: list[dict], path: Path):
         runs = [r["fractions"] for r in results if r["n_legs"] == n]
         m = np.mean(np.array(runs), axis=0)
         ax1.plot(np.arange(len(m)) * T / 60, m, color=cmap(j / max(1, len(ns) - 1)), label=f"{n} legs")
-    for r in baseline[:1]:
-        ax1.plot(np.arange(len(r["fractions"])) * T / 60, r["fractions"], color="grey", lw=0.6,
-                 label=f"random, {r['n_legs']} legs")
+    n_base = min(r["n_legs"] for r in baseline)
+    runs = [r["fractions"] for r in baseline if r["n_legs"] == n_base]
+    m = np.convolve(np.mean(np.array(runs), axis=0), np.ones(SUSTAIN) / SUSTAIN, "valid")
+    ax1.plot((np.arange(len(m)) + SUSTAIN - 1) * T / 60, m, color="grey", lw=0.8,
+             label=f"random, {n_base} legs ({SUSTAIN}-it. mean)")
     ax1.axhline(CONVERGED, ls="--", color="k", lw=0.8)
     ax1.set_xlabel("time (min)")
     ax1.set_ylabel("fraction of legs contributing (mean of trials)")
@@ -183,6 +185,22 @@ def plot(results: list[dict], baseline: list[dict], path: Path):
     fig.savefig(path, dpi=110)
 
 
+def print_curve(fmu_path: str, n_legs: int, seed: int, every: int = 25) -> dict:
+    """One trial, printed as it learns: the main job's learning curve."""
+    with ControllerFmu(fmu_path) as fmu:
+        r = run_trial(fmu, n_legs, seed, budget(n_legs))
+    print(f"synthetic millipede, {n_legs} AtronBasic FMU instances, seed {seed}, T = {T} s")
+    print(f"{'iteration':>9} {'time':>8} {'speed cm/s':>11} {'legs learned':>13}")
+    for k in range(0, len(r["rewards"]), every):
+        w = slice(k, k + every)
+        print(f"{k:>9} {k * T / 60:>6.1f} m {100 * np.mean(r['rewards'][w]):>11.2f} "
+              f"{np.mean(r['fractions'][w]):>12.0%}")
+    hit = r["converged_at"]
+    print("converged at " + (f"iteration {hit} ({hit * T / 60:.1f} min)" if hit is not None
+                             else f"no iteration within {budget(n_legs)}"))
+    return r
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--fmu", default="build/fmus/atron_basic.fmu")
@@ -190,7 +208,15 @@ def main(argv=None) -> int:
                     help="comma-separated leg counts (default 4..36 in steps of 4)")
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--out", default="build/synthetic", help="folder for the PNG and JSON")
+    ap.add_argument("--curve", type=int, metavar="LEGS",
+                    help="run one trial with LEGS legs and print its learning curve")
+    ap.add_argument("--seed", type=int, default=1000, help="seed of the --curve trial")
     args = ap.parse_args(argv)
+    if args.curve is not None:
+        if args.curve < 1:
+            ap.error("--curve needs a positive number of legs")
+        print_curve(args.fmu, args.curve, args.seed)
+        return 0
     try:
         legs = [int(x) for x in args.legs.split(",")]
     except ValueError:
