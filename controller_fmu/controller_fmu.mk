@@ -21,12 +21,17 @@ MODEL_SRC_atron_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_atron_gait_table := $(CF)/models/atron_gait_table/config.h
 MODEL_SRC_mtran_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_mtran_gait_table := $(CF)/models/mtran_gait_table/config.h
+# A controller that fails on purpose, for the host's tests (not shipped).
+TEST_FMU_IDS := fault_injector
+TEST_FMUS    := $(TEST_FMU_IDS:%=$(BUILD)/test-fmus/%.fmu)
+MODEL_SRC_fault_injector   := tests/fmus/fault_injector/fault_injector.c
+MODEL_CFG_fault_injector   :=
 
 .PHONY: fmus embedded-size
 fmus: $(FMUS)
 	@for f in $(FMUS); do echo "fmu: $$f"; done
 
-# $(1) = FMU id
+# $(1) = FMU id, $(2) = folder of the .fmu
 define FMU_RULES
 $(1)_STAGE := $(BUILD)/stage/$(1)
 $(1)_SRCS  := $(LEARNER_SRC) $(FMI_SRC) $(MODEL_SRC_$(1))
@@ -56,7 +61,7 @@ $$($(1)_STAGE)/modelDescription.xml: $(BUILD)/tools/fmu_xml_$(1)
 
 # Zipped from a copy with fixed timestamps and no extra attributes, so the
 # same sources give the same .fmu bytes.
-$(BUILD)/fmus/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so
+$(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so
 	@echo "ZIP  $$@"
 	@mkdir -p $$(@D) && rm -rf $$@.tmp $(BUILD)/zip/$(1) && mkdir -p $(BUILD)/zip/$(1)
 	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources $(BUILD)/zip/$(1)/ && \
@@ -64,7 +69,8 @@ $(BUILD)/fmus/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binar
 	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources
 	@mv $$@.tmp $$@
 endef
-$(foreach f,$(FMU_IDS),$(eval $(call FMU_RULES,$(f))))
+$(foreach f,$(FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/fmus)))
+$(foreach f,$(TEST_FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/test-fmus)))
 
 # ---- C unit tests of the learner core and the FMI layer (Criterion) ----
 UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/test_*.c))

@@ -45,6 +45,8 @@ typedef struct {
     double time, start_time, stop_time;
     bool stop_defined;
     void *data;
+    fmu_var *vars;            /* every variable by value reference, looked up once */
+    size_t n_vars;
 } instance;
 
 /* A serialised FMU state: this header, then the model data.  Native byte
@@ -211,16 +213,23 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
                "expected ", own_guid);
         return NULL;
     }
+    size_t n_vars = fmu_var_count(M);
     instance *in = calloc(1, sizeof *in);
     char *nm = malloc(strlen(name) + 1);
     void *data = calloc(1, M->data_size);
-    if (!in || !nm || !data) {
+    fmu_var *vars = calloc(n_vars, sizeof *vars);
+    if (!in || !nm || !data || !vars) {
         free(in);
         free(nm);
         free(data);
+        free(vars);
         report(cb, name, "out of memory", NULL);
         return NULL;
     }
+    for (uint32_t vr = 0; vr < n_vars; vr++)
+        fmu_var_lookup(M, vr, &vars[vr]);
+    in->vars = vars;
+    in->n_vars = n_vars;
     strcpy(nm, name);
     in->cb = *cb; /* the caller's struct is only valid during this call */
     in->name = nm;
@@ -242,6 +251,7 @@ void fmi2FreeInstance(fmi2Component c)
         return;
     free(in->data);
     free(in->name);
+    free(in->vars);
     free(in);
 }
 
@@ -318,11 +328,12 @@ static const char *causality_name(fmu_causality k)
 
 static bool lookup(instance *in, const char *fn, fmi2ValueReference vr, fmu_type type, fmu_var *v)
 {
-    if (fmu_var_lookup(M, vr, v) != 0) {
+    if (vr >= in->n_vars) {
         fail(in, fn, "unknown value reference %u (this FMU has 0..%u)", (unsigned)vr,
-             (unsigned)fmu_var_count(M) - 1);
+             (unsigned)in->n_vars - 1);
         return false;
     }
+    *v = in->vars[vr];
     if (v->group->type != type) {
         char name[96];
         fmu_var_name(v, name, sizeof name);
@@ -334,18 +345,18 @@ static bool lookup(instance *in, const char *fn, fmi2ValueReference vr, fmu_type
 
 static bool settable(instance *in, const char *fn, const fmu_var *v)
 {
+    fmu_causality k = v->group->causality;
+    bool output = k == FMU_OUTPUT || k == FMU_LOCAL;
+    bool fixed = k == FMU_PARAMETER && !(in->state & (S_INSTANTIATED | S_INIT));
+    if (!output && !fixed)
+        return true;
     char name[96];
     fmu_var_name(v, name, sizeof name);
-    fmu_causality k = v->group->causality;
-    if (k == FMU_OUTPUT || k == FMU_LOCAL) {
+    if (output)
         fail(in, fn, "variable %s is an %s and cannot be set", name, causality_name(k));
-        return false;
-    }
-    if (k == FMU_PARAMETER && !(in->state & (S_INSTANTIATED | S_INIT))) {
+    else
         fail(in, fn, "parameter %s is fixed after initialisation", name);
-        return false;
-    }
-    return true;
+    return false;
 }
 
 static bool in_range(instance *in, const char *fn, const fmu_var *v, double x)
@@ -661,7 +672,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real tc, fmi2Real h, fmi2Boolean noSe
                     tc, in->time);
     if (in->stop_defined && tc + h > in->stop_time + tol)
         return fail(in, "fmi2DoStep", "step to t = %g passes the stopTime %g", tc + h, in->stop_time);
-    M->step(in->data, tc, h);
+    char msg[300] = "";
+    if (M->step(in->data, tc, h, msg, sizeof msg) != 0)
+        return fail(in, "fmi2DoStep", "at t = %g: %s", tc, msg);
     in->time = tc + h; /* never accumulate h: the importer's time is exact */
     return fmi2OK;
 }

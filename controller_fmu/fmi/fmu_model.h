@@ -42,8 +42,9 @@ typedef struct {
     int (*check)(const void *data, char *msg, size_t len);
     /* Initialise state and outputs at start_time from the parameters. */
     void (*setup)(void *data, double start_time);
-    /* Advance from time to time + h using the current inputs. */
-    void (*step)(void *data, double time, double h);
+    /* Advance from time to time + h using the current inputs; returns 0,
+     * or -1 with the reason in msg (the step then fails with fmi2Error). */
+    int (*step)(void *data, double time, double h, char *msg, size_t len);
 } fmu_model;
 
 /* Each FMU defines exactly one model (a constant, not mutable state). */

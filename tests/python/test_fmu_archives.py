@@ -41,6 +41,10 @@ def test_binary_exports_the_cs_api_and_links_only_libc(any_fmu, tmp_path):
     exported = sorted(s for s in symbols if s.startswith("fmi2"))
     assert len(exported) == 34, exported
     assert all(not s.startswith(("gl_", "fmu_")) for s in symbols), "helpers stay hidden"
+    sections = subprocess.run(["size", "-A", so], capture_output=True, text=True, check=True).stdout
+    writable = sum(int(line.split()[1]) for line in sections.splitlines()
+                   if line.split()[:1] in ([".data"], [".bss"]))
+    assert writable <= 16, f"no mutable globals: .data + .bss = {writable} bytes (the C runtime's own)"
     needed = subprocess.run(["objdump", "-p", so], capture_output=True, text=True, check=True).stdout
     libs = sorted(line.split()[1] for line in needed.splitlines() if "NEEDED" in line)
     assert set(libs) <= {"libc.so.6", "libm.so.6"}, libs

@@ -98,8 +98,9 @@ static void setup(void *p, double start_time)
     publish(d, start_time);
 }
 
-static void step(void *p, double time, double h)
+static int step(void *p, double time, double h, char *msg, size_t len)
 {
+    (void)msg, (void)len;
     atron_data *d = p;
     gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
                                       d->msg_in, (unsigned)d->connectors);
@@ -108,6 +109,7 @@ static void step(void *p, double time, double h)
     if (b != GL_BOUNDARY_NONE)
         gl_atron_rhythm_begin(&d->rhythm);
     publish(d, time + h);
+    return 0;
 }
 
 const fmu_model fmu_the_model = {

@@ -132,14 +132,16 @@ static void setup(void *p, double start_time)
     publish(d, start_time);
 }
 
-static void step(void *p, double time, double h)
+static int step(void *p, double time, double h, char *msg, size_t len)
 {
+    (void)msg, (void)len;
     table_data *d = p;
     gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
                                       d->msg_in, (unsigned)d->connectors);
     if (b == GL_BOUNDARY_REWARD)
         gl_table_reward(&d->table, &d->cfg, (gl_real)d->reward, d->clock.iteration);
     publish(d, time + h);
+    return 0;
 }
 
 const fmu_model fmu_the_model = {

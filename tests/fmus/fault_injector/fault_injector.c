@@ -1,0 +1,82 @@
+/* FaultInjector: a test controller whose fmi2DoStep fails on purpose.
+ *
+ * It has the variable interface of AtronBasic (controller_fmu/README.md),
+ * holds its joint at home and counts iterations; the module numbered
+ * `fail_module` returns fmi2Error from every step from `fail_at` seconds
+ * on.  The host must then treat that module as failed and go on. */
+#include "fmu_model.h"
+#include "gl_config.h"
+#include "model_common.h"
+
+#include <stdio.h>
+
+typedef struct {
+    int32_t module_id, seed, connectors, fail_module;
+    double period, fail_at;
+    double reward, angle;
+    int32_t reward_iteration;
+    int32_t msg_in[GL_MAX_CONNECTORS];
+    int32_t iteration, action, mode;
+    double command;
+    int32_t msg_out[GL_MAX_CONNECTORS];
+    double q[3];
+} fault_data;
+
+#define OFF(f) offsetof(fault_data, f)
+
+static const fmu_var_group groups[] = {
+    PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number"),
+    PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "unused"),
+    PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "unused"),
+    PARAM_INT("fail_module", OFF(fail_module), -1, -1, 65535, "module that fails; -1 = none"),
+    PARAM_REAL_OPEN("period", OFF(period), 7.0, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
+    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
+    INPUT_REAL("angle", OFF(angle), "rad", "joint angle"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration of the reward"),
+    INPUT_MSG("msg_in", OFF(msg_in)),
+    OUTPUT_INT("iteration", OFF(iteration), "rewards seen", 0),
+    OUTPUT_INT("action", OFF(action), "always 0 (HomeStop)", 0),
+    OUTPUT_INT("mode", OFF(mode), "always 1 (position)", 0),
+    OUTPUT_REAL("command", OFF(command), NULL, "always 0 (home)", 0),
+    OUTPUT_MSG("msg_out", OFF(msg_out)),
+    LOCAL_REAL("q", OFF(q), "m/s", "always 0", 3),
+};
+
+static int check(const void *p, char *msg, size_t len)
+{
+    (void)p, (void)msg, (void)len;
+    return 0;
+}
+
+static void setup(void *p, double start_time)
+{
+    fault_data *d = p;
+    (void)start_time;
+    d->mode = 1;
+}
+
+static int step(void *p, double time, double h, char *msg, size_t len)
+{
+    fault_data *d = p;
+    (void)h;
+    if (d->module_id == d->fail_module && time >= d->fail_at) {
+        snprintf(msg, len, "injected failure of module %d", (int)d->module_id);
+        return -1;
+    }
+    d->iteration = d->reward_iteration + 1;
+    return 0;
+}
+
+const fmu_model fmu_the_model = {
+    .identifier = "fault_injector",
+    .name = "FaultInjector",
+    .description = "test controller that fails on purpose",
+    .groups = groups,
+    .n_groups = sizeof groups / sizeof groups[0],
+    .data_size = sizeof(fault_data),
+    .default_step = 0.05,
+    .check = check,
+    .setup = setup,
+    .step = step,
+};
