@@ -18,14 +18,18 @@ ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) $(SAN)
 C_TESTS :=
 
 .PHONY: all help deps fmus test test-c test-py test-asan run synthetic bench clean
-all: fmus
+all: fmus sim_host
 
 help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"
 	@echo "make fmus      build, zip and list the controller FMUs in $(BUILD)/fmus"
-	@echo "make run       main job: a real run of the default robot, with its output"
+	@echo "make run       main job: a learning trial of the ATRON crawler, log in runs/crawler"
 	@echo "make test      all tests (C unit tests with Criterion, Python tests with pytest)"
 	@echo "make test-asan the C tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+	@echo "make synthetic the standalone FMU sweep on the synthetic millipede, with plot"
+	@echo "make bench     physics and co-simulation timings"
+	@echo "make robot-images  a PNG of every robot in build/robot-images"
+	@echo "make lcm-java  Java classes of the LCM types, for lcm-spy"
 	@echo "make embedded-size  flash and RAM of the learner core on a Cortex-M4"
 	@echo "make clean     remove $(BUILD)"
 
@@ -36,7 +40,9 @@ $(PY):
 	@tools/install_deps.sh
 
 include controller_fmu/controller_fmu.mk
--include sim_host/sim_host.mk
+# cosim.mk first: sim_host.mk links its library into the sim_host binary.
+include sim_host/cosim/cosim.mk
+include sim_host/sim_host.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c
@@ -45,23 +51,33 @@ test: deps
 test-c: $(C_TESTS)
 	@set -e; for t in $(C_TESTS); do echo "== $$t"; $$t --jobs 1; done
 
-test-py: fmus | $(PY)
+test-py: fmus $(TEST_FMUS) sim_host lcm-types lcm-java | $(PY)
 	$(PY) -m pytest -q tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and
 # UndefinedBehaviorSanitizer, in a build folder of their own.
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-test-asan: deps
-	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c
+test-asan: deps fmus $(TEST_FMUS) lcm-types
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c sim_host
+	SIM_HOST=$(BUILD)/asan/bin/sim_host $(PY) -m pytest -q tests/python/test_cosim.py
 
-# Main job (until the co-simulation host lands): one standalone learning
-# trial of AtronBasic FMUs on the synthetic millipede, printing its curve.
-run: deps fmus
-	$(PY) tools/synthetic_millipede.py --curve 12
+# Main job: a real learning trial of the ATRON crawler (FMUs, ODE, LCM),
+# printing its velocity as it learns; log and summary in runs/crawler/.
+RUN_OUT ?= runs/crawler
+run: deps
+	@$(MAKE) --no-print-directory fmus sim_host
+	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT)
 
 # The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.
 synthetic: deps fmus
 	$(PY) tools/synthetic_millipede.py --out $(BUILD)/synthetic
+
+# Timings: physics alone per robot and per module count, then the cost of
+# the co-simulation against the physics in the same runs.
+bench: deps
+	@$(MAKE) --no-print-directory fmus sim_host
+	@$(MAKE) --no-print-directory bench-physics
+	@tools/bench_cosim.sh $(SH_BIN)
 
 clean:
 	rm -rf $(BUILD)

@@ -1,0 +1,79 @@
+# sim_host/cosim: the co-simulation half of the host (FMU loading, the LCM
+# bus and logs, the run loop). Included by the top Makefile.
+
+CO_DIR    := sim_host/cosim
+CO_SRC    := $(wildcard $(CO_DIR)/*.c)
+CO_HDR    := $(wildcard $(CO_DIR)/*.h)
+CO_OBJ    := $(patsubst $(CO_DIR)/%.c,$(BUILD)/obj/cosim/%.o,$(CO_SRC))
+CO_LIBA   := $(BUILD)/lib/libcosim.a
+
+# LCM types: lcm-gen (the venv's, 1.5.3) writes C and Python at build time;
+# nothing generated is committed.
+LCM_TYPES := $(wildcard lcm_types/*.lcm)
+LCM_GEN   := $(VENV)/bin/lcm-gen
+LCM_C     := $(BUILD)/lcm_gen/c
+LCM_PY    := $(BUILD)/lcm_gen/python
+LCM_C_SRC := $(patsubst lcm_types/%.lcm,$(LCM_C)/gaitlearn_%.c,$(LCM_TYPES))
+LCM_C_OBJ := $(patsubst $(LCM_C)/%.c,$(BUILD)/obj/lcm/%.o,$(LCM_C_SRC))
+
+CO_CFLAGS  = $(ALL_CFLAGS) -Isim_host -I$(CO_DIR) -I$(LCM_C) -I$(FMI_HEADERS) \
+             $(shell pkg-config --cflags libzip expat yaml-0.1 ode)
+CO_LIBS   := $(shell pkg-config --libs libzip expat) -llcm -ldl
+CO_TESTS  := $(patsubst tests/cosim/%.c,$(BUILD)/tests/%,$(wildcard tests/cosim/test_*.c))
+C_TESTS   += $(CO_TESTS)
+
+.PHONY: lcm-types
+lcm-types: $(LCM_C)/.stamp $(LCM_PY)/.stamp
+
+$(LCM_C)/.stamp: $(LCM_TYPES) | $(PY)
+	@rm -rf $(LCM_C) && mkdir -p $(LCM_C)
+	@echo "GEN  $(LCM_C)"
+	$(Q)$(LCM_GEN) -c --c-no-pubsub --c-cpath $(LCM_C) --c-hpath $(LCM_C) $(LCM_TYPES)
+	@touch $@
+
+$(LCM_PY)/.stamp: $(LCM_TYPES) | $(PY)
+	@rm -rf $(LCM_PY) && mkdir -p $(LCM_PY)
+	@echo "GEN  $(LCM_PY)"
+	$(Q)$(LCM_GEN) -p --ppath $(LCM_PY) $(LCM_TYPES)
+	@touch $@
+
+$(LCM_C_SRC): $(LCM_C)/.stamp
+
+$(BUILD)/obj/lcm/%.o: $(LCM_C)/%.c
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(ALL_CFLAGS) -I$(LCM_C) -c $< -o $@
+
+$(BUILD)/obj/cosim/%.o: $(CO_DIR)/%.c $(CO_HDR) $(LCM_C)/.stamp | $(PY)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CO_CFLAGS) -c $< -o $@
+
+$(CO_LIBA): $(CO_OBJ) $(LCM_C_OBJ)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+# sh_err comes from the physics half's library (sim_host.mk).
+$(BUILD)/tests/test_fmu_import: tests/cosim/test_fmu_import.c $(CO_LIBA) $(BUILD)/lib/libsimhost.a $(FMUS)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CO_CFLAGS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< $(CO_LIBA) \
+	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) -lcriterion
+
+# Java classes of the LCM types, for lcm-spy (put the jar on CLASSPATH) and
+# for the Java decoding test.
+LCM_JAR_LIB = $(shell $(PY) -c 'import lcm, os; print(os.path.join(os.path.dirname(lcm.__file__), "..", "share", "java", "lcm.jar"))')
+LCM_JAVA    := $(BUILD)/lcm_gen/java
+LCM_TYPES_JAR := $(BUILD)/lcm_gen/gaitlearn-types.jar
+
+.PHONY: lcm-java
+lcm-java: $(LCM_TYPES_JAR) $(LCM_JAVA)/classes/DecodeLog.class
+
+$(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
+	@rm -rf $(LCM_JAVA) && mkdir -p $(LCM_JAVA)/src $(LCM_JAVA)/classes
+	@echo "GEN  $@"
+	$(Q)$(LCM_GEN) -j --jpath $(LCM_JAVA)/src $(LCM_TYPES)
+	$(Q)javac -nowarn -cp $(LCM_JAR_LIB) -d $(LCM_JAVA)/classes $$(find $(LCM_JAVA)/src -name '*.java')
+	$(Q)jar cf $@ -C $(LCM_JAVA)/classes gaitlearn
+
+$(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
+	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<

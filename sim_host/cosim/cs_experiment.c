@@ -1,0 +1,223 @@
+/* cs_experiment: the experiment-file reader. */
+#include "cs_experiment.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sh_yaml.h"
+
+void cs_experiment_defaults(cs_experiment *e)
+{
+    *e = (cs_experiment){
+        .period = 7.0,
+        .comm_step = 0.05,
+        .iterations = 20,
+        .horizontal_reward = 1,
+        .poses_every = 0.5,
+        .links = {.baud = 19200},
+    };
+}
+
+static int in_range(sh_yaml *y, yaml_node_t *n, const char *what, double v, double lo, double hi,
+                    sh_err *err)
+{
+    if (v >= lo && v <= hi)
+        return 0;
+    return sh_err_set(err, y->file, sh_yaml_line(n), "%s = %g is out of range (fix: use a value in "
+                      "[%g, %g])", what, v, lo, hi);
+}
+
+static int num_field(sh_yaml *y, yaml_node_t *map, const char *key, double lo, double hi,
+                     double *out, sh_err *err)
+{
+    yaml_node_t *n = sh_yaml_get(y, map, key);
+    if (!n)
+        return 0;
+    double v;
+    if (sh_yaml_num(y, n, key, &v, err) || in_range(y, n, key, v, lo, hi, err))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, size_t len,
+                     sh_err *err)
+{
+    yaml_node_t *n = sh_yaml_get(y, map, key);
+    const char *s;
+    if (!n)
+        return 0;
+    if (sh_yaml_str(y, n, key, &s, err))
+        return -1;
+    if (strlen(s) >= len)
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s is longer than %zu characters", key,
+                          len - 1);
+    strcpy(out, s);
+    return 0;
+}
+
+static int read_links(sh_yaml *y, yaml_node_t *map, cs_links *l, sh_err *err)
+{
+    static const char *const keys[] = {"loss", "delay_steps", "baud", "reward_loss", NULL};
+    if (sh_yaml_expect(y, map, YAML_MAPPING_NODE, "links", err) ||
+        sh_yaml_keys(y, map, keys, "links", err))
+        return -1;
+    double delay = l->delay_steps;
+    if (num_field(y, map, "loss", 0, 1, &l->loss, err) ||
+        num_field(y, map, "reward_loss", 0, 1, &l->reward_loss, err) ||
+        num_field(y, map, "baud", 0, 1e9, &l->baud, err) ||
+        num_field(y, map, "delay_steps", 0, 1000, &delay, err))
+        return -1;
+    if (delay != floor(delay))
+        return sh_err_set(err, y->file, sh_yaml_line(map), "delay_steps = %g must be a whole number",
+                          delay);
+    l->delay_steps = (int)delay;
+    return 0;
+}
+
+static int read_params(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *err)
+{
+    if (sh_yaml_expect(y, map, YAML_MAPPING_NODE, "controller", err))
+        return -1;
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; p++) {
+        yaml_node_t *k = yaml_document_get_node(&y->doc, p->key);
+        yaml_node_t *v = yaml_document_get_node(&y->doc, p->value);
+        const char *name;
+        if (sh_yaml_str(y, k, "controller parameter name", &name, err))
+            return -1;
+        if (e->n_params == CS_MAX_PARAMS)
+            return sh_err_set(err, y->file, sh_yaml_line(k), "more than %d controller parameters",
+                              CS_MAX_PARAMS);
+        if (strlen(name) >= CS_NAME_MAX)
+            return sh_err_set(err, y->file, sh_yaml_line(k), "parameter name %s is too long", name);
+        cs_param *par = &e->params[e->n_params++];
+        strcpy(par->name, name);
+        if (sh_yaml_num(y, v, name, &par->value, err))
+            return -1;
+    }
+    return 0;
+}
+
+static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *err)
+{
+    static const char *const keys[] = {"iteration", "fault", "angle_deg", "reactivate", "links",
+                                       "connect", "disconnect", NULL};
+    if (sh_yaml_expect(y, map, YAML_MAPPING_NODE, "event", err) ||
+        sh_yaml_keys(y, map, keys, "event", err))
+        return -1;
+    if (e->n_events == CS_MAX_EVENTS)
+        return sh_err_set(err, y->file, sh_yaml_line(map), "more than %d events", CS_MAX_EVENTS);
+    cs_event *ev = &e->events[e->n_events];
+    *ev = (cs_event){.line = sh_yaml_line(map), .links = e->links};
+    yaml_node_t *it = sh_yaml_get(y, map, "iteration");
+    if (!it)
+        return sh_err_set(err, y->file, ev->line, "event without iteration (fix: add iteration: N)");
+    if (sh_yaml_int(y, it, "iteration", &ev->iteration, err) ||
+        in_range(y, it, "iteration", ev->iteration, 0, 1e9, err))
+        return -1;
+    yaml_node_t *fault = sh_yaml_get(y, map, "fault"), *react = sh_yaml_get(y, map, "reactivate");
+    yaml_node_t *links = sh_yaml_get(y, map, "links");
+    yaml_node_t *conn = sh_yaml_get(y, map, "connect"), *disc = sh_yaml_get(y, map, "disconnect");
+    if (!!fault + !!react + !!links + !!conn + !!disc != 1)
+        return sh_err_set(err, y->file, ev->line, "an event needs exactly one of fault, reactivate, "
+                          "links, connect, disconnect");
+    if (conn || disc) {
+        ev->kind = conn ? CS_EV_CONNECT : CS_EV_DISCONNECT;
+        const char *s;
+        if (sh_yaml_str(y, conn ? conn : disc, "connector", &s, err))
+            return -1;
+        const char *dot = strrchr(s, '.');
+        char *end;
+        long c = dot ? strtol(dot + 1, &end, 10) : -1;
+        if (!dot || dot == s || *end || c < 0 || (size_t)(dot - s) >= sizeof ev->module)
+            return sh_err_set(err, y->file, ev->line, "\"%s\" is not MODULE.CONNECTOR (fix: e.g. "
+                              "x2.4)", s);
+        memcpy(ev->module, s, (size_t)(dot - s));
+        ev->connector = (int)c;
+    } else if (links) {
+        ev->kind = CS_EV_LINKS;
+        if (read_links(y, links, &ev->links, err))
+            return -1;
+    } else {
+        ev->kind = fault ? CS_EV_FAULT : CS_EV_REACTIVATE;
+        if (str_field(y, map, fault ? "fault" : "reactivate", ev->module, sizeof ev->module, err))
+            return -1;
+        double deg = 0;
+        if (num_field(y, map, "angle_deg", -360, 360, &deg, err))
+            return -1;
+        ev->angle = deg * 0.017453292519943295;
+    }
+    e->n_events++;
+    return 0;
+}
+
+static int read_events(sh_yaml *y, yaml_node_t *seq, cs_experiment *e, sh_err *err)
+{
+    if (sh_yaml_expect(y, seq, YAML_SEQUENCE_NODE, "events", err))
+        return -1;
+    for (int i = 0; i < sh_yaml_len(seq); i++)
+        if (read_event(y, sh_yaml_at(y, seq, i), e, err))
+            return -1;
+    return 0;
+}
+
+static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *err)
+{
+    static const char *const keys[] = {"name", "robot", "fmu", "profile", "period", "comm_step",
+                                       "iterations", "reward_distance", "poses_every", "links",
+                                       "controller", "events", "stop_on_fall", NULL};
+    if (sh_yaml_keys(y, root, keys, "experiment", err))
+        return -1;
+    double iterations = e->iterations;
+    if (str_field(y, root, "name", e->name, sizeof e->name, err) ||
+        str_field(y, root, "robot", e->robot, sizeof e->robot, err) ||
+        str_field(y, root, "fmu", e->fmu, sizeof e->fmu, err) ||
+        str_field(y, root, "profile", e->profile, sizeof e->profile, err) ||
+        num_field(y, root, "period", 0.01, 1e4, &e->period, err) ||
+        num_field(y, root, "comm_step", 1e-4, 10, &e->comm_step, err) ||
+        num_field(y, root, "iterations", 1, 1e7, &iterations, err) ||
+        num_field(y, root, "poses_every", 0, 1e4, &e->poses_every, err))
+        return -1;
+    e->iterations = (int)iterations;
+    yaml_node_t *n = sh_yaml_get(y, root, "stop_on_fall");
+    if (n) {
+        const char *s;
+        if (sh_yaml_str(y, n, "stop_on_fall", &s, err))
+            return -1;
+        if (strcmp(s, "true") && strcmp(s, "false"))
+            return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" (fix: true or "
+                              "false)", s);
+        e->stop_on_fall = strcmp(s, "true") == 0;
+    }
+    n = sh_yaml_get(y, root, "reward_distance");
+    if (n) {
+        const char *s;
+        if (sh_yaml_str(y, n, "reward_distance", &s, err))
+            return -1;
+        if (strcmp(s, "horizontal") && strcmp(s, "3d"))
+            return sh_err_set(err, y->file, sh_yaml_line(n), "reward_distance \"%s\" is unknown "
+                              "(fix: use horizontal or 3d)", s);
+        e->horizontal_reward = strcmp(s, "horizontal") == 0;
+    }
+    if ((n = sh_yaml_get(y, root, "links")) && read_links(y, n, &e->links, err))
+        return -1;
+    if ((n = sh_yaml_get(y, root, "controller")) && read_params(y, n, e, err))
+        return -1;
+    if ((n = sh_yaml_get(y, root, "events")) && read_events(y, n, e, err))
+        return -1;
+    return 0;
+}
+
+int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
+{
+    cs_experiment_defaults(e);
+    snprintf(e->file, sizeof e->file, "%s", file);
+    sh_yaml y;
+    if (sh_yaml_load(&y, file, err))
+        return -1;
+    int rc = read_root(&y, sh_yaml_root(&y), e, err);
+    sh_yaml_free(&y);
+    return rc;
+}

@@ -1,0 +1,54 @@
+/* cs_experiment: what a co-simulation run does, read from an experiment
+ * file (YAML, documented in sim_host/README.md, "Experiment files").  An
+ * experiment is immutable once loaded; the command line may override its
+ * robot, FMU, length and seed. */
+#ifndef CS_EXPERIMENT_H
+#define CS_EXPERIMENT_H
+
+#include "cs_bus.h"
+#include "sh_err.h"
+
+#define CS_MAX_PARAMS 16
+#define CS_MAX_EVENTS 64
+#define CS_NAME_MAX 64
+
+typedef struct {
+    char name[CS_NAME_MAX];
+    double value;
+} cs_param;
+
+typedef enum { CS_EV_FAULT, CS_EV_REACTIVATE, CS_EV_LINKS, CS_EV_CONNECT, CS_EV_DISCONNECT } cs_event_kind;
+
+typedef struct {
+    cs_event_kind kind;
+    int iteration;              /* applied at the start of this iteration */
+    char module[CS_NAME_MAX];   /* fault, reactivate, connect, disconnect */
+    int connector;              /* connect, disconnect: "module.connector" */
+    double angle;               /* fault: rad the module is stopped at */
+    cs_links links;             /* links */
+    int line;
+} cs_event;
+
+typedef struct {
+    char file[512];
+    char name[CS_NAME_MAX];
+    char robot[512], fmu[512], profile[CS_NAME_MAX];
+    double period;         /* T, s */
+    double comm_step;      /* s, a whole number of physics steps */
+    int iterations;
+    int horizontal_reward; /* 1: distance in the ground plane; 0: 3-D */
+    int stop_on_fall;      /* end the trial when the robot falls over */
+    double poses_every;    /* s between POSES samples; 0 = none */
+    cs_links links;
+    int n_params;
+    cs_param params[CS_MAX_PARAMS];
+    int n_events;
+    cs_event events[CS_MAX_EVENTS];
+} cs_experiment;
+
+/* Defaults: the paper's ATRON settings (T 7 s), 0.05 s steps, 20
+ * iterations, horizontal reward, perfect links, no events. */
+void cs_experiment_defaults(cs_experiment *e);
+int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err);
+
+#endif

@@ -1,0 +1,333 @@
+/* cs_replay: log-driven replay of a run's controllers. */
+#include "cs_replay.h"
+
+#include <lcm/eventlog.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cs_controller.h"
+#include "fi_fmu.h"
+#include "gaitlearn_joints_t.h"
+#include "gaitlearn_learner_state_t.h"
+#include "gaitlearn_module_input_t.h"
+#include "gaitlearn_neighbour_msg_t.h"
+#include "gaitlearn_run_info_t.h"
+#include "rb_model.h"
+
+typedef struct {
+    int64_t t;
+    int module, con;
+    int32_t payload;
+} sent;
+
+typedef struct {
+    int64_t t;
+    int module;
+    int32_t iteration;
+    int n_choice, n_q;
+    int16_t choice[CS_MAX_CHOICES];
+    double q[CS_MAX_Q];
+} state;
+
+/* Growable arrays of the recorded traffic, in log order. */
+#define VEC(T) struct { T *v; size_t n, cap; }
+typedef VEC(gaitlearn_module_input_t) inputs_vec;
+typedef VEC(sent) sent_vec;
+typedef VEC(state) state_vec;
+typedef struct {
+    int64_t t;
+    float *angle;
+} joints;
+typedef VEC(joints) joints_vec;
+
+#define PUSH(vec, item)                                                          \
+    do {                                                                         \
+        if ((vec).n == (vec).cap) {                                              \
+            size_t cap_ = (vec).cap ? 2 * (vec).cap : 256;                       \
+            void *p_ = realloc((vec).v, cap_ * sizeof *(vec).v);                 \
+            if (!p_)                                                             \
+                goto oom;                                                        \
+            (vec).v = p_;                                                        \
+            (vec).cap = cap_;                                                    \
+        }                                                                        \
+        (vec).v[(vec).n++] = (item);                                             \
+    } while (0)
+
+typedef struct {
+    gaitlearn_run_info_t info;
+    int has_info;
+    inputs_vec in;
+    sent_vec out;
+    state_vec st;
+    joints_vec jt;
+    int64_t end;
+} recording;
+
+static void free_recording(recording *rec)
+{
+    if (rec->has_info)
+        gaitlearn_run_info_t_decode_cleanup(&rec->info);
+    free(rec->in.v);
+    free(rec->out.v);
+    free(rec->st.v);
+    for (size_t i = 0; i < rec->jt.n; i++)
+        free(rec->jt.v[i].angle);
+    free(rec->jt.v);
+}
+
+static int take_event(recording *rec, const lcm_eventlog_event_t *ev)
+{
+    const char *ch = ev->channel;
+    void *d = ev->data;
+    int n = ev->datalen;
+    if (strcmp(ch, "RUN_INFO") == 0 && !rec->has_info) {
+        if (gaitlearn_run_info_t_decode(d, 0, n, &rec->info) < 0)
+            return -1;
+        rec->has_info = 1;
+    } else if (strcmp(ch, "INPUT") == 0) {
+        gaitlearn_module_input_t m;
+        if (gaitlearn_module_input_t_decode(d, 0, n, &m) < 0)
+            return -1;
+        PUSH(rec->in, m);
+    } else if (strcmp(ch, "NEIGHBOUR") == 0) {
+        gaitlearn_neighbour_msg_t m;
+        if (gaitlearn_neighbour_msg_t_decode(d, 0, n, &m) < 0)
+            return -1;
+        PUSH(rec->out, ((sent){m.sim_utime, m.sender_module, m.sender_connector, m.payload}));
+    } else if (strcmp(ch, "LEARNER") == 0) {
+        gaitlearn_learner_state_t m;
+        if (gaitlearn_learner_state_t_decode(d, 0, n, &m) < 0)
+            return -1;
+        state s = {m.sim_utime, m.module, m.iteration, m.n_choices, m.n_q, {0}, {0}};
+        bool fits = m.n_choices <= CS_MAX_CHOICES && m.n_q <= CS_MAX_Q;
+        if (fits) {
+            memcpy(s.choice, m.choice, sizeof *s.choice * (size_t)m.n_choices);
+            memcpy(s.q, m.q, sizeof *s.q * (size_t)m.n_q);
+        }
+        gaitlearn_learner_state_t_decode_cleanup(&m);
+        if (!fits)
+            return -1;
+        PUSH(rec->st, s);
+    } else if (strcmp(ch, "JOINTS") == 0) {
+        gaitlearn_joints_t m;
+        if (gaitlearn_joints_t_decode(d, 0, n, &m) < 0)
+            return -1;
+        joints j = {m.sim_utime, m.angle};
+        m.angle = NULL; /* ownership moves into the recording */
+        m.n_modules = 0;
+        PUSH(rec->jt, j);
+    }
+    if (ev->timestamp > rec->end)
+        rec->end = ev->timestamp;
+    return 0;
+oom:
+    return -2;
+}
+
+static int read_log(const char *path, recording *rec, sh_err *err)
+{
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    if (!log)
+        return sh_err_set(err, path, 0, "cannot open the log (fix: give the run.lcmlog of a run)");
+    lcm_eventlog_event_t *ev;
+    int rc = 0;
+    while (rc == 0 && (ev = lcm_eventlog_read_next_event(log))) {
+        rc = take_event(rec, ev);
+        if (rc)
+            sh_err_set(err, path, 0, "event %lld on channel %s %s", (long long)ev->eventnum,
+                       ev->channel, rc == -2 ? "does not fit in memory" : "cannot be decoded");
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    if (rc == 0 && !rec->has_info)
+        rc = sh_err_set(err, path, 0, "no RUN_INFO message: not a log written by sim_host");
+    return rc;
+}
+
+/* ---- comparing ------------------------------------------------------------ */
+
+static const char *var_name(const fi_fmu *f, fmi2ValueReference vr, fi_type type)
+{
+    for (size_t i = 0; i < fi_fmu_var_count(f); i++) {
+        const fi_var *v = fi_fmu_var_at(f, i);
+        if (v->vr == vr && v->type == type)
+            return v->name;
+    }
+    return "?";
+}
+
+static void diverge(cs_replay_result *r, const recording *rec, int64_t t, int module,
+                    const char *variable, const char *fmt, ...)
+    __attribute__((format(printf, 6, 7)));
+
+static void diverge(cs_replay_result *r, const recording *rec, int64_t t, int module,
+                    const char *variable, const char *fmt, ...)
+{
+    r->diverged = true;
+    r->time = (double)t * 1e-6;
+    r->module = module;
+    snprintf(r->module_name, sizeof r->module_name, "%s",
+             module >= 0 && module < rec->info.n_modules ? rec->info.module_names[module] : "?");
+    snprintf(r->variable, sizeof r->variable, "%s", variable);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->detail, sizeof r->detail, fmt, ap);
+    va_end(ap);
+}
+
+static void compare_state(cs_replay_result *r, const recording *rec, const fi_fmu *f,
+                          cs_controller *c, int m, int64_t now, size_t *next)
+{
+    int16_t choice[CS_MAX_CHOICES];
+    double q[CS_MAX_Q];
+    cs_controller_state(c, choice, q);
+    if (*next >= rec->st.n || rec->st.v[*next].t != now || rec->st.v[*next].module != m)
+        return diverge(r, rec, now, m, "iteration", "replay starts iteration %d; the log has no "
+                       "learner state for it", (int)c->iteration);
+    const state *s = &rec->st.v[(*next)++];
+    r->states_checked++;
+    if (s->iteration != c->iteration)
+        return diverge(r, rec, now, m, "iteration", "replay %d, log %d", (int)c->iteration,
+                       (int)s->iteration);
+    for (int k = 0; k < c->n_choice; k++)
+        if (choice[k] != s->choice[k])
+            return diverge(r, rec, now, m, var_name(f, c->vr_choice[k], FI_INTEGER),
+                           "replay %d, log %d", choice[k], s->choice[k]);
+    for (int k = 0; k < c->n_q; k++)
+        if (q[k] != s->q[k])
+            return diverge(r, rec, now, m, var_name(f, c->vr_q[k], FI_REAL),
+                           "replay %.17g, log %.17g", q[k], s->q[k]);
+}
+
+static void compare_sent(cs_replay_result *r, const recording *rec, int m, int con,
+                         int32_t payload, int64_t now, size_t *next)
+{
+    char var[24];
+    snprintf(var, sizeof var, "msg_out[%d]", con + 1);
+    const sent *s = *next < rec->out.n ? &rec->out.v[*next] : NULL;
+    if (!s || s->t != now || s->module != m || s->con != con)
+        return diverge(r, rec, now, m, var, "replay sends %d; the log has no such message",
+                       (int)payload);
+    (*next)++;
+    r->messages_checked++;
+    if (s->payload != payload)
+        diverge(r, rec, now, m, var, "replay %d, log %d", (int)payload, (int)s->payload);
+}
+
+/* ---- the replay loop --------------------------------------------------------- */
+
+typedef struct {
+    size_t in, out, st, jt;
+} cursors;
+
+static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu *f,
+                        cs_controller *ctl, int n, int64_t now, double t, double h, cursors *cur)
+{
+    int32_t msgs[CS_MAX_CONNECTORS];
+    for (int i = 0; i < n && !r->diverged; i++) {
+        const gaitlearn_module_input_t *in = NULL;
+        if (cur->in < rec->in.n && rec->in.v[cur->in].sim_utime == now &&
+            rec->in.v[cur->in].module == i)
+            in = &rec->in.v[cur->in++];
+        memset(msgs, 0, sizeof msgs);
+        if (in)
+            memcpy(msgs, in->msg_in, sizeof msgs);
+        double angle = 0;
+        if (cur->jt < rec->jt.n && rec->jt.v[cur->jt].t == now)
+            angle = rec->jt.v[cur->jt].angle[i];
+        int32_t it = in ? in->reward_iteration : 0;
+        double reward = in ? in->reward : 0;
+        cs_controller_inputs(&ctl[i], in && in->has_reward ? &it : NULL, &reward, angle, msgs);
+    }
+    if (cur->jt < rec->jt.n && rec->jt.v[cur->jt].t == now)
+        cur->jt++;
+    for (int i = 0; i < n && !r->diverged; i++) {
+        cs_controller *c = &ctl[i];
+        fmi2Integer mode[CS_MAX_JOINTS], out[CS_MAX_CONNECTORS];
+        fmi2Real cmd[CS_MAX_JOINTS];
+        int32_t before = c->iteration;
+        if (cs_controller_step(c, t, h) > fmi2Warning ||
+            cs_controller_outputs(c, mode, cmd, out) > fmi2Warning)
+            return diverge(r, rec, now, i, "fmi2DoStep", "the FMU failed: %s",
+                           fi_inst_last_message(c->inst));
+        for (int k = 0; k < c->n_conn && !r->diverged; k++)
+            if (out[k])
+                compare_sent(r, rec, i, k, out[k], now, &cur->out);
+        if (!r->diverged && c->iteration != before)
+            compare_state(r, rec, f, c, i, now, &cur->st);
+    }
+}
+
+static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_experiment *e,
+                             rb_model **model, fi_fmu **fmu, cs_controller **ctl, sh_err *err)
+{
+    const gaitlearn_run_info_t *info = &rec->info;
+    if (cs_experiment_load(o->experiment ? o->experiment : info->experiment, e, err))
+        return -1;
+    e->period = info->period_s;
+    e->comm_step = info->comm_step_s;
+    for (int k = 0; k < o->n_set; k++) {
+        int i = 0;
+        while (i < e->n_params && strcmp(e->params[i].name, o->set[k].name) != 0)
+            i++;
+        if (i == e->n_params && e->n_params++ == CS_MAX_PARAMS)
+            return sh_err_set(err, o->log, 0, "too many controller parameters");
+        e->params[i] = o->set[k];
+    }
+    if (rb_model_load(info->robot, model, err))
+        return -1;
+    if ((*model)->n_mod != info->n_modules)
+        return sh_err_set(err, info->robot, 0, "the robot has %d modules; the log has %d",
+                          (*model)->n_mod, info->n_modules);
+    if (!(*fmu = fi_fmu_open(o->fmu ? o->fmu : info->fmu, err)))
+        return -1;
+    if (!(*ctl = calloc((size_t)info->n_modules, sizeof **ctl)))
+        return sh_err_set(err, o->log, 0, "out of memory");
+    for (int i = 0; i < info->n_modules; i++) {
+        const rb_module *m = &(*model)->mod[i];
+        const mt_type *t = mt_get(m->type);
+        cs_controller_setup s = {i, (uint64_t)info->seed, t->n_conn, t->n_joint, m->pose, e};
+        if (cs_controller_open(&(*ctl)[i], *fmu, m->name, &s, err))
+            return -1;
+    }
+    return 0;
+}
+
+int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err)
+{
+    *r = (cs_replay_result){.module = -1};
+    recording rec = {0};
+    cs_experiment e;
+    rb_model *model = NULL;
+    fi_fmu *fmu = NULL;
+    cs_controller *ctl = NULL;
+    int rc = read_log(o->log, &rec, err);
+    if (rc == 0)
+        rc = setup_controllers(o, &rec, &e, &model, &fmu, &ctl, err);
+    if (rc == 0) {
+        int n = rec.info.n_modules;
+        double h = rec.info.comm_step_s;
+        int64_t h_us = llround(h * 1e6);
+        cursors cur = {0};
+        for (int64_t s = 0; s * h_us < rec.end && !r->diverged; s++, r->steps++)
+            replay_step(r, &rec, fmu, ctl, n, s * h_us, (double)s * h, h, &cur);
+        if (!r->diverged && cur.st < rec.st.n)
+            diverge(r, &rec, rec.st.v[cur.st].t, rec.st.v[cur.st].module, "iteration",
+                    "the log has a learner state the replay never reached");
+        else if (!r->diverged && cur.out < rec.out.n)
+            diverge(r, &rec, rec.out.v[cur.out].t, rec.out.v[cur.out].module, "msg_out",
+                    "the log has a message the replay never sent");
+    }
+    if (ctl)
+        for (int i = 0; i < rec.info.n_modules; i++)
+            if (ctl[i].inst)
+                cs_controller_close(&ctl[i]);
+    free(ctl);
+    fi_fmu_close(fmu);
+    rb_model_free(model);
+    free_recording(&rec);
+    return rc;
+}

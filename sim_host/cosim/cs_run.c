@@ -1,0 +1,493 @@
+/* cs_run: the co-simulation loop of one trial. */
+#include "cs_run.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cs_bus.h"
+#include "cs_controller.h"
+#include "fi_fmu.h"
+#include "gaitlearn_event_t.h"
+#include "ph_profile.h"
+#include "ph_world.h"
+#include "rb_model.h"
+
+/* Mutable data of a run; the model, profile, FMU and experiment are the
+ * immutable inputs it is built from. */
+typedef struct {
+    const cs_experiment *exp;
+    rb_model *model;
+    const ph_profile *profile;
+    fi_fmu *fmu;
+    ph_world *world;
+    cs_bus *bus;
+    cs_controller *ctl;
+    int n;
+    int *faulted;          /* the experiment holds this module still */
+    double *fault_angle;
+    double *velocity;      /* per completed iteration, m/s */
+    float *angles;
+    double (*pose_pos)[3], (*pose_quat)[4], *pose_joint; /* POSES buffers */
+    int8_t *n_parts, *n_joints;
+    double com_prev[3];
+    int64_t h_us;
+    int substeps;
+    char log_path[600], summary_path[600];
+} run;
+
+const char *cs_outcome_name(cs_outcome o)
+{
+    static const char *const names[] = {"completed", "fell", "physics_failure", "interrupted"};
+    return names[o];
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- setting up ---------------------------------------------------------- */
+
+static int open_controllers(run *r, uint64_t seed, sh_err *err)
+{
+    r->ctl = calloc((size_t)r->n, sizeof *r->ctl);
+    if (!r->ctl)
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    for (int i = 0; i < r->n; i++) {
+        const rb_module *m = &r->model->mod[i];
+        const mt_type *t = mt_get(m->type);
+        cs_controller_setup s = {i, seed, t->n_conn, t->n_joint, m->pose, r->exp};
+        if (cs_controller_open(&r->ctl[i], r->fmu, m->name, &s, err))
+            return -1; /* the message names the file at fault; modules share parameters */
+    }
+    return 0;
+}
+
+static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, sh_err *err)
+{
+    if (!e->profile[0])
+        return ph_profile_default(m->mod[0].type);
+    const ph_profile *p = ph_profile_find(e->profile);
+    if (!p)
+        sh_err_set(err, e->file, 0, "unknown physics profile \"%s\" (fix: use one of %s)",
+                   e->profile, ph_profile_names());
+    return p;
+}
+
+/* Events name modules and connectors of the robot: check them before the
+ * run, so a typo fails at once with its line, not hours later. */
+static int check_events(const run *r, sh_err *err)
+{
+    const cs_experiment *e = r->exp;
+    for (int k = 0; k < e->n_events; k++) {
+        const cs_event *ev = &e->events[k];
+        if (ev->kind == CS_EV_LINKS)
+            continue;
+        int m = rb_model_find(r->model, ev->module);
+        if (m < 0)
+            return sh_err_set(err, e->file, ev->line, "no module named %s in %s", ev->module,
+                              e->robot);
+        const mt_type *t = mt_get(r->model->mod[m].type);
+        bool conn_event = ev->kind == CS_EV_CONNECT || ev->kind == CS_EV_DISCONNECT;
+        if (conn_event && (ev->connector >= t->n_conn || !t->conn[ev->connector].male)) {
+            char males[64] = "";
+            for (int c = 0, n = 0; c < t->n_conn; c++)
+                if (t->conn[c].male)
+                    n += snprintf(males + n, sizeof males - (size_t)n, "%s%d", n ? ", " : "", c);
+            return sh_err_set(err, e->file, ev->line, "%s.%d is not a male connector of a %s module "
+                              "(fix: connect and disconnect act from the male side: %s)", ev->module,
+                              ev->connector, t->name, males);
+        }
+    }
+    return 0;
+}
+
+static int setup(run *r, const cs_opts *o, sh_err *err)
+{
+    const cs_experiment *e = r->exp = o->exp;
+    if (rb_model_load(e->robot, &r->model, err))
+        return -1;
+    r->n = r->model->n_mod;
+    if (check_events(r, err) || !(r->profile = profile_for(e, r->model, err)))
+        return -1;
+    double steps = e->comm_step / r->profile->dt;
+    r->substeps = (int)lround(steps);
+    if (r->substeps < 1 || fabs(steps - r->substeps) > 1e-6)
+        return sh_err_set(err, e->file, 0, "comm_step %g s is not a whole number of physics steps "
+                          "of %g s (profile %s)", e->comm_step, r->profile->dt, r->profile->name);
+    r->h_us = llround(e->comm_step * 1e6);
+    if (!(r->fmu = fi_fmu_open(e->fmu, err)))
+        return -1;
+    r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
+    r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
+    r->velocity = calloc((size_t)e->iterations + 1, sizeof *r->velocity);
+    r->angles = calloc((size_t)r->n, sizeof *r->angles);
+    r->pose_pos = calloc((size_t)r->n * MT_MAX_PARTS, sizeof *r->pose_pos);
+    r->pose_quat = calloc((size_t)r->n * MT_MAX_PARTS, sizeof *r->pose_quat);
+    r->pose_joint = calloc((size_t)r->n * MT_MAX_JOINTS, sizeof *r->pose_joint);
+    r->n_parts = calloc((size_t)r->n, 1);
+    r->n_joints = calloc((size_t)r->n, 1);
+    if (!r->faulted || !r->fault_angle || !r->velocity || !r->angles || !r->pose_pos ||
+        !r->pose_quat || !r->pose_joint || !r->n_parts || !r->n_joints)
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    if (mkdir(o->out_dir, 0777) != 0 && access(o->out_dir, W_OK) != 0)
+        return sh_err_set(err, o->out_dir, 0, "cannot create the output folder");
+    snprintf(r->log_path, sizeof r->log_path, "%s/run.lcmlog", o->out_dir);
+    snprintf(r->summary_path, sizeof r->summary_path, "%s/summary.json", o->out_dir);
+    /* Stale results of an earlier run must not pass for this one's. */
+    unlink(r->log_path);
+    unlink(r->summary_path);
+    if (!(r->world = ph_world_create(r->model, r->profile, err)))
+        return -1;
+    if (!(r->bus = cs_bus_create(r->n, &e->links, o->seed, r->log_path, err)))
+        return -1;
+    return open_controllers(r, o->seed, err);
+}
+
+static void teardown(run *r)
+{
+    if (r->ctl)
+        for (int i = 0; i < r->n; i++)
+            if (r->ctl[i].inst)
+                cs_controller_close(&r->ctl[i]);
+    free(r->ctl);
+    if (r->world)
+        ph_world_destroy(r->world);
+    fi_fmu_close(r->fmu);
+    rb_model_free(r->model);
+    free(r->faulted);
+    free(r->fault_angle);
+    free(r->velocity);
+    free(r->angles);
+    free(r->pose_pos);
+    free(r->pose_quat);
+    free(r->pose_joint);
+    free(r->n_parts);
+    free(r->n_joints);
+}
+
+/* ---- one communication step ------------------------------------------------ */
+
+static void fail_module(run *r, int i, int64_t now, const char *what)
+{
+    char detail[700];
+    snprintf(detail, sizeof detail, "%s: %s", what, fi_inst_last_message(r->ctl[i].inst));
+    r->ctl[i].failed = true;
+    for (int k = 0; k < mt_get(r->model->mod[i].type)->n_joint; k++)
+        ph_world_set_command(r->world, i, k, PH_MODE_VELOCITY, 0);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FMU_FAILURE, i, detail);
+}
+
+static void feed_inputs(run *r, int64_t now)
+{
+    int32_t msgs[CS_MAX_CONNECTORS];
+    bool any_angle = false;
+    for (int i = 0; i < r->n; i++) {
+        cs_controller *c = &r->ctl[i];
+        for (int k = 0; k < CS_MAX_CONNECTORS; k++)
+            msgs[k] = cs_bus_take_message(r->bus, i, k);
+        int32_t it;
+        double reward;
+        int has = cs_bus_take_reward(r->bus, i, &it, &reward);
+        bool any_msg = false;
+        for (int k = 0; k < CS_MAX_CONNECTORS; k++)
+            any_msg |= msgs[k] != 0;
+        if (has || any_msg)
+            cs_bus_input(r->bus, now, i, has, has ? it : 0, has ? reward : 0, msgs);
+        double angle = ph_world_joint_angle(r->world, i, 0);
+        r->angles[i] = (float)angle;
+        any_angle |= c->reads_angle;
+        if (!c->failed && cs_controller_inputs(c, has ? &it : NULL, &reward, (double)r->angles[i],
+                                               msgs) > fmi2Warning)
+            fail_module(r, i, now, "setting inputs");
+    }
+    /* Replay feeds exactly these (float) angles back. */
+    if (any_angle)
+        cs_bus_joints(r->bus, now, r->n, r->angles);
+}
+
+static void take_outputs(run *r, int i, int64_t now)
+{
+    cs_controller *c = &r->ctl[i];
+    fmi2Integer mode[CS_MAX_JOINTS], out[CS_MAX_CONNECTORS];
+    fmi2Real cmd[CS_MAX_JOINTS];
+    int32_t before = c->iteration;
+    if (cs_controller_outputs(c, mode, cmd, out) > fmi2Warning)
+        return fail_module(r, i, now, "reading outputs");
+    for (int k = 0; k < c->n_act; k++) {
+        if (!isfinite(cmd[k]))
+            return fail_module(r, i, now, "non-finite actuator command");
+        if (!r->faulted[i])
+            ph_world_set_command(r->world, i, k, mode[k] ? PH_MODE_POSITION : PH_MODE_VELOCITY,
+                                 cmd[k]);
+    }
+    for (int k = 0; k < c->n_conn; k++) {
+        if (!out[k])
+            continue;
+        int peer = -1, peer_con = -1;
+        ph_world_attached(r->world, i, k, &peer, &peer_con);
+        cs_bus_send(r->bus, now, r->h_us, i, k, peer, peer_con, out[k]);
+    }
+    if (c->iteration != before) {
+        int16_t choices[CS_MAX_CHOICES];
+        double q[CS_MAX_Q];
+        if (cs_controller_state(c, choices, q) > fmi2Warning)
+            return fail_module(r, i, now, "reading the learner state");
+        cs_bus_learner(r->bus, now, i, c->iteration, c->n_choice, choices, c->n_q, q);
+    }
+}
+
+static void step_controllers(run *r, int64_t now, double t, double h)
+{
+    feed_inputs(r, now);
+    for (int i = 0; i < r->n; i++) {
+        if (r->ctl[i].failed)
+            continue;
+        if (cs_controller_step(&r->ctl[i], t, h) > fmi2Warning)
+            fail_module(r, i, now, "fmi2DoStep");
+        else
+            take_outputs(r, i, now);
+    }
+}
+
+/* ---- iteration boundaries ------------------------------------------------- */
+
+static double reward_of(const run *r, const double com[3])
+{
+    double d[3] = {com[0] - r->com_prev[0], com[1] - r->com_prev[1], com[2] - r->com_prev[2]};
+    if (r->exp->horizontal_reward)
+        d[1] = 0; /* y is up: bobbing is not travelling */
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / r->exp->period;
+}
+
+static void apply_events(run *r, int iteration, int64_t now)
+{
+    for (int k = 0; k < r->exp->n_events; k++) {
+        const cs_event *ev = &r->exp->events[k];
+        if (ev->iteration != iteration)
+            continue;
+        int m = ev->kind == CS_EV_LINKS ? -1 : rb_model_find(r->model, ev->module);
+        char detail[900];
+        if (ev->kind == CS_EV_LINKS) {
+            cs_bus_set_links(r->bus, &ev->links);
+            snprintf(detail, sizeof detail, "loss %g delay_steps %d baud %g reward_loss %g",
+                     ev->links.loss, ev->links.delay_steps, ev->links.baud, ev->links.reward_loss);
+            cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_LINK_FAULTS, -1, detail);
+        } else if (ev->kind == CS_EV_FAULT) {
+            r->faulted[m] = 1;
+            ph_world_set_command(r->world, m, 0, PH_MODE_POSITION, ev->angle);
+            snprintf(detail, sizeof detail, "stopped at %.1f deg", ev->angle * 57.29577951308232);
+            cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FAULT, m, detail);
+        } else if (ev->kind == CS_EV_REACTIVATE) {
+            r->faulted[m] = 0;
+            cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_REACTIVATION, m, "reactivated");
+        } else {
+            bool on = ev->kind == CS_EV_CONNECT;
+            sh_err why = {0};
+            int rc = on ? ph_world_connect(r->world, m, ev->connector, &why)
+                        : ph_world_disconnect(r->world, m, ev->connector, &why);
+            snprintf(detail, sizeof detail, "connector %d%s%s", ev->connector, rc ? ": refused: " : "",
+                     rc ? why.msg : "");
+            cs_bus_event(r->bus, now, on ? GAITLEARN_EVENT_T_CONNECT : GAITLEARN_EVENT_T_DISCONNECT,
+                         m, detail);
+        }
+    }
+}
+
+static void quat_of(const double R[9], double q[4])
+{
+    double tr = R[0] + R[4] + R[8];
+    if (tr > 0) {
+        double s = sqrt(tr + 1.0) * 2;
+        q[0] = 0.25 * s, q[1] = (R[7] - R[5]) / s, q[2] = (R[2] - R[6]) / s, q[3] = (R[3] - R[1]) / s;
+    } else if (R[0] > R[4] && R[0] > R[8]) {
+        double s = sqrt(1.0 + R[0] - R[4] - R[8]) * 2;
+        q[0] = (R[7] - R[5]) / s, q[1] = 0.25 * s, q[2] = (R[1] + R[3]) / s, q[3] = (R[2] + R[6]) / s;
+    } else if (R[4] > R[8]) {
+        double s = sqrt(1.0 + R[4] - R[0] - R[8]) * 2;
+        q[0] = (R[2] - R[6]) / s, q[1] = (R[1] + R[3]) / s, q[2] = 0.25 * s, q[3] = (R[5] + R[7]) / s;
+    } else {
+        double s = sqrt(1.0 + R[8] - R[0] - R[4]) * 2;
+        q[0] = (R[3] - R[1]) / s, q[1] = (R[2] + R[6]) / s, q[2] = (R[5] + R[7]) / s, q[3] = 0.25 * s;
+    }
+}
+
+static void log_poses(run *r, int64_t now)
+{
+    int p = 0, j = 0;
+    for (int i = 0; i < r->n; i++) {
+        const mt_type *t = mt_get(r->model->mod[i].type);
+        r->n_parts[i] = (int8_t)t->n_part;
+        r->n_joints[i] = (int8_t)t->n_joint;
+        for (int k = 0; k < t->n_part; k++, p++) {
+            double R[9];
+            ph_world_part_pose(r->world, i, k, r->pose_pos[p], R);
+            quat_of(R, r->pose_quat[p]);
+        }
+        for (int k = 0; k < t->n_joint; k++)
+            r->pose_joint[j++] = ph_world_joint_angle(r->world, i, k);
+    }
+    double com[3];
+    ph_world_com(r->world, com);
+    cs_bus_poses(r->bus, now, com, r->n, r->n_parts, (const double(*)[3])r->pose_pos,
+                 (const double(*)[4])r->pose_quat, r->n_joints, r->pose_joint);
+}
+
+/* ---- results ------------------------------------------------------------- */
+
+static double mean(const double *v, int from, int to)
+{
+    double s = 0;
+    for (int i = from; i < to; i++)
+        s += v[i];
+    return to > from ? s / (to - from) : 0;
+}
+
+static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
+{
+    char part[620];
+    snprintf(part, sizeof part, "%s.part", r->summary_path);
+    FILE *f = fopen(part, "w");
+    if (!f)
+        return sh_err_set(err, r->summary_path, 0, "cannot write the summary");
+    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->exp->robot,
+            r->exp->fmu, fi_fmu_guid(r->fmu));
+    fprintf(f, "  \"experiment\": \"%s\",\n  \"seed\": %llu,\n  \"profile\": \"%s\",\n",
+            r->exp->file, (unsigned long long)o->seed, r->profile->name);
+    fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
+            r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
+    fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"velocity_mps\": [",
+            res->iterations, res->failed_modules);
+    for (int i = 0; i < res->iterations; i++)
+        fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
+    fprintf(f, "]\n}\n");
+    bool ok = fflush(f) == 0 && !ferror(f);
+    ok = fclose(f) == 0 && ok;
+    if (!ok || rename(part, r->summary_path) != 0) {
+        unlink(part);
+        return sh_err_set(err, r->summary_path, 0, "the summary could not be written (disk full?)");
+    }
+    return 0;
+}
+
+static void progress(const run *r, double sim, int it, double wall0, bool done)
+{
+    double wall = wall_now() - wall0;
+    double total = r->exp->iterations * r->exp->period;
+    double rtf = wall > 0 ? sim / wall : 0;
+    double eta = rtf > 0 ? (total - sim) / rtf : 0;
+    fprintf(stderr, "\rsim %8.1f s  iteration %5d/%d  velocity %6.2f cm/s  %7.1fx real time  "
+            "ETA %5.0f s%s", sim, it, r->exp->iterations, it ? 100 * r->velocity[it - 1] : 0.0,
+            rtf, eta, done ? "\n" : "");
+}
+
+/* ---- the loop ------------------------------------------------------------ */
+
+static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
+{
+    const cs_experiment *e = r->exp;
+    double h = e->comm_step, wall0 = wall_now(), last_print = 0;
+    int64_t period_us = llround(e->period * 1e6), poses_us = llround(e->poses_every * 1e6);
+    int64_t next_boundary = period_us, next_pose = 0;
+    int it = 0;
+    ph_world_com(r->world, r->com_prev);
+    char *names[RB_MAX_MODULES];
+    for (int i = 0; i < r->n; i++)
+        names[i] = r->model->mod[i].name;
+    cs_bus_run_info(r->bus, e->robot, e->fmu, fi_fmu_guid(r->fmu), e->file, (int64_t)o->seed,
+                    e->period, e->comm_step, e->iterations, r->n, names);
+    cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, e->robot);
+    for (int64_t s = 0; it < e->iterations; s++) {
+        int64_t now = s * r->h_us, next = (s + 1) * r->h_us;
+        if (o->interrupt && *o->interrupt)
+            return CS_OUTCOME_INTERRUPTED;
+        if (poses_us > 0 && now >= next_pose) {
+            log_poses(r, now);
+            next_pose += poses_us;
+        }
+        step_controllers(r, now, (double)s * h, h);
+        double t0 = wall_now();
+        ph_world_step(r->world, r->substeps);
+        res->physics_wall_s += wall_now() - t0;
+        int health = ph_world_health(r->world);
+        if (health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED)) {
+            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_PHYSICS_FAILURE, -1,
+                         health & PH_HEALTH_NAN ? "NaN in the world state" : "exploding velocity");
+            return CS_OUTCOME_PHYSICS_FAILURE;
+        }
+        /* Only robots that can fall over (M-TRAN walkers) watch for it: an
+         * ATRON crawler's body module rolls in its normal gait. */
+        if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
+            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
+            return CS_OUTCOME_FELL;
+        }
+        if (next >= next_boundary) {
+            double com[3];
+            ph_world_com(r->world, com);
+            r->velocity[it] = reward_of(r, com);
+            cs_bus_reward(r->bus, next, it, r->velocity[it], e->period, com);
+            memcpy(r->com_prev, com, sizeof com);
+            res->iterations = ++it;
+            next_boundary += period_us;
+            if (o->on_iteration)
+                o->on_iteration(o->ctx, it, (double)next * 1e-6, r->velocity[it - 1]);
+            apply_events(r, it, next);
+        }
+        if (cs_bus_deliver(r->bus, next, err))
+            return CS_OUTCOME_INTERRUPTED;
+        if (o->progress && wall_now() - last_print > 0.5) {
+            last_print = wall_now();
+            progress(r, (double)next * 1e-6, it, wall0, false);
+        }
+    }
+    if (o->progress)
+        progress(r, (double)e->iterations * e->period, it, wall0, true);
+    return CS_OUTCOME_COMPLETED;
+}
+
+int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
+{
+    run r = {0};
+    *res = (cs_result){0};
+    double wall0 = wall_now();
+    int rc = setup(&r, o, err);
+    if (rc == 0) {
+        err->msg[0] = 0;
+        res->outcome = loop(&r, o, res, err);
+        rc = err->msg[0] ? -1 : 0;
+        cs_bus_event(r.bus, (int64_t)res->iterations * llround(r.exp->period * 1e6),
+                     GAITLEARN_EVENT_T_END, -1, cs_outcome_name(res->outcome));
+        int n = res->iterations, tenth = n / 10 > 0 ? n / 10 : 1;
+        res->mean_velocity_first = mean(r.velocity, 0, tenth < n ? tenth : n);
+        res->mean_velocity_last = mean(r.velocity, n - tenth > 0 ? n - tenth : 0, n);
+        res->sim_s = n * r.exp->period;
+        for (int i = 0; i < r.n; i++)
+            res->failed_modules += r.ctl[i].failed;
+        sh_err bus_err = {0};
+        /* An interrupted run keeps its log as run.lcmlog.part and writes no
+         * summary: nothing of it looks complete. */
+        cs_log_fate fate = rc != 0 ? CS_LOG_DISCARD
+                         : res->outcome == CS_OUTCOME_INTERRUPTED ? CS_LOG_PARTIAL : CS_LOG_KEEP;
+        if (cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6), &bus_err) ||
+            cs_bus_finish(r.bus, fate, &bus_err)) {
+            if (rc == 0)
+                *err = bus_err;
+            rc = -1;
+        }
+        r.bus = NULL;
+        if (rc == 0 && fate == CS_LOG_KEEP)
+            rc = write_summary(&r, o, res, err);
+    } else if (r.bus) {
+        cs_bus_finish(r.bus, CS_LOG_DISCARD, NULL);
+    }
+    res->wall_s = wall_now() - wall0;
+    teardown(&r);
+    return rc;
+}

@@ -1,0 +1,460 @@
+/* fi_fmu: checked FMU archive loading (libzip, expat, dlopen). */
+#include "fi_fmu.h"
+
+#include <ctype.h>
+#include <stdbool.h>
+#include <dlfcn.h>
+#include <expat.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zip.h>
+
+struct fi_fmu {
+    char path[512];
+    char guid[128];
+    char identifier[128];
+    char fmi_version[16];
+    double default_step;
+    bool has_cs;
+    fi_var *vars;
+    size_t n_vars, cap_vars;
+    void *so;
+    fi_api api;
+};
+
+struct fi_inst {
+    const fi_fmu *fmu;
+    fmi2Component c;
+    fmi2CallbackFunctions cb;
+    char name[64];
+    char last[512];
+};
+
+/* ---- archive checks ------------------------------------------------------ */
+
+static bool safe_name(const char *n)
+{
+    if (!*n || n[0] == '/' || strchr(n, '\\') || strchr(n, ':'))
+        return false;
+    for (const char *p = n; *p;) {
+        const char *end = strchr(p, '/');
+        size_t len = end ? (size_t)(end - p) : strlen(p);
+        if ((len == 2 && p[0] == '.' && p[1] == '.') || (len == 0 && end))
+            return false;
+        p += len + (end ? 1 : 0);
+    }
+    return true;
+}
+
+/* Unix file-type bits as stored in zip external attributes (POSIX values). */
+enum { MODE_TYPE = 0170000, MODE_FILE = 0100000, MODE_DIR = 0040000 };
+
+/* Refuses links, devices, pipes: only plain files and folders may be in it. */
+static bool plain_entry(zip_t *z, zip_uint64_t i)
+{
+    zip_uint8_t opsys;
+    zip_uint32_t attr;
+    if (zip_file_get_external_attributes(z, i, 0, &opsys, &attr) != 0)
+        return false;
+    if (opsys != ZIP_OPSYS_UNIX)
+        return true; /* DOS attributes carry no file type */
+    unsigned mode = (attr >> 16) & MODE_TYPE;
+    return mode == 0 || mode == MODE_FILE || mode == MODE_DIR;
+}
+
+static int check_entries(zip_t *z, const char *path, sh_err *err)
+{
+    zip_int64_t n = zip_get_num_entries(z, 0);
+    if (n < 0 || n > FI_MAX_ENTRIES)
+        return sh_err_set(err, path, 0, "archive has %lld entries; at most %d are accepted",
+                          (long long)n, FI_MAX_ENTRIES);
+    zip_uint64_t total = 0;
+    for (zip_int64_t i = 0; i < n; i++) {
+        zip_stat_t st;
+        if (zip_stat_index(z, (zip_uint64_t)i, 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME))
+            return sh_err_set(err, path, 0, "entry %lld cannot be read: %s", (long long)i,
+                              zip_strerror(z));
+        if (!safe_name(st.name))
+            return sh_err_set(err, path, 0, "unsafe entry \"%s\": entries must be relative paths "
+                              "without \"..\" (fix: rebuild the FMU)", st.name);
+        if (!plain_entry(z, (zip_uint64_t)i))
+            return sh_err_set(err, path, 0, "entry \"%s\" is a link or special file; only files and "
+                              "folders are accepted", st.name);
+        for (zip_int64_t j = 0; j < i; j++)
+            if (strcmp(zip_get_name(z, (zip_uint64_t)j, 0), st.name) == 0)
+                return sh_err_set(err, path, 0, "duplicate entry \"%s\"", st.name);
+        total += (st.valid & ZIP_STAT_SIZE) ? st.size : 0;
+        if (total > FI_MAX_UNPACKED)
+            return sh_err_set(err, path, 0, "archive expands beyond %u MiB at entry \"%s\"",
+                              FI_MAX_UNPACKED >> 20, st.name);
+    }
+    return 0;
+}
+
+/* Reads a whole entry into a fresh, NUL-terminated buffer. */
+static char *read_entry(zip_t *z, const char *path, const char *name, size_t *len, sh_err *err)
+{
+    zip_stat_t st;
+    if (zip_stat(z, name, 0, &st) != 0) {
+        sh_err_set(err, path, 0, "there is no entry \"%s\" in the archive", name);
+        return NULL;
+    }
+    zip_file_t *zf = zip_fopen(z, name, 0);
+    char *buf = malloc(st.size + 1);
+    zip_int64_t got = zf && buf ? zip_fread(zf, buf, st.size) : -1;
+    if (zf)
+        zip_fclose(zf);
+    if (got < 0 || (zip_uint64_t)got != st.size) {
+        free(buf);
+        sh_err_set(err, path, 0, "entry \"%s\" cannot be read (corrupt archive?)", name);
+        return NULL;
+    }
+    buf[st.size] = 0;
+    *len = st.size;
+    return buf;
+}
+
+/* ---- modelDescription.xml ------------------------------------------------ */
+
+typedef struct {
+    fi_fmu *f;
+    XML_Parser p;
+    sh_err *err;
+    bool failed;
+    bool in_var;
+} xml_ctx;
+
+static const char *attr(const XML_Char **a, const char *key)
+{
+    for (; a[0]; a += 2)
+        if (strcmp(a[0], key) == 0)
+            return a[1];
+    return NULL;
+}
+
+static void xml_fail(xml_ctx *x, const char *fmt, ...)
+{
+    if (x->failed)
+        return;
+    char what[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    sh_err_set(x->err, x->f->path, 0, "modelDescription.xml line %lu: %s",
+               (unsigned long)XML_GetCurrentLineNumber(x->p), what);
+    x->failed = true;
+    XML_StopParser(x->p, XML_FALSE);
+}
+
+static void copy_attr(xml_ctx *x, char *dst, size_t n, const XML_Char **a, const char *key,
+                      const char *element)
+{
+    const char *v = attr(a, key);
+    if (!v)
+        return xml_fail(x, "<%s> has no %s attribute", element, key);
+    if (strlen(v) >= n)
+        return xml_fail(x, "%s of <%s> is longer than %zu characters", key, element, n - 1);
+    strcpy(dst, v);
+}
+
+static void add_variable(xml_ctx *x, const XML_Char **a)
+{
+    fi_fmu *f = x->f;
+    const char *name = attr(a, "name"), *vr = attr(a, "valueReference");
+    const char *causality = attr(a, "causality");
+    if (!name || !vr)
+        return xml_fail(x, "<ScalarVariable> needs name and valueReference");
+    char *end;
+    unsigned long v = strtoul(vr, &end, 10);
+    if (*end || end == vr || v > UINT32_MAX)
+        return xml_fail(x, "valueReference \"%s\" of %s is not an unsigned integer", vr, name);
+    if (f->n_vars == f->cap_vars) {
+        size_t cap = f->cap_vars ? 2 * f->cap_vars : 64;
+        fi_var *nv = realloc(f->vars, cap * sizeof *nv);
+        if (!nv)
+            return xml_fail(x, "out of memory");
+        f->vars = nv;
+        f->cap_vars = cap;
+    }
+    fi_var *var = &f->vars[f->n_vars];
+    *var = (fi_var){.name = strdup(name), .vr = (uint32_t)v, .type = 0};
+    if (!var->name)
+        return xml_fail(x, "out of memory");
+    snprintf(var->causality, sizeof var->causality, "%s", causality ? causality : "local");
+    f->n_vars++;
+    x->in_var = true;
+}
+
+static void on_start(void *ud, const XML_Char *el, const XML_Char **a)
+{
+    xml_ctx *x = ud;
+    fi_fmu *f = x->f;
+    if (strcmp(el, "fmiModelDescription") == 0) {
+        copy_attr(x, f->fmi_version, sizeof f->fmi_version, a, "fmiVersion", el);
+        copy_attr(x, f->guid, sizeof f->guid, a, "guid", el);
+    } else if (strcmp(el, "CoSimulation") == 0) {
+        copy_attr(x, f->identifier, sizeof f->identifier, a, "modelIdentifier", el);
+        f->has_cs = true;
+    } else if (strcmp(el, "DefaultExperiment") == 0) {
+        const char *s = attr(a, "stepSize");
+        f->default_step = s ? strtod(s, NULL) : 0;
+    } else if (strcmp(el, "ScalarVariable") == 0) {
+        add_variable(x, a);
+    } else if (x->in_var && f->n_vars) {
+        fi_var *v = &f->vars[f->n_vars - 1];
+        if (strcmp(el, "Real") == 0)
+            v->type = FI_REAL;
+        else if (strcmp(el, "Integer") == 0 || strcmp(el, "Enumeration") == 0)
+            v->type = FI_INTEGER;
+        else if (strcmp(el, "Boolean") == 0)
+            v->type = FI_BOOLEAN;
+        else if (strcmp(el, "String") == 0)
+            v->type = FI_STRING;
+    }
+}
+
+static void on_end(void *ud, const XML_Char *el)
+{
+    xml_ctx *x = ud;
+    if (strcmp(el, "ScalarVariable") == 0) {
+        if (x->f->n_vars && !x->f->vars[x->f->n_vars - 1].type)
+            xml_fail(x, "variable %s has no type element", x->f->vars[x->f->n_vars - 1].name);
+        x->in_var = false;
+    }
+}
+
+static bool c_identifier(const char *s)
+{
+    if (!*s || !(isalpha((unsigned char)*s) || *s == '_'))
+        return false;
+    for (; *s; s++)
+        if (!(isalnum((unsigned char)*s) || *s == '_'))
+            return false;
+    return true;
+}
+
+static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err)
+{
+    XML_Parser p = XML_ParserCreate(NULL);
+    if (!p)
+        return sh_err_set(err, f->path, 0, "out of memory");
+    xml_ctx x = {.f = f, .p = p, .err = err};
+    XML_SetUserData(p, &x);
+    XML_SetElementHandler(p, on_start, on_end);
+    if (XML_Parse(p, xml, (int)len, XML_TRUE) == XML_STATUS_ERROR && !x.failed) {
+        sh_err_set(err, f->path, 0, "modelDescription.xml line %lu: %s",
+                   (unsigned long)XML_GetCurrentLineNumber(p), XML_ErrorString(XML_GetErrorCode(p)));
+        x.failed = true;
+    }
+    XML_ParserFree(p);
+    if (x.failed)
+        return -1;
+    if (strcmp(f->fmi_version, "2.0") != 0)
+        return sh_err_set(err, f->path, 0, "fmiVersion is \"%s\"; this host loads FMI 2.0 FMUs",
+                          f->fmi_version);
+    if (!f->has_cs)
+        return sh_err_set(err, f->path, 0, "no <CoSimulation> element: this host needs a "
+                          "co-simulation FMU");
+    if (!c_identifier(f->identifier))
+        return sh_err_set(err, f->path, 0, "modelIdentifier \"%s\" is not a C identifier",
+                          f->identifier);
+    return 0;
+}
+
+/* ---- the binary -------------------------------------------------------- */
+
+/* Writes the binary to a private folder, loads it, and removes the file at
+ * once: the mapping stays valid and nothing is left behind. */
+static int load_binary(fi_fmu *f, zip_t *z, sh_err *err)
+{
+    char entry[200];
+    snprintf(entry, sizeof entry, "binaries/linux64/%s.so", f->identifier);
+    size_t len;
+    char *bytes = read_entry(z, f->path, entry, &len, err);
+    if (!bytes)
+        return sh_err_set(err, f->path, 0, "no binary \"%s\" for modelIdentifier \"%s\" "
+                          "(fix: build the FMU for linux64)", entry, f->identifier);
+    const char *tmp = getenv("TMPDIR");
+    char dir[512], so[700];
+    snprintf(dir, sizeof dir, "%s/gaitlearn-fmu-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    if (!mkdtemp(dir)) {
+        free(bytes);
+        return sh_err_set(err, f->path, 0, "cannot create a temporary folder in %s", dir);
+    }
+    snprintf(so, sizeof so, "%s/%s.so", dir, f->identifier);
+    FILE *out = fopen(so, "wb");
+    bool ok = out && fwrite(bytes, 1, len, out) == len;
+    ok = (out && fclose(out) == 0) && ok;
+    free(bytes);
+    f->so = ok ? dlopen(so, RTLD_NOW | RTLD_LOCAL) : NULL;
+    const char *why = f->so ? NULL : (ok ? dlerror() : "cannot write the temporary copy");
+    unlink(so);
+    rmdir(dir);
+    if (!f->so)
+        return sh_err_set(err, f->path, 0, "cannot load %s: %s", entry, why);
+    return 0;
+}
+
+static int resolve(fi_fmu *f, sh_err *err)
+{
+#define RESOLVE(fn)                                                                       \
+    do {                                                                                  \
+        *(void **)&f->api.fn = dlsym(f->so, "fmi2" #fn);                                  \
+        if (!f->api.fn)                                                                   \
+            return sh_err_set(err, f->path, 0, "binary lacks the function fmi2" #fn       \
+                              " (every FMI 2.0 CS function must exist)");                 \
+    } while (0)
+    RESOLVE(GetTypesPlatform); RESOLVE(GetVersion); RESOLVE(SetDebugLogging);
+    RESOLVE(Instantiate); RESOLVE(FreeInstance); RESOLVE(SetupExperiment);
+    RESOLVE(EnterInitializationMode); RESOLVE(ExitInitializationMode); RESOLVE(Terminate);
+    RESOLVE(Reset); RESOLVE(GetReal); RESOLVE(GetInteger); RESOLVE(GetBoolean);
+    RESOLVE(GetString); RESOLVE(SetReal); RESOLVE(SetInteger); RESOLVE(SetBoolean);
+    RESOLVE(SetString); RESOLVE(GetFMUstate); RESOLVE(SetFMUstate); RESOLVE(FreeFMUstate);
+    RESOLVE(SerializedFMUstateSize); RESOLVE(SerializeFMUstate); RESOLVE(DeSerializeFMUstate);
+    RESOLVE(GetDirectionalDerivative); RESOLVE(SetRealInputDerivatives);
+    RESOLVE(GetRealOutputDerivatives); RESOLVE(DoStep); RESOLVE(CancelStep); RESOLVE(GetStatus);
+    RESOLVE(GetRealStatus); RESOLVE(GetIntegerStatus); RESOLVE(GetBooleanStatus);
+    RESOLVE(GetStringStatus);
+#undef RESOLVE
+    if (strcmp(f->api.GetVersion(), "2.0") != 0)
+        return sh_err_set(err, f->path, 0, "binary reports FMI version \"%s\", expected \"2.0\"",
+                          f->api.GetVersion());
+    return 0;
+}
+
+fi_fmu *fi_fmu_open(const char *path, sh_err *err)
+{
+    fi_fmu *f = calloc(1, sizeof *f);
+    if (!f) {
+        sh_err_set(err, path, 0, "out of memory");
+        return NULL;
+    }
+    snprintf(f->path, sizeof f->path, "%s", path);
+    int zerr = 0;
+    zip_t *z = zip_open(path, ZIP_RDONLY, &zerr);
+    if (!z) {
+        zip_error_t ze;
+        zip_error_init_with_code(&ze, zerr);
+        sh_err_set(err, path, 0, "cannot open the FMU archive: %s (fix: give the path of a .fmu "
+                   "file, e.g. build/fmus/atron_basic.fmu)", zip_error_strerror(&ze));
+        zip_error_fini(&ze);
+        free(f);
+        return NULL;
+    }
+    size_t len = 0;
+    char *xml = NULL;
+    int rc = check_entries(z, path, err);
+    if (rc == 0)
+        rc = (xml = read_entry(z, path, "modelDescription.xml", &len, err)) ? 0 : -1;
+    if (rc == 0)
+        rc = parse_description(f, xml, len, err);
+    if (rc == 0)
+        rc = load_binary(f, z, err);
+    if (rc == 0)
+        rc = resolve(f, err);
+    free(xml);
+    zip_discard(z);
+    if (rc != 0) {
+        fi_fmu_close(f);
+        return NULL;
+    }
+    return f;
+}
+
+void fi_fmu_close(fi_fmu *f)
+{
+    if (!f)
+        return;
+    for (size_t i = 0; i < f->n_vars; i++)
+        free(f->vars[i].name);
+    free(f->vars);
+    if (f->so)
+        dlclose(f->so);
+    free(f);
+}
+
+const char *fi_fmu_path(const fi_fmu *f) { return f->path; }
+const char *fi_fmu_guid(const fi_fmu *f) { return f->guid; }
+const char *fi_fmu_identifier(const fi_fmu *f) { return f->identifier; }
+double fi_fmu_default_step(const fi_fmu *f) { return f->default_step; }
+size_t fi_fmu_var_count(const fi_fmu *f) { return f->n_vars; }
+const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i) { return i < f->n_vars ? &f->vars[i] : NULL; }
+const fi_api *fi_fmu_api(const fi_fmu *f) { return &f->api; }
+
+static const char *type_name(fi_type t)
+{
+    switch (t) {
+    case FI_REAL: return "Real";
+    case FI_INTEGER: return "Integer";
+    case FI_BOOLEAN: return "Boolean";
+    default: return "String";
+    }
+}
+
+const fi_var *fi_fmu_require(const fi_fmu *f, const char *name, fi_type type,
+                             const char *causality, sh_err *err)
+{
+    for (size_t i = 0; i < f->n_vars; i++) {
+        const fi_var *v = &f->vars[i];
+        if (strcmp(v->name, name) != 0)
+            continue;
+        if (v->type != type || strcmp(v->causality, causality) != 0) {
+            sh_err_set(err, f->path, 0, "variable %s is a %s %s; expected a %s %s", name,
+                       type_name(v->type), v->causality, type_name(type), causality);
+            return NULL;
+        }
+        return v;
+    }
+    sh_err_set(err, f->path, 0, "no variable %s (expected a %s %s; is this a controller FMU of "
+               "this project?)", name, type_name(type), causality);
+    return NULL;
+}
+
+/* ---- instances ----------------------------------------------------------- */
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...)
+{
+    (void)name, (void)status, (void)category;
+    fi_inst *in = env;
+    va_list ap;
+    va_start(ap, message);
+    vsnprintf(in->last, sizeof in->last, message, ap);
+    va_end(ap);
+}
+
+fi_inst *fi_inst_new(const fi_fmu *f, const char *name, sh_err *err)
+{
+    fi_inst *in = calloc(1, sizeof *in);
+    if (!in) {
+        sh_err_set(err, f->path, 0, "out of memory");
+        return NULL;
+    }
+    in->fmu = f;
+    snprintf(in->name, sizeof in->name, "%s", name);
+    in->cb = (fmi2CallbackFunctions){logger, calloc, free, NULL, in};
+    in->c = f->api.Instantiate(in->name, fmi2CoSimulation, f->guid, "", &in->cb, fmi2False,
+                               fmi2False);
+    if (!in->c) {
+        sh_err_set(err, f->path, 0, "fmi2Instantiate of %s failed: %s", name,
+                   in->last[0] ? in->last : "(no message)");
+        free(in);
+        return NULL;
+    }
+    return in;
+}
+
+void fi_inst_free(fi_inst *in)
+{
+    if (!in)
+        return;
+    in->fmu->api.FreeInstance(in->c);
+    free(in);
+}
+
+const char *fi_inst_last_message(const fi_inst *in) { return in->last; }
+fmi2Component fi_inst_component(const fi_inst *in) { return in->c; }

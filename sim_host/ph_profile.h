@@ -1,0 +1,34 @@
+/* ph_profile: named physics settings, all in one place. Why each default
+ * is what it is: sim_host/README.md ("Physics profiles"). */
+#ifndef PH_PROFILE_H
+#define PH_PROFILE_H
+
+#include "mt_types.h"
+
+typedef struct {
+    const char *name;
+    double dt;               /* s per physics step */
+    double gravity;          /* m/s^2, along -y */
+    double erp, cfm;         /* world and contact error reduction / mixing */
+    int exact_solver;        /* 1: dWorldStep (exact LCP), 0: quickstep */
+    int dome_trimesh;        /* 1: ATRON hemispheres as ODE trimeshes
+                                (USSR realisticCollision), 0: convex hulls */
+    int fixed_joints;        /* 1: latches as ODE fixed joints (USSR);
+                                0: latched parts merged into one body */
+    int iterations;          /* quickstep iterations */
+    double surface_layer;    /* m of allowed contact penetration */
+    double linear_damping;   /* factor on every body's linear velocity after
+                                each step: 1 = none, USSR hack 0.5 */
+    double mu_ground[MT_COUNT]; /* module-ground Coulomb friction */
+    double mu_module;        /* module-module friction */
+    int max_contacts;        /* per colliding geom pair */
+    double explode_speed;    /* m/s (and 10x rad/s) counted as exploded */
+} ph_profile;
+
+/* Profile by name, or NULL. */
+const ph_profile *ph_profile_find(const char *name);
+const char *ph_profile_names(void);
+/* The profile a robot of this module type uses unless told otherwise. */
+const ph_profile *ph_profile_default(mt_id type);
+
+#endif

@@ -1,0 +1,300 @@
+/* ph_world: building the ODE world from the model, the step loop and the
+ * state readouts. Motors, connectors and contacts live in their own files. */
+#include "ph_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mg_poly.h"
+#include "sh_math.h"
+
+/* ODE is built in double precision here (Debian libode-dev), so the model's
+ * double arrays can be handed to ODE directly. */
+typedef char ph_assert_double[sizeof(dReal) == sizeof(double) ? 1 : -1];
+typedef char ph_assert_index[sizeof(dTriIndex) == sizeof(unsigned) ? 1 : -1];
+
+static void ph_from_ode_rot(const dReal *o, double R[9])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            R[3 * i + j] = o[4 * i + j];
+}
+
+/* The same dome as an ODE trimesh (one mesh per module type and part). */
+static dGeomID ph_make_trimesh(ph_world *w, dTriMeshDataID *data,
+                               const mg_poly *pl)
+{
+    if (!*data) {
+        *data = dGeomTriMeshDataCreate();
+        dGeomTriMeshDataBuildDouble(*data, pl->pts, 3 * sizeof(double),
+                                    pl->n_pts, pl->tris, pl->n_tri_idx,
+                                    3 * sizeof(unsigned));
+    }
+    return dCreateTriMesh(w->space, *data, NULL, NULL, NULL);
+}
+
+static dGeomID ph_make_geom(ph_world *w, const mt_shape *s, const mg_poly *pl,
+                            dTriMeshDataID *data)
+{
+    switch (s->kind) {
+    case MT_SHAPE_DOME_NORTH:
+    case MT_SHAPE_DOME_SOUTH:
+        if (w->prof.dome_trimesh)
+            return ph_make_trimesh(w, data, pl);
+        /* ODE keeps the pointers: the model outlives the world. */
+        return dCreateConvex(w->space, (dReal *)pl->planes, (unsigned)pl->n_faces,
+                             (dReal *)pl->pts, (unsigned)pl->n_pts,
+                             (unsigned *)pl->polys);
+    case MT_SHAPE_BOX:
+        return dCreateBox(w->space, 2 * s->size[0], 2 * s->size[1],
+                          2 * s->size[2]);
+    case MT_SHAPE_CYLINDER:
+        return dCreateCylinder(w->space, s->size[0], 2 * s->size[1]);
+    }
+    return NULL;
+}
+
+/* Parts and their geoms; bodies come from ph_group. */
+static void ph_add_parts(ph_world *w, int mod)
+{
+    const rb_module *md = &w->model->mod[mod];
+    const mt_type *t = mt_get(md->type);
+    w->mod[mod].part0 = w->n_part;
+    for (int p = 0; p < t->n_part; p++) {
+        w->part[w->n_part] = (ph_part){.mod = mod, .index = p};
+        for (int si = 0; si < t->part[p].n_shape; si++) {
+            const mt_shape *s = &t->part[p].shape[si];
+            int gi = w->n_geom++;
+            w->geom[gi] = ph_make_geom(w, s, &w->model->poly[md->type][p][si],
+                                       &w->tmdata[md->type][p][si]);
+            w->geom_part[gi] = w->n_part;
+            w->geom_mod[gi] = mod;
+            w->geom_kind[gi] = (int)s->kind;
+            sh_v3_set(w->geom_pos[gi], s->pos[0], s->pos[1], s->pos[2]);
+            dGeomSetData(w->geom[gi], &w->geom_mod[gi]);
+        }
+        w->n_part++;
+    }
+    for (int j = 0; j < t->n_joint; j++) {
+        w->mod[mod].act[j] = (ph_act){PH_MODE_POSITION, md->pose[j]};
+        w->mod[mod].angle[j] = 0;
+    }
+}
+
+static void ph_world_setup(ph_world *w)
+{
+    const ph_profile *p = &w->prof;
+    w->world = dWorldCreate();
+    dWorldSetGravity(w->world, 0, -p->gravity, 0);
+    dWorldSetERP(w->world, p->erp);
+    dWorldSetCFM(w->world, p->cfm);
+    dWorldSetQuickStepNumIterations(w->world, p->iterations);
+    dWorldSetContactSurfaceLayer(w->world, p->surface_layer);
+    dWorldSetAutoDisableFlag(w->world, 0);
+    w->space = dHashSpaceCreate(0);
+    w->contacts = dJointGroupCreate(0);
+    dCreatePlane(w->space, 0, 1, 0, 0);
+    w->ode_seed = 0;
+}
+
+/* Each part's initial up axis in its own frame (R^T (0, 1, 0)). */
+static void ph_upright_ref(ph_world *w)
+{
+    for (int i = 0; i < w->n_part; i++) {
+        double R[9], pos[3];
+        ph_world_part_pose(w, w->part[i].mod, w->part[i].index, pos, R);
+        sh_v3_set(w->up_ref[i], R[3], R[4], R[5]);
+    }
+}
+
+ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err)
+{
+    ph_world *w = calloc(1, sizeof *w);
+    if (!w) {
+        sh_err_set(err, m->file, 0, "out of memory building the world (fix: "
+                   "free memory or use a smaller robot)");
+        return NULL;
+    }
+    dInitODE2(0);
+    w->model = m;
+    w->prof = *p;
+    ph_world_setup(w);
+    for (int i = 0; i < m->n_mod; i++)
+        ph_add_parts(w, i);
+    ph_conn_init(w);
+    ph_group_init(w);
+    if (w->prof.fixed_joints)
+        ph_conn_fix_initial(w);
+    ph_upright_ref(w);
+    return w;
+}
+
+void ph_world_destroy(ph_world *w)
+{
+    if (!w)
+        return;
+    dJointGroupDestroy(w->contacts);
+    dSpaceDestroy(w->space);
+    for (int t = 0; t < MT_COUNT; t++)
+        for (int p = 0; p < MT_MAX_PARTS; p++)
+            for (int s = 0; s < MT_MAX_SHAPES; s++)
+                if (w->tmdata[t][p][s])
+                    dGeomTriMeshDataDestroy(w->tmdata[t][p][s]);
+    dWorldDestroy(w->world);
+    dCloseODE();
+    free(w);
+}
+
+static void ph_damp(ph_world *w)
+{
+    double f = w->prof.linear_damping;
+    if (f == 1.0)
+        return;
+    for (int i = 0; i < w->n_body; i++) {
+        const dReal *v = dBodyGetLinearVel(w->body[i]);
+        dBodySetLinearVel(w->body[i], v[0] * f, v[1] * f, v[2] * f);
+    }
+}
+
+void ph_world_step(ph_world *w, int n)
+{
+    /* ODE's quickstep shuffles constraints with one process-wide RNG; saving
+     * it per world keeps each world deterministic even when several run. */
+    unsigned long saved = dRandGetSeed();
+    dRandSetSeed(w->ode_seed);
+    for (int i = 0; i < n; i++) {
+        ph_motor_apply(w);
+        ph_conn_update(w);
+        dSpaceCollide(w->space, w, ph_contact_near);
+        if (w->prof.exact_solver)
+            dWorldStep(w->world, w->prof.dt);
+        else
+            dWorldQuickStep(w->world, w->prof.dt);
+        dJointGroupEmpty(w->contacts);
+        ph_damp(w);
+        ph_motor_track(w);
+        w->time += w->prof.dt;
+    }
+    w->ode_seed = dRandGetSeed();
+    dRandSetSeed(saved);
+}
+
+void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
+                          double value)
+{
+    w->mod[mod].act[joint] = (ph_act){mode, value};
+}
+
+double ph_world_time(const ph_world *w) { return w->time; }
+const ph_profile *ph_world_profile(const ph_world *w) { return &w->prof; }
+const rb_model *ph_world_model(const ph_world *w) { return w->model; }
+
+double ph_world_joint_angle(const ph_world *w, int mod, int joint)
+{
+    return w->mod[mod].angle[joint];
+}
+
+double ph_world_joint_velocity(const ph_world *w, int mod, int joint)
+{
+    dJointID h = w->mod[mod].hinge[joint];
+    return h ? dJointGetHingeAngleRate(h) : 0.0; /* locked inside a body */
+}
+
+void ph_world_com(const ph_world *w, double out[3])
+{
+    double sum[3] = {0, 0, 0}, mass = 0;
+    for (int i = 0; i < w->n_body; i++) {
+        dMass ms;
+        dBodyGetMass(w->body[i], &ms);
+        const dReal *p = dBodyGetPosition(w->body[i]);
+        for (int k = 0; k < 3; k++)
+            sum[k] += ms.mass * p[k];
+        mass += ms.mass;
+    }
+    for (int k = 0; k < 3; k++)
+        out[k] = sum[k] / mass;
+}
+
+void ph_world_part_pose(const ph_world *w, int mod, int part, double pos[3],
+                        double R[9])
+{
+    const ph_part *pt = ph_part_of(w, mod, part);
+    dBodyID b = w->body[pt->group];
+    const dReal *p = dBodyGetPosition(b);
+    double bR[9], off[3];
+    ph_from_ode_rot(dBodyGetRotation(b), bR);
+    sh_m3_mulv(off, bR, pt->off_pos);
+    sh_v3_set(pos, p[0] + off[0], p[1] + off[1], p[2] + off[2]);
+    sh_m3_mul(R, bR, pt->off_R);
+}
+
+void ph_world_module_pose(const ph_world *w, int mod, double pos[3], double R[9])
+{
+    const mt_part *p0 = &mt_get(w->model->mod[mod].type)->part[0];
+    double off[3];
+    ph_world_part_pose(w, mod, 0, pos, R);
+    sh_m3_mulv(off, R, p0->pos);
+    sh_v3_sub(pos, pos, off);
+}
+
+void ph_world_conn_world(const ph_world *w, int mod, int con, double pos[3],
+                         double normal[3])
+{
+    const mt_type *t = mt_get(w->model->mod[mod].type);
+    const mt_connector *c = &t->conn[con];
+    double bp[3], R[9], local[3];
+    ph_world_part_pose(w, mod, c->part, bp, R);
+    sh_v3_sub(local, c->pos, t->part[c->part].pos);
+    sh_m3_mulv(pos, R, local);
+    sh_v3_add(pos, pos, bp);
+    sh_m3_mulv(normal, R, c->normal);
+}
+
+static int ph_body_health(const ph_world *w, dBodyID b)
+{
+    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b),
+                *a = dBodyGetAngularVel(b);
+    int h = 0;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(p[k]) || !isfinite(v[k]) || !isfinite(a[k]))
+            h |= PH_HEALTH_NAN;
+    double vs = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    double as = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    double lim = w->prof.explode_speed;
+    if (vs > lim * lim || as > 100.0 * lim * lim)
+        h |= PH_HEALTH_EXPLODED;
+    return h;
+}
+
+/* Fallen: the heaviest rigid body (the robot's core: the crawler's square,
+ * the M-TRAN ring, a spine group) tilted more than 60 deg from how it was
+ * built. Its first part's initial up axis stands for it; folding legs or
+ * end blocks do not count. */
+static int ph_fallen(const ph_world *w)
+{
+    int best = 0;
+    double best_mass = -1;
+    for (int i = 0; i < w->n_part; i++) {
+        dMass ms;
+        dBodyGetMass(w->body[w->part[i].group], &ms);
+        if (ms.mass > best_mass + 1e-12) {
+            best_mass = ms.mass;
+            best = i;
+        }
+    }
+    double R[9], pos[3], up[3];
+    ph_world_part_pose(w, w->part[best].mod, w->part[best].index, pos, R);
+    sh_m3_mulv(up, R, w->up_ref[best]);
+    return up[1] < 0.5;
+}
+
+int ph_world_health(const ph_world *w)
+{
+    int h = 0;
+    for (int i = 0; i < w->n_body; i++)
+        h |= ph_body_health(w, w->body[i]);
+    if (ph_fallen(w))
+        h |= PH_HEALTH_FALLEN;
+    return h;
+}

@@ -1,0 +1,73 @@
+/* ph_world: the mutable simulation built from an immutable rb_model and a
+ * ph_profile: ODE bodies, hinge motors, connector latches and the contact
+ * world. This is the API the co-simulation host drives:
+ *   create -> per communication step: set commands, step N times, read
+ *   angles / COM / poses / connection graph, check health -> destroy.
+ * Stepping never allocates beyond ODE's own reused arenas. */
+#ifndef PH_WORLD_H
+#define PH_WORLD_H
+
+#include "ph_profile.h"
+#include "rb_model.h"
+#include "sh_err.h"
+
+typedef struct ph_world ph_world;
+
+typedef enum {
+    PH_MODE_VELOCITY = 0, /* value: rad/s, clipped to the motor maximum */
+    PH_MODE_POSITION = 1  /* value: target angle, rad; brake when there */
+} ph_mode;
+
+typedef enum {
+    PH_CONN_FREE,
+    PH_CONN_CONNECTING,    /* aligning, latches after MT_CONNECT_TIME */
+    PH_CONN_CONNECTED,
+    PH_CONN_DISCONNECTING  /* still holds until MT_DISCONNECT_TIME */
+} ph_conn_state;
+
+/* Health bits (0 = healthy). */
+enum { PH_HEALTH_NAN = 1, PH_HEALTH_EXPLODED = 2, PH_HEALTH_FALLEN = 4 };
+
+/* Builds the world; initial commands hold every joint at its pose angle. */
+ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err);
+void ph_world_destroy(ph_world *w);
+
+void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
+                          double value);
+void ph_world_step(ph_world *w, int n);
+
+double ph_world_time(const ph_world *w);
+const ph_profile *ph_world_profile(const ph_world *w);
+const rb_model *ph_world_model(const ph_world *w);
+/* Joint angle, rad: unwrapped (counts turns) on endless joints. */
+double ph_world_joint_angle(const ph_world *w, int mod, int joint);
+double ph_world_joint_velocity(const ph_world *w, int mod, int joint);
+/* Mass-weighted centre of mass of the whole robot, world frame. */
+void ph_world_com(const ph_world *w, double out[3]);
+/* Module frame pose (the frame of part 0 moved back to the module origin). */
+void ph_world_module_pose(const ph_world *w, int mod, double pos[3], double R[9]);
+void ph_world_part_pose(const ph_world *w, int mod, int part, double pos[3],
+                        double R[9]);
+/* World position and outward normal of a connector now. */
+void ph_world_conn_world(const ph_world *w, int mod, int con, double pos[3],
+                         double normal[3]);
+
+/* Connector commands; only the male side acts. They return 0 when the
+ * command was accepted and -1 with a reason in err otherwise. */
+int ph_world_connect(ph_world *w, int mod, int con, sh_err *err);
+int ph_world_disconnect(ph_world *w, int mod, int con, sh_err *err);
+ph_conn_state ph_world_conn_state(const ph_world *w, int mod, int con);
+/* 1 and the peer if module mod connector con is latched right now. */
+int ph_world_attached(const ph_world *w, int mod, int con, int *peer_mod,
+                      int *peer_con);
+int ph_world_n_connections(const ph_world *w);
+
+/* Largest change, since latching, of the distance between the two
+ * connection points of any latch (m): the drift of fixed joints; 0 for
+ * merged bodies. */
+double ph_world_max_latch_gap(const ph_world *w);
+
+/* PH_HEALTH_* bits for NaN, exploding velocities, robot fallen over. */
+int ph_world_health(const ph_world *w);
+
+#endif

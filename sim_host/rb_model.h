@@ -1,0 +1,69 @@
+/* rb_model: the immutable robot model. A robot file is parsed, placed on the
+ * ground, validated and compiled once into this structure; worlds are then
+ * built from it and never change it (MuJoCo's mjModel / mjData split).
+ * The file format is documented in robots/README.md. */
+#ifndef RB_MODEL_H
+#define RB_MODEL_H
+
+#include "mg_poly.h"
+#include "mt_types.h"
+#include "sh_err.h"
+
+#define RB_NAME_MAX 32
+#define RB_MAX_MODULES 512
+
+/* Initial connections must meet within this (the lattice is exact for ATRON;
+ * M-TRAN's USSR block offset 0.0375 m is off its 0.07 m lattice by 2.5 mm). */
+#define RB_LINK_TOL 0.006
+/* Shapes of different modules may touch but not interpenetrate deeper. */
+#define RB_OVERLAP_TOL 0.001
+
+typedef struct {
+    char name[RB_NAME_MAX];
+    mt_id type;
+    int line;                   /* robot-file line of this module's entry */
+    double pos[3];              /* world position of the module frame, m */
+    double R[9];                /* world rotation of the module frame */
+    double pose[MT_MAX_JOINTS]; /* home joint angles, rad */
+} rb_module;
+
+typedef struct {
+    int mod[2]; /* mod[0] is the male side */
+    int con[2];
+    int line;
+} rb_link;
+
+typedef struct {
+    char file[256];
+    char name[64];
+    int n_mod, n_link;
+    rb_module mod[RB_MAX_MODULES];
+    rb_link link[RB_MAX_MODULES * 4];
+    double settle;      /* s the world holds the pose before time 0 */
+    /* Shape polytopes in part frames, shared by all modules of a type. */
+    mg_poly poly[MT_COUNT][MT_MAX_PARTS][MT_MAX_SHAPES];
+} rb_model;
+
+/* Reads, places, validates and compiles a robot file. On error returns -1
+ * with "file:line: what (fix: ...)" in err and *out == NULL. */
+int rb_model_load(const char *file, rb_model **out, sh_err *err);
+void rb_model_free(rb_model *m);
+
+/* Module index by name, or -1. */
+int rb_model_find(const rb_model *m, const char *name);
+/* World pose of a module part as built (all joint angles zero). */
+void rb_model_part_pose(const rb_model *m, int mod, int part, double pos[3],
+                        double R[9]);
+/* World position and outward normal of a connector as built. */
+void rb_model_conn_world(const rb_model *m, int mod, int con, double pos[3],
+                         double normal[3]);
+/* Total mass of the robot, kg. */
+double rb_model_mass(const rb_model *m);
+
+/* Internal steps of rb_model_load, one file each. */
+int rb_parse(const char *file, rb_model *m, sh_err *err);
+int rb_check(rb_model *m, sh_err *err);
+/* Deepest interpenetration (m) between two modules' shapes, 0 if apart. */
+double rb_overlap_depth(const rb_model *m, int a, int b);
+
+#endif

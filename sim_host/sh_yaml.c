@@ -1,0 +1,185 @@
+/* sh_yaml: located access to libyaml documents. */
+#include "sh_yaml.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err)
+{
+    memset(y, 0, sizeof *y);
+    y->file = file;
+    FILE *f = fopen(file, "rb");
+    if (!f)
+        return sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)",
+                          strerror(errno));
+    yaml_parser_t p;
+    yaml_parser_initialize(&p);
+    yaml_parser_set_input_file(&p, f);
+    int ok = yaml_parser_load(&p, &y->doc);
+    if (!ok) {
+        sh_err_set(err, file, (int)p.problem_mark.line + 1,
+                   "YAML syntax error: %s (fix: correct the YAML syntax)",
+                   p.problem ? p.problem : "unknown");
+    }
+    yaml_parser_delete(&p);
+    fclose(f);
+    if (!ok)
+        return -1;
+    y->loaded = 1;
+    yaml_node_t *root = yaml_document_get_root_node(&y->doc);
+    if (!root || root->type != YAML_MAPPING_NODE) {
+        sh_yaml_free(y);
+        return sh_err_set(err, file, 1,
+                          "the file is empty or not a mapping (fix: start with "
+                          "'name: ...' and the other top-level keys)");
+    }
+    return 0;
+}
+
+void sh_yaml_free(sh_yaml *y)
+{
+    if (y->loaded)
+        yaml_document_delete(&y->doc);
+    y->loaded = 0;
+}
+
+yaml_node_t *sh_yaml_root(sh_yaml *y)
+{
+    return yaml_document_get_root_node(&y->doc);
+}
+
+int sh_yaml_line(const yaml_node_t *n)
+{
+    return (int)n->start_mark.line + 1;
+}
+
+static const char *sh_yaml_scalar(const yaml_node_t *n)
+{
+    return n && n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value
+                                            : NULL;
+}
+
+yaml_node_t *sh_yaml_get(sh_yaml *y, yaml_node_t *map, const char *key)
+{
+    if (!map || map->type != YAML_MAPPING_NODE)
+        return NULL;
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start;
+         p < map->data.mapping.pairs.top; p++) {
+        const char *k = sh_yaml_scalar(yaml_document_get_node(&y->doc, p->key));
+        if (k && strcmp(k, key) == 0)
+            return yaml_document_get_node(&y->doc, p->value);
+    }
+    return NULL;
+}
+
+int sh_yaml_keys(sh_yaml *y, yaml_node_t *map, const char *const *allowed,
+                 const char *what, sh_err *err)
+{
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start;
+         p < map->data.mapping.pairs.top; p++) {
+        yaml_node_t *kn = yaml_document_get_node(&y->doc, p->key);
+        const char *k = sh_yaml_scalar(kn);
+        int found = 0;
+        for (int i = 0; k && allowed[i]; i++)
+            found |= strcmp(k, allowed[i]) == 0;
+        if (!found) {
+            char list[256] = "";
+            for (int i = 0; allowed[i]; i++) {
+                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+                strncat(list, allowed[i], sizeof list - strlen(list) - 1);
+            }
+            return sh_err_set(err, y->file, sh_yaml_line(kn),
+                              "unknown key '%s' in %s (fix: use one of %s)",
+                              k ? k : "?", what, list);
+        }
+    }
+    return 0;
+}
+
+int sh_yaml_len(const yaml_node_t *seq)
+{
+    return (int)(seq->data.sequence.items.top - seq->data.sequence.items.start);
+}
+
+yaml_node_t *sh_yaml_at(sh_yaml *y, yaml_node_t *seq, int i)
+{
+    return yaml_document_get_node(&y->doc, seq->data.sequence.items.start[i]);
+}
+
+int sh_yaml_expect(sh_yaml *y, yaml_node_t *n, yaml_node_type_t type,
+                   const char *what, sh_err *err)
+{
+    static const char *names[] = {"nothing", "a scalar", "a list", "a mapping"};
+    if (n->type == type)
+        return 0;
+    return sh_err_set(err, y->file, sh_yaml_line(n),
+                      "%s must be %s (fix: write it as %s)", what, names[type],
+                      names[type]);
+}
+
+int sh_yaml_str(sh_yaml *y, yaml_node_t *n, const char *what, const char **out,
+                sh_err *err)
+{
+    if (sh_yaml_expect(y, n, YAML_SCALAR_NODE, what, err))
+        return -1;
+    *out = sh_yaml_scalar(n);
+    return 0;
+}
+
+int sh_yaml_num(sh_yaml *y, yaml_node_t *n, const char *what, double *out,
+                sh_err *err)
+{
+    const char *s;
+    if (sh_yaml_str(y, n, what, &s, err))
+        return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno || !isfinite(v))
+        return sh_err_set(err, y->file, sh_yaml_line(n),
+                          "%s: '%s' is not a finite number (fix: write a "
+                          "decimal number such as 0.5)", what, s);
+    *out = v;
+    return 0;
+}
+
+int sh_yaml_int(sh_yaml *y, yaml_node_t *n, const char *what, int *out,
+                sh_err *err)
+{
+    double v;
+    if (sh_yaml_num(y, n, what, &v, err))
+        return -1;
+    if (v != floor(v) || fabs(v) > 1e9)
+        return sh_err_set(err, y->file, sh_yaml_line(n),
+                          "%s must be a whole number, got %g (fix: drop the "
+                          "fraction)", what, v);
+    *out = (int)v;
+    return 0;
+}
+
+int sh_yaml_nums(sh_yaml *y, yaml_node_t *n, const char *what, int min, int max,
+                 double *out, int *count, sh_err *err)
+{
+    if (sh_yaml_expect(y, n, YAML_SEQUENCE_NODE, what, err))
+        return -1;
+    int len = sh_yaml_len(n);
+    if (len < min || len > max) {
+        if (min == max)
+            return sh_err_set(err, y->file, sh_yaml_line(n),
+                              "%s needs exactly %d numbers, got %d (fix: write "
+                              "[%s])", what, min, len,
+                              min == 3 ? "x, y, z" : "...");
+        return sh_err_set(err, y->file, sh_yaml_line(n),
+                          "%s needs %d to %d numbers, got %d (fix: give one "
+                          "value per joint)", what, min, max, len);
+    }
+    for (int i = 0; i < len; i++)
+        if (sh_yaml_num(y, sh_yaml_at(y, n, i), what, &out[i], err))
+            return -1;
+    if (count)
+        *count = len;
+    return 0;
+}

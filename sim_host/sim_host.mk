@@ -1,0 +1,55 @@
+# sim_host: the C simulation host (ODE physics, robot models) and its tests.
+# Included by the top Makefile, which provides BUILD, CC, ALL_CFLAGS, PY,
+# C_TESTS. Targets: sim_host, test-physics, robot-images, bench-physics.
+
+SH_PKGS    := ode ccd yaml-0.1
+SH_CFLAGS  := $(shell pkg-config --cflags $(SH_PKGS))
+SH_LIBS    := $(shell pkg-config --libs $(SH_PKGS)) -lm
+SH_OBJDIR  := $(BUILD)/obj/sim_host
+SH_LIB_SRC := $(filter-out sim_host/main.c,$(wildcard sim_host/*.c))
+SH_LIB_OBJ := $(patsubst sim_host/%.c,$(SH_OBJDIR)/%.o,$(SH_LIB_SRC))
+SH_HDRS    := $(wildcard sim_host/*.h)
+SH_BIN     := $(BUILD)/bin/sim_host
+SH_LIBA    := $(BUILD)/lib/libsimhost.a
+SH_TEST    := $(BUILD)/tests/test_physics
+SH_TEST_SRC := $(wildcard tests/physics/*.c)
+SH_ROBOTS  := $(wildcard robots/*.yaml)
+
+C_TESTS += $(SH_TEST)
+
+.PHONY: sim_host test-physics robot-images bench-physics check-robots
+sim_host: $(SH_BIN)
+
+$(SH_OBJDIR)/%.o: sim_host/%.c $(SH_HDRS) sim_host/sim_host.mk
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) -c $< -o $@
+
+$(SH_LIBA): $(SH_LIB_OBJ)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+# The binary holds both halves: physics (libsimhost) and co-simulation
+# (libcosim, sim_host/cosim/cosim.mk).
+$(SH_BIN): $(SH_OBJDIR)/main.o $(CO_LIBA) $(SH_LIBA)
+	@mkdir -p $(@D)
+	@echo "LD   $@"
+	$(Q)$(CC) $(ALL_CFLAGS) $^ $(CO_LIBS) $(SH_LIBS) -o $@
+
+$(SH_TEST): $(SH_TEST_SRC) $(SH_LIBA) $(SH_HDRS) tests/physics/*.h
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) -Isim_host $(SH_TEST_SRC) $(SH_LIBA) \
+	    $(SH_LIBS) $(shell pkg-config --libs criterion) -o $@
+
+# Robot files are generated; fail if they differ from the generator.
+check-robots: $(SH_BIN)
+	$(Q)python3 robots/gen_robots.py --check
+	$(Q)$(SH_BIN) --check $(SH_ROBOTS)
+
+test-physics: $(SH_TEST) $(SH_BIN) check-robots
+	$(SH_TEST) --jobs 1
+
+robot-images: $(SH_BIN) | $(PY)
+	$(Q)$(PY) sim_host/render_robots.py --settled --host $(SH_BIN) --out $(BUILD)/robot-images $(SH_ROBOTS)
+
+bench-physics: $(SH_BIN)
+	$(Q)sim_host/bench_physics.sh $(SH_BIN)

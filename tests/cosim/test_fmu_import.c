@@ -1,0 +1,200 @@
+/* Loading FMU archives: the project's FMUs load, and every unsafe or
+ * inconsistent archive is refused with a message naming the entry. */
+#include <criterion/criterion.h>
+#include <stdio.h>
+#include <string.h>
+#include <zip.h>
+
+#include "fi_fmu.h"
+
+#define FMU(id) BUILD_DIR "/fmus/" id ".fmu"
+
+static char tmpdir[256];
+
+static void make_tmpdir(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/fi-test-XXXXXX");
+    cr_assert(mkdtemp(tmpdir));
+}
+
+TestSuite(fmu_import, .init = make_tmpdir);
+
+/* Copies the real atron_basic.fmu into a new archive, letting `edit`
+ * replace or add entries; returns its path. */
+typedef void (*editor)(zip_t *out, const char *name, const char *data, size_t len, bool *keep);
+
+static const char *tampered(const char *file, editor edit, void (*extra)(zip_t *))
+{
+    static char path[512];
+    snprintf(path, sizeof path, "%s/%s", tmpdir, file);
+    int e;
+    zip_t *in = zip_open(FMU("atron_basic"), ZIP_RDONLY, &e);
+    zip_t *out = zip_open(path, ZIP_CREATE | ZIP_TRUNCATE, &e);
+    cr_assert(in && out);
+    for (zip_int64_t i = 0; i < zip_get_num_entries(in, 0); i++) {
+        zip_stat_t st;
+        zip_stat_index(in, (zip_uint64_t)i, 0, &st);
+        char *buf = malloc(st.size + 1);
+        zip_file_t *zf = zip_fopen_index(in, (zip_uint64_t)i, 0);
+        zip_fread(zf, buf, st.size);
+        zip_fclose(zf);
+        bool keep = true;
+        if (edit)
+            edit(out, st.name, buf, st.size, &keep);
+        if (keep)
+            zip_file_add(out, st.name, zip_source_buffer(out, buf, st.size, 1), 0);
+        else
+            free(buf);
+    }
+    if (extra)
+        extra(out);
+    cr_assert_eq(zip_close(out), 0);
+    zip_discard(in);
+    return path;
+}
+
+static void refused(const char *path, const char *expected)
+{
+    sh_err err = {0};
+    fi_fmu *f = fi_fmu_open(path, &err);
+    cr_assert_null(f, "%s should be refused", path);
+    cr_assert(strstr(err.msg, expected), "message \"%s\" lacks \"%s\"", err.msg, expected);
+    cr_assert(strstr(err.msg, path), "message names the FMU: %s", err.msg);
+}
+
+Test(fmu_import, project_fmus_load_with_their_variables)
+{
+    const char *ids[] = {"atron_basic", "atron_gait_table", "mtran_gait_table"};
+    for (int i = 0; i < 3; i++) {
+        char path[256];
+        snprintf(path, sizeof path, FMU("%s"), ids[i]);
+        sh_err err = {0};
+        fi_fmu *f = fi_fmu_open(path, &err);
+        cr_assert(f, "%s", err.msg);
+        cr_assert_str_eq(fi_fmu_identifier(f), ids[i]);
+        cr_assert(fi_fmu_require(f, "reward", FI_REAL, "input", &err), "%s", err.msg);
+        cr_assert(fi_fmu_require(f, "msg_out[8]", FI_INTEGER, "output", &err), "%s", err.msg);
+        cr_assert_null(fi_fmu_require(f, "reward", FI_INTEGER, "input", &err));
+        cr_assert(strstr(err.msg, "variable reward is a Real input; expected a Integer input"), "%s", err.msg);
+        fi_inst *a = fi_inst_new(f, "m0", &err), *b = fi_inst_new(f, "m1", &err);
+        cr_assert(a && b, "%s", err.msg);
+        fi_inst_free(a);
+        fi_inst_free(b);
+        fi_fmu_close(f);
+    }
+}
+
+Test(fmu_import, missing_or_not_a_zip)
+{
+    refused("/nonexistent/x.fmu", "cannot open the FMU archive");
+    char path[300];
+    snprintf(path, sizeof path, "%s/notzip.fmu", tmpdir);
+    FILE *f = fopen(path, "w");
+    fputs("hello", f);
+    fclose(f);
+    refused(path, "cannot open the FMU archive");
+}
+
+static void add_text(zip_t *z, const char *name, const char *text)
+{
+    zip_file_add(z, name, zip_source_buffer(z, text, strlen(text), 0), 0);
+}
+
+static void extra_dotdot(zip_t *z) { add_text(z, "sources/../../evil.c", "x"); }
+static void extra_absolute(zip_t *z) { add_text(z, "/etc/evil", "x"); }
+static void extra_link(zip_t *z)
+{
+    zip_int64_t i = zip_file_add(z, "binaries/linux64/link.so", zip_source_buffer(z, "/etc/passwd", 11, 0), 0);
+    zip_file_set_external_attributes(z, (zip_uint64_t)i, 0, ZIP_OPSYS_UNIX, (zip_uint32_t)(0120777) << 16 /* symlink */);
+}
+
+Test(fmu_import, unsafe_entries_are_refused_before_extraction)
+{
+    refused(tampered("dotdot.fmu", NULL, extra_dotdot), "unsafe entry \"sources/../../evil.c\"");
+    refused(tampered("absolute.fmu", NULL, extra_absolute), "unsafe entry \"/etc/evil\"");
+    refused(tampered("link.fmu", NULL, extra_link), "entry \"binaries/linux64/link.so\" is a link");
+}
+
+static void drop_binary(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
+{
+    (void)out, (void)data, (void)len;
+    if (strstr(name, "binaries/"))
+        *keep = false;
+}
+
+static void rename_binary(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
+{
+    if (strcmp(name, "binaries/linux64/atron_basic.so") == 0) {
+        char *copy = malloc(len);
+        memcpy(copy, data, len);
+        zip_file_add(out, "binaries/linux64/other.so", zip_source_buffer(out, copy, len, 1), 0);
+        *keep = false;
+    }
+}
+
+static char *replace(const char *s, const char *from, const char *to, size_t *len)
+{
+    const char *p = strstr(s, from);
+    cr_assert(p, "cannot find %s", from);
+    size_t n = strlen(s) - strlen(from) + strlen(to);
+    char *out = malloc(n + 1);
+    size_t head = (size_t)(p - s);
+    memcpy(out, s, head);
+    strcpy(out + head, to);
+    strcat(out, p + strlen(from));
+    *len = n;
+    return out;
+}
+
+/* A description cut off in its first element. */
+static void bad_xml(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
+{
+    (void)data, (void)len;
+    if (strcmp(name, "modelDescription.xml") != 0)
+        return;
+    static const char cut[] = "<fmiModelDescription fmiVersion=\"2.0\"";
+    zip_file_add(out, name, zip_source_buffer(out, cut, sizeof cut - 1, 0), 0);
+    *keep = false;
+}
+
+static const char *xml_from;
+static const char *xml_to;
+
+static void edit_xml(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
+{
+    if (strcmp(name, "modelDescription.xml") != 0)
+        return;
+    char *text = malloc(len + 1);
+    memcpy(text, data, len);
+    text[len] = 0;
+    size_t n;
+    char *edited = replace(text, xml_from, xml_to, &n);
+    free(text);
+    zip_file_add(out, name, zip_source_buffer(out, edited, n, 1), 0);
+    *keep = false;
+}
+
+Test(fmu_import, inconsistent_archives_are_refused)
+{
+    refused(tampered("nobin.fmu", drop_binary, NULL), "no binary \"binaries/linux64/atron_basic.so\"");
+    refused(tampered("renamed.fmu", rename_binary, NULL), "no binary \"binaries/linux64/atron_basic.so\"");
+    refused(tampered("badxml.fmu", bad_xml, NULL), "modelDescription.xml line 1:");
+    xml_from = "fmiVersion=\"2.0\"";
+    xml_to = "fmiVersion=\"3.0\"";
+    refused(tampered("fmi3.fmu", edit_xml, NULL), "fmiVersion is \"3.0\"");
+    xml_from = "modelIdentifier=\"atron_basic\"";
+    xml_to = "modelIdentifier=\"../x\"";
+    refused(tampered("ident.fmu", edit_xml, NULL), "modelIdentifier \"../x\" is not a C identifier");
+}
+
+Test(fmu_import, guid_mismatch_is_reported_at_instantiation)
+{
+    xml_from = "guid=\"{";
+    xml_to = "guid=\"{0";
+    sh_err err = {0};
+    fi_fmu *f = fi_fmu_open(tampered("guid.fmu", edit_xml, NULL), &err);
+    cr_assert(f, "%s", err.msg);
+    cr_assert_null(fi_inst_new(f, "m0", &err));
+    cr_assert(strstr(err.msg, "GUID mismatch"), "%s", err.msg);
+    fi_fmu_close(f);
+}

@@ -1,0 +1,155 @@
+"""Integration tests of the co-simulation host: real FMUs, real ODE, real
+LCM logs, through the sim_host command line."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, fmu_path
+
+# SIM_HOST=path runs the tests against another build (a sanitiser build, say).
+SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
+sys.path.insert(0, str(ROOT / "tools"))
+import lcm_log  # noqa: E402
+
+
+def experiment(tmp_path: Path, name: str = "exp", fmu: Path | None = None, **extra) -> Path:
+    """An experiment file for the crawler; `extra` adds or replaces keys."""
+    body = {
+        "robot": str(ROOT / "robots" / "atron-crawler.yaml"),
+        "fmu": str(fmu or fmu_path("atron_basic")),
+        "profile": "ussr",
+        "period": 7.0,
+        "comm_step": 0.05,
+        "iterations": 20,
+        "poses_every": 0.5,
+        "controller": "{alpha: 0.1, epsilon: 0.2}",
+    }
+    body.update(extra)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text("".join(f"{k}: {v}\n" for k, v in body.items()))
+    return path
+
+
+def sim_host(*args, check=True) -> subprocess.CompletedProcess:
+    if not SIM_HOST.is_file():
+        pytest.fail(f"{SIM_HOST} is missing: run `make sim_host`")
+    r = subprocess.run([str(SIM_HOST), *map(str, args)], capture_output=True, text=True, timeout=600)
+    if check and r.returncode != 0:
+        pytest.fail(f"sim_host {' '.join(map(str, args))} exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+@pytest.fixture(scope="module")
+def crawler_run(tmp_path_factory):
+    """One 120-iteration learning trial of the crawler (about 3 s)."""
+    tmp = tmp_path_factory.mktemp("crawler")
+    exp = experiment(tmp, iterations=120)
+    sim_host("--experiment", exp, "--seed", 7, "--out", tmp / "run", "--quiet")
+    return tmp, exp
+
+
+def test_crawler_learns(crawler_run):
+    tmp, _ = crawler_run
+    v = lcm_log.velocity(tmp / "run" / "run.lcmlog")
+    assert len(v) == 120
+    first, last = sum(v[:20]) / 20, sum(v[-20:]) / 20
+    print(f"crawler velocity: first 20 iterations {100 * first:.2f} cm/s, last 20 {100 * last:.2f} cm/s")
+    assert last > 1.5 * first, (first, last)
+
+
+def test_identical_runs_give_identical_logs(crawler_run, tmp_path):
+    tmp, exp = crawler_run
+    sim_host("--experiment", exp, "--seed", 7, "--out", tmp_path / "again", "--quiet")
+    for name in ("run.lcmlog", "summary.json"):
+        assert (tmp / "run" / name).read_bytes() == (tmp_path / "again" / name).read_bytes(), name
+
+
+def test_replay_matches_and_reports_a_changed_alpha(crawler_run):
+    tmp, _ = crawler_run
+    log = tmp / "run" / "run.lcmlog"
+    ok = sim_host("--replay", log)
+    assert "no divergence" in ok.stdout
+    changed = sim_host("--replay", log, "--set", "alpha=0.2", check=False)
+    assert changed.returncode == 1
+    # Initialisation takes the first 3 iterations; the first EMA update is at 4 T = 28 s.
+    assert "first divergence at t = 28.000 s" in changed.stdout and "variable q[" in changed.stdout
+
+
+def test_messages_reach_exactly_the_connected_neighbour_and_nobody_after_a_disconnect(tmp_path):
+    # x1.7 - x2.4 is the crawler's first link; x2.4 is the male side.
+    exp = experiment(tmp_path, iterations=6, events="[{iteration: 3, disconnect: x2.4}]")
+    sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet")
+    log = tmp_path / "run" / "run.lcmlog"
+    sent = lcm_log.table(log, "NEIGHBOUR")
+    events = lcm_log.table(log, "EVENT")
+    t_disc = next(e["sim_utime"] for e in events if e["kind_name"] == "DISCONNECT")
+    from_x1 = [m for m in sent if (m["sender_module"], m["sender_connector"]) == (0, 7)]
+    before = [m for m in from_x1 if m["sim_utime"] < t_disc]
+    after = [m for m in from_x1 if m["sim_utime"] > t_disc + 2_000_000]  # the latch opens in 2 s
+    assert before and after
+    assert all((m["receiver_module"], m["receiver_connector"], m["delivered"]) == (1, 4, 1) for m in before)
+    assert all((m["receiver_module"], m["delivered"]) == (-1, 0) for m in after)
+    inputs = lcm_log.table(log, "INPUT")
+    got = [i for i in inputs if i["module"] == 1 and i["msg_in[4]"] != 0]
+    assert got and all(i["sim_utime"] <= t_disc + 2_100_000 for i in got), "x2.4 hears x1 only while linked"
+
+
+def test_total_reward_loss_means_no_learning(tmp_path):
+    exp = experiment(tmp_path, iterations=10, links="{reward_loss: 1.0}")
+    sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet")
+    states = lcm_log.table(tmp_path / "run" / "run.lcmlog", "LEARNER")
+    assert states
+    assert all(v == 0 for s in states for k, v in s.items() if k.startswith("q["))
+    assert max(s["iteration"] for s in states) >= 9, "iterations go on by timeout and SYNC"
+
+
+def test_a_failing_fmu_instance_does_not_stop_the_run(tmp_path):
+    fmu = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
+    exp = experiment(tmp_path, fmu=fmu, iterations=5, controller="{fail_module: 3, fail_at: 10}")
+    r = sim_host("--experiment", exp, "--out", tmp_path / "run")
+    assert "1 failed modules" in r.stdout
+    events = lcm_log.table(tmp_path / "run" / "run.lcmlog", "EVENT")
+    failures = [e for e in events if e["kind_name"] == "FMU_FAILURE"]
+    assert len(failures) == 1 and failures[0]["module"] == 3
+    assert "injected failure of module 3" in failures[0]["detail"]
+    assert lcm_log.velocity(tmp_path / "run" / "run.lcmlog").__len__() == 5
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--experiment", "/nonexistent.yaml"], "/nonexistent.yaml"),
+    (["--experiment", "EXP", "--seed", "-3"], "--seed -3: expected an integer"),
+    (["--experiment", "EXP", "--iterations", "0"], "--iterations 0: expected an integer"),
+    (["--experiment", "EXP", "--fmu", "/nonexistent.fmu"], "/nonexistent.fmu: cannot open the FMU archive"),
+    (["--experiment", "EXP", "--bogus", "1"], "--bogus 1: unknown option"),
+])
+def test_bad_command_lines_are_refused_clearly(tmp_path, args, message):
+    exp = experiment(tmp_path)
+    args = [str(exp) if a == "EXP" else a for a in args]
+    r = sim_host(*args, "--out", tmp_path / "run", check=False)
+    assert r.returncode in (1, 2)
+    assert message in r.stderr
+    assert not (tmp_path / "run" / "summary.json").exists()
+
+
+@pytest.mark.parametrize("line,message", [
+    ("period: -1", "period = -1 is out of range"),
+    ("comm_step: 0.033", "comm_step 0.033 s is not a whole number of physics steps"),
+    ("frobnicate: 1", "frobnicate"),
+    ("controller: {nonsense: 1}", "controller parameter nonsense is not a parameter"),
+    ("controller: {alpha: 0}", "alpha = 0 is out of range"),
+    ("links: {loss: 2}", "loss = 2 is out of range"),
+])
+def test_bad_experiment_files_are_refused_clearly(tmp_path, line, message):
+    path = experiment(tmp_path)
+    key = line.split(":")[0]
+    text = "".join(l + "\n" for l in path.read_text().splitlines() if not l.startswith(key + ":"))
+    path.write_text(text + line + "\n")
+    r = sim_host("--experiment", path, "--out", tmp_path / "run", check=False)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert message in r.stderr and str(path) in r.stderr, r.stderr
+    assert not (tmp_path / "run" / "summary.json").exists()

@@ -1,0 +1,74 @@
+"""A run log opens in the standard LCM tools: Python lcm.EventLog (through
+tools/lcm_log.py), the Java types lcm-spy uses, and lcm-logplayer."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import lcm
+import pytest
+
+from conftest import ROOT
+from test_cosim import experiment, sim_host
+
+sys.path.insert(0, str(ROOT / "tools"))
+import lcm_log  # noqa: E402
+
+CHANNELS = {"RUN_INFO", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "LEARNER", "POSES"}
+
+
+@pytest.fixture(scope="module")
+def run_log(tmp_path_factory) -> Path:
+    tmp = tmp_path_factory.mktemp("lcm")
+    sim_host("--experiment", experiment(tmp, iterations=5), "--out", tmp / "run", "--quiet")
+    return tmp / "run" / "run.lcmlog"
+
+
+def test_python_reader_decodes_every_channel(run_log):
+    counts = Counter(ch for _, ch, _ in lcm_log.events(run_log))
+    assert set(counts) == CHANNELS
+    assert counts["REWARD"] == 5 and counts["RUN_INFO"] == 1
+    info = lcm_log.table(run_log, "RUN_INFO")[0]
+    assert info["n_modules"] == 8 and info["module_names[0]"] == "x1"
+    stamps = [t for t, _, _ in lcm_log.events(run_log)]
+    assert stamps == sorted(stamps), "timestamps are simulated time, in order"
+
+
+def test_java_types_decode_every_message(run_log):
+    if not shutil.which("java"):
+        pytest.fail("java is missing: run `make deps`", pytrace=False)
+    jar_dir = ROOT / "build" / "lcm_gen"
+    lcm_jar = Path(lcm.__file__).parent.parent / "share" / "java" / "lcm.jar"
+    cp = os.pathsep.join(map(str, [lcm_jar, jar_dir / "gaitlearn-types.jar", jar_dir / "java" / "classes"]))
+    out = subprocess.run(["java", "-cp", cp, "DecodeLog", str(run_log)], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    decoded = {line.split()[0]: int(line.split()[1]) for line in out.stdout.splitlines()}
+    assert set(decoded) == CHANNELS
+    assert decoded["REWARD"] == 5
+
+
+def test_lcm_logplayer_replays_the_log_unchanged(run_log, tmp_path):
+    player = Path(sys.executable).parent / "lcm-logplayer"
+    played = tmp_path / "played.lcmlog"
+    # -l to a file:// URL: nothing is ever sent to a network.
+    r = subprocess.run([str(player), "-s", "0", "-l", f"file://{played}?mode=w", str(run_log)],
+                       capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, LCM_DEFAULT_URL="memq://"))
+    assert r.returncode == 0, r.stderr
+    original = [(e.channel, e.data) for e in lcm.EventLog(str(run_log))]
+    replayed = [(e.channel, e.data) for e in lcm.EventLog(str(played))]
+    assert replayed == original
+
+
+def test_reader_refuses_bad_files_clearly(tmp_path):
+    bad = tmp_path / "bad.lcmlog"
+    bad.write_bytes(b"this is not a log")
+    with pytest.raises(lcm_log.LogError, match="no events|cannot open"):
+        list(lcm_log.events(bad))
+    with pytest.raises(lcm_log.LogError, match="no such log file"):
+        list(lcm_log.events(tmp_path / "missing.lcmlog"))
