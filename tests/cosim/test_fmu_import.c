@@ -41,10 +41,13 @@ static const char *tampered(const char *file, editor edit, void (*extra)(zip_t *
         bool keep = true;
         if (edit)
             edit(out, st.name, buf, st.size, &keep);
-        if (keep)
+        if (keep && st.size > 0) {
             zip_file_add(out, st.name, zip_source_buffer(out, buf, st.size, 1), 0);
-        else
+        } else {
+            if (keep) /* a folder: libzip does not take an empty buffer */
+                zip_dir_add(out, st.name, 0);
             free(buf);
+        }
     }
     if (extra)
         extra(out);
