@@ -17,7 +17,9 @@ typedef struct {
     double value;
 } cs_param;
 
-typedef enum { CS_EV_FAULT, CS_EV_REACTIVATE, CS_EV_LINKS, CS_EV_CONNECT, CS_EV_DISCONNECT } cs_event_kind;
+typedef enum {
+    CS_EV_FAULT, CS_EV_REACTIVATE, CS_EV_LINKS, CS_EV_CONNECT, CS_EV_DISCONNECT, CS_EV_RECONFIGURE
+} cs_event_kind;
 
 typedef struct {
     cs_event_kind kind;
@@ -26,6 +28,7 @@ typedef struct {
     int connector;              /* connect, disconnect: "module.connector" */
     double angle;               /* fault: rad the module is stopped at */
     cs_links links;             /* links */
+    char robot[512];            /* reconfigure: the robot file it becomes */
     int line;
 } cs_event;
 

@@ -34,6 +34,7 @@ typedef struct {
     float *angles;
     double (*pose_pos)[3], (*pose_quat)[4], *pose_joint; /* POSES buffers */
     int8_t *n_parts, *n_joints;
+    rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */
     double com_prev[3];
     int64_t h_us;
     int substeps;
@@ -81,13 +82,57 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
     return p;
 }
 
+/* mkdir -p: creates the folder and any missing parents. */
+static int make_dirs(const char *path)
+{
+    char p[600];
+    if (snprintf(p, sizeof p, "%s", path) >= (int)sizeof p)
+        return -1;
+    for (char *c = p + 1; *c; c++) {
+        if (*c != '/')
+            continue;
+        *c = 0;
+        if (mkdir(p, 0777) != 0 && access(p, F_OK) != 0)
+            return -1;
+        *c = '/';
+    }
+    if (mkdir(p, 0777) != 0 && access(p, W_OK) != 0)
+        return -1;
+    return 0;
+}
+
+/* A reconfiguration keeps every module and its controller: the target
+ * robot must have the same modules, by name and type, in the same order. */
+static int load_target(run *r, int k, sh_err *err)
+{
+    const cs_event *ev = &r->exp->events[k];
+    rb_model *t;
+    if (rb_model_load(ev->robot, &t, err))
+        return -1;
+    r->targets[k] = t;
+    bool same = t->n_mod == r->model->n_mod;
+    for (int i = 0; same && i < t->n_mod; i++)
+        same = strcmp(t->mod[i].name, r->model->mod[i].name) == 0 &&
+               t->mod[i].type == r->model->mod[i].type;
+    if (!same)
+        return sh_err_set(err, r->exp->file, ev->line, "%s is not a reconfiguration of %s: the "
+                          "modules (names, types, order) differ (fix: list the same modules)",
+                          ev->robot, r->exp->robot);
+    return 0;
+}
+
 /* Events name modules and connectors of the robot: check them before the
  * run, so a typo fails at once with its line, not hours later. */
-static int check_events(const run *r, sh_err *err)
+static int check_events(run *r, sh_err *err)
 {
     const cs_experiment *e = r->exp;
     for (int k = 0; k < e->n_events; k++) {
         const cs_event *ev = &e->events[k];
+        if (ev->kind == CS_EV_RECONFIGURE) {
+            if (load_target(r, k, err))
+                return -1;
+            continue;
+        }
         if (ev->kind == CS_EV_LINKS)
             continue;
         int m = rb_model_find(r->model, ev->module);
@@ -137,8 +182,9 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     if (!r->faulted || !r->fault_angle || !r->velocity || !r->angles || !r->pose_pos ||
         !r->pose_quat || !r->pose_joint || !r->n_parts || !r->n_joints)
         return sh_err_set(err, "sim_host", 0, "out of memory");
-    if (mkdir(o->out_dir, 0777) != 0 && access(o->out_dir, W_OK) != 0)
-        return sh_err_set(err, o->out_dir, 0, "cannot create the output folder");
+    if (make_dirs(o->out_dir) != 0)
+        return sh_err_set(err, o->out_dir, 0, "cannot create the output folder (fix: choose a "
+                          "writable --out)");
     snprintf(r->log_path, sizeof r->log_path, "%s/run.lcmlog", o->out_dir);
     snprintf(r->summary_path, sizeof r->summary_path, "%s/summary.json", o->out_dir);
     /* Stale results of an earlier run must not pass for this one's. */
@@ -162,6 +208,8 @@ static void teardown(run *r)
         ph_world_destroy(r->world);
     fi_fmu_close(r->fmu);
     rb_model_free(r->model);
+    for (int k = 0; k < CS_MAX_EVENTS; k++)
+        rb_model_free(r->targets[k]);
     free(r->faulted);
     free(r->fault_angle);
     free(r->velocity);
@@ -267,12 +315,59 @@ static double reward_of(const run *r, const double com[3])
     return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / r->exp->period;
 }
 
-static void apply_events(run *r, int iteration, int64_t now)
+/* Self-reconfiguration without the motion: the world is rebuilt as the
+ * target robot at the same place (its centre of mass moved onto the old
+ * one's in the ground plane), every module keeps its controller, and the
+ * jump is not counted as travel.  (The published motion script forms no
+ * new connections in this simulator: sim_host/README.md.) */
+static int reconfigure(run *r, int k, int64_t now, sh_err *err)
+{
+    const rb_model *t = r->targets[k];
+    rb_model *placed = malloc(sizeof *placed);
+    if (!placed)
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    memcpy(placed, t, sizeof *placed);
+    double old[3], com[3];
+    ph_world_com(r->world, old);
+    ph_world *probe = ph_world_create(t, r->profile, err);
+    if (!probe) {
+        free(placed);
+        return -1;
+    }
+    ph_world_com(probe, com);
+    ph_world_destroy(probe);
+    for (int i = 0; i < placed->n_mod; i++) {
+        placed->mod[i].pos[0] += old[0] - com[0];
+        placed->mod[i].pos[2] += old[2] - com[2];
+    }
+    ph_world *w = ph_world_create(placed, r->profile, err);
+    if (!w) {
+        free(placed);
+        return -1;
+    }
+    ph_world_destroy(r->world);
+    r->world = w;
+    rb_model_free(r->model);
+    r->model = placed;
+    for (int i = 0; i < r->n; i++)
+        if (r->faulted[i])
+            ph_world_set_command(r->world, i, 0, PH_MODE_POSITION, r->fault_angle[i]);
+    ph_world_com(r->world, r->com_prev);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].robot);
+    return 0;
+}
+
+static int apply_events(run *r, int iteration, int64_t now, sh_err *err)
 {
     for (int k = 0; k < r->exp->n_events; k++) {
         const cs_event *ev = &r->exp->events[k];
         if (ev->iteration != iteration)
             continue;
+        if (ev->kind == CS_EV_RECONFIGURE) {
+            if (reconfigure(r, k, now, err))
+                return -1;
+            continue;
+        }
         int m = ev->kind == CS_EV_LINKS ? -1 : rb_model_find(r->model, ev->module);
         char detail[900];
         if (ev->kind == CS_EV_LINKS) {
@@ -282,6 +377,7 @@ static void apply_events(run *r, int iteration, int64_t now)
             cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_LINK_FAULTS, -1, detail);
         } else if (ev->kind == CS_EV_FAULT) {
             r->faulted[m] = 1;
+            r->fault_angle[m] = ev->angle;
             ph_world_set_command(r->world, m, 0, PH_MODE_POSITION, ev->angle);
             snprintf(detail, sizeof detail, "stopped at %.1f deg", ev->angle * 57.29577951308232);
             cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FAULT, m, detail);
@@ -299,6 +395,7 @@ static void apply_events(run *r, int iteration, int64_t now)
                          m, detail);
         }
     }
+    return 0;
 }
 
 static void quat_of(const double R[9], double q[4])
@@ -397,6 +494,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     int64_t period_us = llround(e->period * 1e6), poses_us = llround(e->poses_every * 1e6);
     int64_t next_boundary = period_us, next_pose = 0;
     int it = 0;
+    /* The robot settles onto the ground holding its pose before time 0. */
+    ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
     char *names[RB_MAX_MODULES];
     for (int i = 0; i < r->n; i++)
@@ -438,7 +537,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
             next_boundary += period_us;
             if (o->on_iteration)
                 o->on_iteration(o->ctx, it, (double)next * 1e-6, r->velocity[it - 1]);
-            apply_events(r, it, next);
+            if (apply_events(r, it, next, err))
+                return CS_OUTCOME_INTERRUPTED;
         }
         if (cs_bus_deliver(r->bus, next, err))
             return CS_OUTCOME_INTERRUPTED;

@@ -153,3 +153,30 @@ def test_bad_experiment_files_are_refused_clearly(tmp_path, line, message):
     assert r.returncode == 1, r.stdout + r.stderr
     assert message in r.stderr and str(path) in r.stderr, r.stderr
     assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_reconfiguration_keeps_the_learners(tmp_path):
+    exp = experiment(tmp_path, iterations=8, events=(
+        f"[{{iteration: 5, reconfigure: {ROOT / 'robots' / 'atron-quadruped.yaml'}}}, "
+        "{iteration: 6, fault: x3, angle_deg: 90}, {iteration: 7, reactivate: x3}]"))
+    sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet")
+    log = tmp_path / "run" / "run.lcmlog"
+    kinds = [e["kind_name"] for e in lcm_log.table(log, "EVENT")]
+    assert kinds == ["START", "RECONFIGURATION", "FAULT", "REACTIVATION", "END"]
+    t_reconf = 5 * 7_000_000
+    states = [s for s in lcm_log.table(log, "LEARNER") if s["module"] == 0]
+    before = [s for s in states if s["sim_utime"] <= t_reconf][-1]
+    after = [s for s in states if s["sim_utime"] > t_reconf][0]
+    # Not reset: the estimates go on from where they were (one EMA step).
+    for a in (0, 1, 2):
+        q0, q1 = before[f"q[{a}]"], after[f"q[{a}]"]
+        assert q1 == q0 or abs(q1 - q0) <= 0.1 * max(abs(q0), abs(q1)) + 0.01
+    assert any(after[f"q[{a}]"] != 0 for a in (0, 1, 2))
+    assert "no divergence" in sim_host("--replay", log).stdout
+
+
+def test_reconfiguration_to_another_robot_is_refused(tmp_path):
+    exp = experiment(tmp_path, events=f"[{{iteration: 2, reconfigure: {ROOT / 'robots' / 'atron-snake7.yaml'}}}]")
+    r = sim_host("--experiment", exp, "--out", tmp_path / "run", check=False)
+    assert r.returncode == 1
+    assert "is not a reconfiguration of" in r.stderr and f"{exp}:" in r.stderr

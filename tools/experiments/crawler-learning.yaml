@@ -6,7 +6,7 @@ fmu: build/fmus/atron_basic.fmu
 profile: ussr
 period: 7.0          # T, s (Table I)
 comm_step: 0.05      # s: 5 physics steps of the ussr profile's 0.01 s
-iterations: 120      # 14 minutes of robot time
+iterations: 250      # 29 minutes of robot time: the paper's crawler phase (V-A)
 reward_distance: horizontal
 poses_every: 0.5
 controller:
