@@ -65,8 +65,15 @@ LCM_JAR_LIB = $(shell $(PY) -c 'import lcm, os; print(os.path.join(os.path.dirna
 LCM_JAVA    := $(BUILD)/lcm_gen/java
 LCM_TYPES_JAR := $(BUILD)/lcm_gen/gaitlearn-types.jar
 
-.PHONY: lcm-java
+.PHONY: lcm-java spy
 lcm-java: $(LCM_TYPES_JAR) $(LCM_JAVA)/classes/DecodeLog.class
+
+# lcm-spy (the lcm wheel's, which runs on Java 17) reading a run log through
+# LCM's file:// provider, so nothing goes to a network: make spy LOG=run.lcmlog
+SPY_SPEED ?= 10
+spy: $(LCM_TYPES_JAR)
+	@test -f "$(LOG)" || { echo "spy: give a run log: make spy LOG=runs/crawler/run.lcmlog" >&2; exit 2; }
+	CLASSPATH=$(LCM_TYPES_JAR) $(VENV)/bin/lcm-spy --lcm-url="file://$(abspath $(LOG))?speed=$(SPY_SPEED)"
 
 $(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
 	@rm -rf $(LCM_JAVA) && mkdir -p $(LCM_JAVA)/src $(LCM_JAVA)/classes

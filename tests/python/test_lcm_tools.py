@@ -72,3 +72,28 @@ def test_reader_refuses_bad_files_clearly(tmp_path):
         list(lcm_log.events(bad))
     with pytest.raises(lcm_log.LogError, match="no such log file"):
         list(lcm_log.events(tmp_path / "missing.lcmlog"))
+
+
+def test_lcm_spy_reads_the_log_with_the_generated_types(run_log, tmp_path):
+    """lcm-spy, the wheel's (Debian's cannot start on Java 17), on a virtual X
+    display, reading the log through LCM's file:// provider: it must find every
+    type of lcm_types/ on its CLASSPATH and run without an exception."""
+    if not shutil.which("xvfb-run"):
+        pytest.fail("xvfb-run is missing: run `make deps`", pytrace=False)
+    spy = Path(sys.executable).parent / "lcm-spy"
+    jar = ROOT / "build" / "lcm_gen" / "gaitlearn-types.jar"
+    n_types = len(list((ROOT / "lcm_types").glob("*.lcm")))
+    # Real-time speed: the 35 s log outlasts the 8 s look (at its end the
+    # file provider's reader thread stops with an EOFException).
+    script = (f'"{spy}" --lcm-url="file://{run_log}?speed=1" & pid=$!; sleep 8; '
+              'kill -0 $pid || exit 3; kill $pid')
+    r = subprocess.run(["xvfb-run", "-a", "bash", "-c", script], capture_output=True, text=True,
+                       timeout=120, env=dict(os.environ, CLASSPATH=str(jar)))
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert f"Found {n_types} LCM types" in out
+    # The class scan's NoClassDefFoundError lines (optional GUI look-and-feels
+    # in the bundled jars) are harmless; anything else is not.
+    problems = [l for l in out.splitlines() if "Exception" in l or "Error" in l
+                if "ClassDiscoverer" not in l]
+    assert not problems, out
