@@ -24,8 +24,12 @@ static void sh_dump_part(FILE *f, const ph_world *w, int m, int p)
     ph_world_part_pose(w, m, p, pos, R);
     for (int s = 0; s < pt->n_shape; s++) {
         const mg_poly *pl = &md->poly[md->mod[m].type][p][s];
-        fprintf(f, "%s{\"module\":\"%s\",\"part\":%d,\"faces\":[",
-                (m || p || s) ? ",\n" : "", md->mod[m].name, p);
+        /* The part pose lets readers recover the shape in the part's frame
+         * (the viewer moves it with the logged POSES). */
+        fprintf(f, "%s{\"module\":\"%s\",\"part\":%d,\"pos\":[%.9g,%.9g,%.9g],"
+                "\"R\":[%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g],\"faces\":[",
+                (m || p || s) ? ",\n" : "", md->mod[m].name, p, pos[0], pos[1], pos[2],
+                R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]);
         int at = 0;
         for (int k = 0; k < pl->n_faces; k++) {
             if (k)

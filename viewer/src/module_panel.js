@@ -1,0 +1,62 @@
+// The picked module's card: id, name, type, status, iteration, its current
+// action or gait-table entries, and its Q values (chosen option marked).
+
+import { optionColour } from './palette.js';
+
+const cms = (v) => (Number.isFinite(v) ? (100 * v).toFixed(2) : '-');
+
+function esc(s) {
+  return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
+}
+
+function swatch(layout, option) {
+  return `<span class="sw" style="background:${optionColour(layout, option)}"></span>`;
+}
+
+function actionRows(run, st) {
+  const layout = run.meta.controller;
+  const choice = run.choices(st.record)[0];
+  const q = run.q(st.record);
+  const rows = layout.options.map((name, a) => `<tr class="${a === choice ? 'chosen' : ''}">`
+    + `<td>${swatch(layout, a)}${esc(name)}</td><td>${cms(q[a])}</td></tr>`).join('');
+  return `<p>action: <b class="action">${esc(layout.options[choice] ?? choice)}</b></p>`
+    + `<table><tr><th>action</th><th>Q (cm/s)</th></tr>${rows}</table>`;
+}
+
+function tableRows(run, st, joints) {
+  const layout = run.meta.controller;
+  const S = layout.options.length;
+  const choice = run.choices(st.record);
+  const q = run.q(st.record);
+  let html = '<table><tr><th>row</th><th>actuator</th><th>entry</th>'
+    + `${layout.options.map((_, s) => `<th>Q s${s + 1}</th>`).join('')}</tr>`;
+  for (let r = 0; r < layout.rows; r++) {
+    for (let k = 0; k < joints; k++) {
+      const e = r * joints + k;
+      const c = choice[e];
+      html += `<tr class="${r === st.row ? 'current' : ''}"><td>${r + 1}</td><td>${k + 1}</td>`
+        + `<td>${swatch(layout, c)}s${c + 1}</td>`;
+      for (let s = 0; s < S; s++) html += `<td class="${s === c ? 'chosen' : ''}">${cms(q[e * S + s])}</td>`;
+      html += '</tr>';
+    }
+  }
+  return `<p>gait table, row ${st.row + 1} of ${layout.rows} in force</p>${html}</table>`;
+}
+
+export function renderPanel(el, run, st) {
+  if (!st) {
+    el.innerHTML = '<p class="hint">Click a module to see its actions and Q values.</p>';
+    return;
+  }
+  const mod = run.modules[st.module];
+  let html = `<h2>module <span class="id">${st.module}</span> · <span class="name">${esc(st.name)}</span></h2>`
+    + `<p>${esc(st.type)} · status <b class="status">${st.status}</b>`
+    + `${st.status !== 'live' ? ` since ${st.since.toFixed(1)} s` : ''}</p>`;
+  if (st.record < 0) {
+    el.innerHTML = `${html}<p>no learner state yet</p>`;
+    return;
+  }
+  html += `<p>iteration <b>${st.iteration}</b> (from ${st.since_learned.toFixed(2)} s)</p>`;
+  html += run.meta.controller.kind === 'actions' ? actionRows(run, st) : tableRows(run, st, mod.joints);
+  el.innerHTML = html;
+}

@@ -1,0 +1,46 @@
+# The 3D run viewer (viewer/README.md): the page bundled with esbuild from
+# npm packages, `make view LOG=...` and `make video LOG=...`.
+
+VIEWER_PAGE := $(BUILD)/viewer
+VIEWER_SRC  := $(wildcard viewer/src/*.js) viewer/src/index.html
+VIEWER_NODE := viewer/node_modules/.package-lock.json
+VIEW_PORT   ?= 8765
+VIEW_DIR    ?= $(dir $(LOG))view
+VIDEO_OUT   ?= $(dir $(LOG))run.mp4
+VIDEO_ARGS  ?=
+
+.PHONY: viewer-page view video bench-viewer
+
+$(VIEWER_NODE): viewer/package.json viewer/package-lock.json
+	@echo "NPM  viewer (npm ci)"
+	$(Q)cd viewer && npm ci --no-audit --no-fund --loglevel=error
+	$(Q)touch $@
+
+$(VIEWER_PAGE)/viewer.js: $(VIEWER_SRC) $(VIEWER_NODE)
+	@mkdir -p $(@D)
+	@echo "JS   $@"
+	$(Q)viewer/node_modules/.bin/esbuild viewer/src/main.js --bundle --minify --format=iife \
+	  --target=es2020 --log-level=warning --outfile=$@
+
+$(VIEWER_PAGE)/index.html: viewer/src/index.html
+	@mkdir -p $(@D)
+	$(Q)cp $< $@
+
+viewer-page: $(VIEWER_PAGE)/viewer.js $(VIEWER_PAGE)/index.html
+
+# The end-to-end test (tests/python/test_viewer_e2e.py) loads the built page.
+test-py: viewer-page
+
+viewer-log-given:
+	@test -n "$(LOG)" || { echo "error: no log given (fix: give LOG=runs/crawler/run.lcmlog)" >&2; exit 2; }
+	@test -f "$(LOG)" || { echo "error: $(LOG): no such log file (fix: make run, or give LOG=path/to/run.lcmlog)" >&2; exit 2; }
+
+view: deps
+	@$(MAKE) --no-print-directory viewer-log-given sim_host lcm-types viewer-page
+	$(PY) viewer/convert_log.py "$(LOG)" --out "$(VIEW_DIR)"
+	$(PY) viewer/serve.py "$(VIEW_DIR)" --page $(VIEWER_PAGE) --port $(VIEW_PORT)
+
+video: deps
+	@$(MAKE) --no-print-directory viewer-log-given sim_host lcm-types viewer-page
+	$(PY) viewer/convert_log.py "$(LOG)" --out "$(VIEW_DIR)"
+	$(PY) viewer/make_video.py "$(VIEW_DIR)" --page $(VIEWER_PAGE) --out "$(VIDEO_OUT)" $(VIDEO_ARGS)
