@@ -12,6 +12,7 @@ APT_PACKAGES=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   python3-venv
   openjdk-17-jdk-headless maven
+  chromium ffmpeg
 )
 
 missing=()

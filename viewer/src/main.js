@@ -7,7 +7,7 @@ import { moduleState } from './module_state.js';
 import { RobotScene } from './robot_scene.js';
 import { Timeline } from './timeline.js';
 import { Player } from './player.js';
-import { renderPanel } from './module_panel.js';
+import { renderLegend, renderPanel } from './module_panel.js';
 
 const $ = (id) => document.getElementById(id);
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 100];
@@ -20,7 +20,7 @@ function fail(err) {
 }
 
 function hud(run, t, states, speed) {
-  $('clock').textContent = `${t.toFixed(2)} / ${run.duration.toFixed(2)} s`;
+  $('clock').textContent = `t = ${t.toFixed(2)} s of ${run.duration.toFixed(2)} s`;
   const k = run.rewardAt(t);
   $('iteration').textContent = k < 0 ? 'iteration 0'
     : `iteration ${run.a.reward_iteration[k] + 1} · last reward ${(100 * run.a.reward[k]).toFixed(2)} cm/s`;
@@ -83,6 +83,7 @@ async function main() {
   const fit = () => { scene.resize(canvas.clientWidth, canvas.clientHeight); markDirty(); };
   new ResizeObserver(fit).observe(canvas);
   fit();
+  renderLegend($('legend'), run);
   $('title').textContent = `${run.meta.robot} · ${run.meta.fmu.split('/').pop()} · seed ${run.meta.seed}`;
 
   const draw = (t) => {

@@ -1,7 +1,7 @@
 // The picked module's card: id, name, type, status, iteration, its current
 // action or gait-table entries, and its Q values (chosen option marked).
 
-import { optionColour } from './palette.js';
+import { STATUS_COLOURS, optionColour } from './palette.js';
 
 const cms = (v) => (Number.isFinite(v) ? (100 * v).toFixed(2) : '-');
 
@@ -59,4 +59,14 @@ export function renderPanel(el, run, st) {
   html += `<p>iteration <b>${st.iteration}</b> (from ${st.since_learned.toFixed(2)} s)</p>`;
   html += run.meta.controller.kind === 'actions' ? actionRows(run, st) : tableRows(run, st, mod.joints);
   el.innerHTML = html;
+}
+
+// What the colours mean, for this run's controller.
+export function renderLegend(el, run) {
+  const layout = run.meta.controller;
+  const what = layout.kind === 'actions' ? 'action' : 'set-point of the gait-table row in force';
+  const items = layout.options.map((name, o) => `<div>${swatch(layout, o)}${esc(name)}</div>`).join('');
+  el.innerHTML = `<p>colour = ${what}</p>${items}`
+    + `<div><span class="sw" style="background:${STATUS_COLOURS.fault}"></span>held (fault)</div>`
+    + `<div><span class="sw" style="background:${STATUS_COLOURS.failed}"></span>failed FMU</div>`;
 }

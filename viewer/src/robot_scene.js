@@ -7,6 +7,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { LINK, STATUS_COLOURS, optionColour } from './palette.js';
 
 const GROUND_CELL = 0.1; // m
+const GROUND_SIZE = 40; // m, a whole number of cells
 const BACKGROUND = 0xf4f5f7;
 
 // Polygons (part frame) -> a flat-shaded triangle geometry (fan per face).
@@ -64,13 +65,23 @@ export class RobotScene {
     this.scene.add(sun);
   }
 
+  // A plane with a 10 cm grid texture (not grid lines: software renderers
+  // drop lines that pass behind the camera), moved along with the robot.
   ground() {
-    const plane = new THREE.Mesh(new THREE.PlaneGeometry(2000, 2000),
-      new THREE.MeshLambertMaterial({ color: 0xe3e6ea }));
-    plane.rotation.x = -Math.PI / 2;
-    plane.position.y = -0.0005;
-    this.scene.add(plane);
-    this.grid = new THREE.GridHelper(6, 60, 0xb5bac2, 0xcfd3d9);
+    const px = 64;
+    const tile = document.createElement('canvas');
+    tile.width = px; tile.height = px;
+    const g = tile.getContext('2d');
+    g.fillStyle = '#e4e7eb'; g.fillRect(0, 0, px, px);
+    g.fillStyle = '#a9b0ba'; g.fillRect(0, 0, px, 2); g.fillRect(0, 0, 2, px);
+    const tex = new THREE.CanvasTexture(tile);
+    tex.wrapS = tex.wrapT = THREE.RepeatWrapping;
+    tex.repeat.set(GROUND_SIZE / GROUND_CELL, GROUND_SIZE / GROUND_CELL);
+    tex.anisotropy = this.renderer.capabilities.getMaxAnisotropy();
+    tex.colorSpace = THREE.SRGBColorSpace;
+    this.grid = new THREE.Mesh(new THREE.PlaneGeometry(GROUND_SIZE, GROUND_SIZE),
+      new THREE.MeshLambertMaterial({ map: tex }));
+    this.grid.rotation.x = -Math.PI / 2;
     this.scene.add(this.grid);
   }
 
