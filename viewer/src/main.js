@@ -58,6 +58,12 @@ function picking(canvas, scene, select) {
   });
 }
 
+const PIXEL = new Uint8Array(4);
+function readPixel(scene) {
+  const gl = scene.renderer.getContext();
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, PIXEL);
+}
+
 async function main() {
   const params = new URLSearchParams(window.location.search);
   if (params.has('video')) document.body.classList.add('video');
@@ -73,6 +79,8 @@ async function main() {
   const player = new Player(run.duration);
   let dirty = true;
   const markDirty = () => { dirty = true; };
+  // ?syncframes waits for each frame's pixels, so frame work includes the rasterising.
+  const syncFrames = params.has('syncframes');
   let panelKey = '';
   let states = [];
   const timeline = new Timeline($('timeline'), run, (t) => { player.seek(t); markDirty(); });
@@ -103,6 +111,7 @@ async function main() {
     if (player.playing || wasPlaying || dirty) {
       const w0 = performance.now();
       draw(t);
+      if (syncFrames) readPixel(scene);
       player.recordWork(performance.now() - w0);
       dirty = false;
       if (wasPlaying !== player.playing) syncPlay();
@@ -112,8 +121,7 @@ async function main() {
   if (params.has('t')) player.seek(Number(params.get('t')));
   if (params.has('speed')) player.speed = Number(params.get('speed'));
   draw(player.t);
-  const gl = scene.renderer.getContext();
-  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4)); // the first frame is really drawn
+  readPixel(scene); // the first frame is really drawn before we say so
   $('loading').remove();
   window.viewer = {
     ready: true,

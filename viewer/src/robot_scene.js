@@ -8,6 +8,7 @@ import { LINK, STATUS_COLOURS, optionColour } from './palette.js';
 
 const GROUND_CELL = 0.1; // m
 const GROUND_SIZE = 40; // m, a whole number of cells
+const TRAIL_POINTS = 4000;
 const BACKGROUND = 0xf4f5f7;
 
 // Polygons (part frame) -> a flat-shaded triangle geometry (fan per face).
@@ -77,7 +78,7 @@ export class RobotScene {
     const tex = new THREE.CanvasTexture(tile);
     tex.wrapS = tex.wrapT = THREE.RepeatWrapping;
     tex.repeat.set(GROUND_SIZE / GROUND_CELL, GROUND_SIZE / GROUND_CELL);
-    tex.anisotropy = this.renderer.capabilities.getMaxAnisotropy();
+    tex.anisotropy = 4; // sharp far cells without the cost of 16 in software renderers
     tex.colorSpace = THREE.SRGBColorSpace;
     this.grid = new THREE.Mesh(new THREE.PlaneGeometry(GROUND_SIZE, GROUND_SIZE),
       new THREE.MeshLambertMaterial({ map: tex }));
@@ -103,12 +104,18 @@ export class RobotScene {
     return parts;
   }
 
-  // The centre of mass path on the ground, the whole run.
+  // The centre of mass path on the ground, the whole run, at most
+  // TRAIL_POINTS points (a long run's path looks the same with fewer).
   buildTrail() {
     const com = this.run.a.com;
-    const n = com.length / 3;
+    const frames = com.length / 3;
+    const step = Math.max(1, Math.ceil(frames / TRAIL_POINTS));
+    const n = Math.ceil(frames / step);
     const pts = new Float32Array(n * 3);
-    for (let i = 0; i < n; i++) pts.set([com[3 * i], 0.0005, com[3 * i + 2]], 3 * i);
+    for (let k = 0; k < n; k++) {
+      const i = Math.min(k * step, frames - 1);
+      pts.set([com[3 * i], 0.0005, com[3 * i + 2]], 3 * k);
+    }
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(pts, 3));
     const line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: 0x6b7785 }));
