@@ -16,6 +16,7 @@ work include its rasterising (readPixels after the draw).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 import time
@@ -31,28 +32,29 @@ def fmt(s: dict) -> str:
     return f"mean {s['mean']:.1f} median {s['p50']:.1f} p95 {s['p95']:.1f} max {s['max']:.1f} ms"
 
 
-def measure(view: Path, play_s: float, speeds: list[float], size: tuple[int, int], sync: bool) -> None:
+def measure(view: Path, play_s: float, speeds: list[float], sizes: list[tuple[int, int]], sync: bool) -> None:
     server, url = serve.start(view)
     url += "?syncframes" if sync else ""
     try:
         with browser.chromium() as b:
-            t0 = time.perf_counter()
-            page, errors = browser.open_viewer(b, url, *size)
-            wall = time.perf_counter() - t0
-            print(f"open: {page.evaluate('window.viewer.openMs') / 1000:.2f} s in the page "
-                  f"(navigation to first frame), {wall:.2f} s wall (goto to ready)")
-            page.locator("#view").click(position={"x": 5, "y": 5})  # focus, picks nothing
-            for speed in speeds:
-                page.evaluate(f"window.viewer.setSpeed({speed}); window.viewer.seek(0); "
-                              "window.viewer.resetStats(); window.viewer.play()")
-                page.wait_for_timeout(int(play_s * 1000))
-                s = page.evaluate("window.viewer.stats()")
-                page.evaluate("window.viewer.pause()")
-                print(f"play {speed:g}x for {play_s:g} s: {s['frames']} frames "
-                      f"({s['frames'] / play_s:.1f} fps); interval {fmt(s['interval_ms'])}; "
-                      f"work {fmt(s['work_ms'])}")
-            if errors:
-                raise browser.BrowserError(f"the page reported errors: {errors}")
+            for size in sizes:
+                t0 = time.perf_counter()
+                page, errors = browser.open_viewer(b, url, *size)
+                wall = time.perf_counter() - t0
+                print(f"{size[0]}x{size[1]} open: {page.evaluate('window.viewer.openMs') / 1000:.2f} s in the page "
+                      f"(navigation to first frame), {wall:.2f} s wall (goto to ready)")
+                for speed in speeds:
+                    page.evaluate(f"window.viewer.setSpeed({speed}); window.viewer.seek(0); "
+                                  "window.viewer.resetStats(); window.viewer.play()")
+                    page.wait_for_timeout(int(play_s * 1000))
+                    s = page.evaluate("window.viewer.stats()")
+                    page.evaluate("window.viewer.pause()")
+                    print(f"{size[0]}x{size[1]} play {speed:g}x for {play_s:g} s{' (sync)' if sync else ''}: "
+                          f"{s['frames']} frames ({s['frames'] / play_s:.1f} fps); interval {fmt(s['interval_ms'])}; "
+                          f"work {fmt(s['work_ms'])}")
+                if errors:
+                    raise browser.BrowserError(f"the page reported errors: {errors}")
+                page.close()
     finally:
         server.shutdown()
 
@@ -63,9 +65,11 @@ def main(argv=None) -> int:
     ap.add_argument("--page", type=Path, default=ROOT / "build" / "viewer")
     ap.add_argument("--play", type=float, default=10.0, help="seconds of playing per speed")
     ap.add_argument("--speeds", default="1,10", help="comma-separated playback speeds")
+    ap.add_argument("--sizes", default="640x400,1280x800", help="comma-separated window sizes")
     ap.add_argument("--sync", action="store_true",
                     help="wait for each frame's pixels, so the work includes rasterising")
     a = ap.parse_args(argv)
+    print(f"bench_viewer: load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory() as tmp:
         view = Path(tmp)
         try:
@@ -75,7 +79,8 @@ def main(argv=None) -> int:
                   f"in {time.perf_counter() - t0:.1f} s -> {meta['frames']['frames']} frames, "
                   f"{meta['data_bytes'] / 1e6:.1f} MB data.bin")
             serve.install_page(view, a.page)
-            measure(view, a.play, [float(s) for s in a.speeds.split(",")], (1280, 800), a.sync)
+            sizes = [tuple(int(v) for v in s.split("x")) for s in a.sizes.split(",")]
+            measure(view, a.play, [float(s) for s in a.speeds.split(",")], sizes, a.sync)
         except (LogError, serve.ViewError, browser.BrowserError) as exc:
             print(f"bench_viewer: error: {exc}", file=sys.stderr)
             return 1

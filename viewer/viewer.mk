@@ -9,7 +9,7 @@ VIEW_DIR    ?= $(dir $(LOG))view
 VIDEO_OUT   ?= $(dir $(LOG))run.mp4
 VIDEO_ARGS  ?=
 
-.PHONY: viewer-page view video bench-viewer
+.PHONY: viewer-page view video bench-viewer viewer-log-given
 
 $(VIEWER_NODE): viewer/package.json viewer/package-lock.json
 	@echo "NPM  viewer (npm ci)"
@@ -44,3 +44,14 @@ video: deps
 	@$(MAKE) --no-print-directory viewer-log-given sim_host lcm-types viewer-page
 	$(PY) viewer/convert_log.py "$(LOG)" --out "$(VIEW_DIR)"
 	$(PY) viewer/make_video.py "$(VIEW_DIR)" --page $(VIEWER_PAGE) --out "$(VIDEO_OUT)" $(VIDEO_ARGS)
+
+# Open and play timings on the large log: a two-hour M-TRAN walker trial
+# (made first if missing; seed 1 of this experiment ends early in a physics
+# failure, seed 2 runs the full 4800 iterations).
+BENCH_VIEW_LOG ?= runs/mtran-2h/run.lcmlog
+bench-viewer: deps
+	@$(MAKE) --no-print-directory fmus sim_host lcm-types viewer-page
+	@test -f $(BENCH_VIEW_LOG) || nice $(SH_BIN) --experiment viewer/experiments/mtran-walker-2h.yaml \
+	  --seed 2 --out $(dir $(BENCH_VIEW_LOG)) --quiet
+	$(PY) viewer/bench_viewer.py $(BENCH_VIEW_LOG) --page $(VIEWER_PAGE)
+	$(PY) viewer/bench_viewer.py $(BENCH_VIEW_LOG) --page $(VIEWER_PAGE) --sync --speeds 10 --play 5
