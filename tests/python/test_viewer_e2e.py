@@ -6,6 +6,7 @@ values; screenshots are saved in build/test-artifacts/ and checked."""
 from __future__ import annotations
 
 import colorsys
+import json
 import subprocess
 import sys
 
@@ -28,7 +29,7 @@ X3 = 2               # module index of x3
 
 
 @pytest.fixture(scope="module")
-def url(tmp_path_factory):
+def served(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("viewer_e2e")
     exp = tmp / "fault.yaml"
     exp.write_text(f"robot: {ROOT / 'robots' / 'atron-crawler.yaml'}\nfmu: {fmu_path('atron_basic')}\n"
@@ -40,14 +41,14 @@ def url(tmp_path_factory):
     convert_log.convert(tmp / "run" / "run.lcmlog", view, None, None, SIM_HOST)
     serve.install_page(view, PAGE)
     server, address = serve.start(view)
-    yield address
+    yield view, address
     server.shutdown()
 
 
 @pytest.fixture(scope="module")
-def viewer(url):
+def viewer(served):
     with browser.chromium() as b:
-        page, errors = browser.open_viewer(b, url, 1280, 800)
+        page, errors = browser.open_viewer(b, served[1], 1280, 800)
         yield page, errors
 
 
@@ -173,3 +174,35 @@ def test_click_picks_a_module(viewer):
 def test_no_console_errors_after_all_that(viewer):
     _, errors = viewer
     assert errors == []
+
+
+def video_cli(view, out, *args):
+    """viewer/make_video.py in its own process (a second Playwright here would clash)."""
+    r = subprocess.run([sys.executable, str(ROOT / "viewer" / "make_video.py"), str(view), "--page", str(PAGE),
+                        "--out", str(out), *map(str, args)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert not list(out.parent.glob("*.part*"))
+
+
+def test_video_export(served, tmp_path):
+    """Four seconds around the fault at 2x, 5 frames a second: 10 frames, the
+    held module magenta from the fault on."""
+    view, _ = served
+    out = tmp_path / "clip.mp4"
+    video_cli(view, out, "--start", FAULT_T - 2, "--duration", 4, "--speed", 2, "--fps", 5, "--size", "640x360")
+    probe = json.loads(subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-show_streams", "-of", "json",
+                                       str(out)], capture_output=True, text=True, check=True).stdout)
+    video = probe["streams"][0]
+    assert (video["codec_name"], video["width"], video["height"]) == ("h264", 640, 360)
+    assert int(video["nb_read_frames"]) == 10
+    frames = []
+    for k in (0, 9):  # 26 s (before the fault) and 29.6 s (held)
+        png = tmp_path / f"f{k}.png"
+        subprocess.run(["ffmpeg", "-loglevel", "error", "-i", str(out), "-vf", f"select=eq(n\\,{k})",
+                        "-frames:v", "1", str(png)], check=True)
+        img = Image.open(png).convert("RGB")
+        frames.append(count(img, (0, 0, img.width, img.height), is_fault))
+    assert frames[0] < 50 < 300 < frames[1]
+    gif = tmp_path / "clip.gif"
+    video_cli(view, gif, "--duration", 2, "--speed", 2, "--fps", 2, "--size", "320x180")
+    assert Image.open(gif).n_frames == 2
