@@ -51,8 +51,8 @@ def _same(a: list[np.ndarray], b: list[np.ndarray]) -> bool:
                                     for x, y in zip(a, b))
 
 
-def _part_kinds(geo: dict, names: list[str]) -> tuple[list[list[int]], list[list[list[np.ndarray]]]]:
-    """Per module, per part, the index of its distinct local shape list."""
+def _local_shapes(geo: dict, names: list[str]) -> dict[tuple[int, int], list[list[np.ndarray]]]:
+    """(module index, part) -> the part's shapes, each a list of faces, in its frame."""
     index = {n: i for i, n in enumerate(names)}
     per_part: dict[tuple[int, int], list[list[np.ndarray]]] = {}
     for s in geo["shapes"]:
@@ -60,6 +60,12 @@ def _part_kinds(geo: dict, names: list[str]) -> tuple[list[list[int]], list[list
             raise GeometryError(f"{geo['file']}: module {s['module']!r} is not in the log's RUN_INFO "
                                 f"(fix: view the log with the robot file it was made with, --robot FILE)")
         per_part.setdefault((index[s["module"]], s["part"]), []).append(_to_local(s))
+    return per_part
+
+
+def _part_kinds(geo: dict, names: list[str]) -> tuple[list[list[int]], list[list[list[np.ndarray]]]]:
+    """The distinct part shapes, and per module and part which one it is."""
+    per_part = _local_shapes(geo, names)
     kinds: list[list[list[np.ndarray]]] = []
     table: list[list[int]] = []
     for m, name in enumerate(names):
@@ -69,19 +75,18 @@ def _part_kinds(geo: dict, names: list[str]) -> tuple[list[list[int]], list[list
                                 f"(fix: view the log with the robot file it was made with, --robot FILE)")
         row = []
         for p in parts:
-            shapes = per_part[(m, p)]
-            flat = [f for s in shapes for f in s]
-            k = next((i for i, kind in enumerate(kinds) if _same(kind_flat(kind), flat)), None)
+            faces = _faces(per_part[(m, p)])
+            k = next((i for i, kind in enumerate(kinds) if _same(_faces(kind), faces)), None)
             if k is None:
-                kinds.append(shapes)
+                kinds.append(per_part[(m, p)])
                 k = len(kinds) - 1
             row.append(k)
         table.append(row)
     return table, kinds
 
 
-def kind_flat(kind: list[list[np.ndarray]]) -> list[np.ndarray]:
-    return [f for s in kind for f in s]
+def _faces(shapes: list[list[np.ndarray]]) -> list[np.ndarray]:
+    return [f for s in shapes for f in s]
 
 
 def _connector_parts(geo: dict, names: list[str], parts_world: dict) -> list[dict]:

@@ -55,3 +55,5 @@ bench-viewer: deps
 	  --seed 2 --out $(dir $(BENCH_VIEW_LOG)) --quiet
 	$(PY) viewer/bench_viewer.py $(BENCH_VIEW_LOG) --page $(VIEWER_PAGE)
 	$(PY) viewer/bench_viewer.py $(BENCH_VIEW_LOG) --page $(VIEWER_PAGE) --sync --speeds 10 --play 5
+
+bench: bench-viewer
