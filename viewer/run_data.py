@@ -51,11 +51,13 @@ def _add_poses(p: Poses, msg, where: str) -> None:
     elif parts != p.n_parts or joints != p.n_joints:
         raise LogError(f"{where}: POSES changes the robot's parts ({p.n_parts} -> {parts}); "
                        "a viewer needs the same modules throughout")
+    # One small float32 array per sample (the page draws float32): a long
+    # log's floats as Python objects would take gigabytes.
     p.t.append(msg.sim_utime * US)
-    p.com.append(msg.com)
-    p.pos.append([xyz for m in msg.modules for xyz in m.position])
-    p.quat.append([q for m in msg.modules for q in m.quaternion])
-    p.joint.append([a for m in msg.modules for a in m.joint])
+    p.com.append(np.array(msg.com, dtype=np.float32))
+    p.pos.append(np.array([xyz for m in msg.modules for xyz in m.position], dtype=np.float32))
+    p.quat.append(np.array([q for m in msg.modules for q in m.quaternion], dtype=np.float32))
+    p.joint.append(np.array([a for m in msg.modules for a in m.joint], dtype=np.float32))
 
 
 def read(path: Path) -> RunData:
@@ -131,7 +133,8 @@ def resample(p: Poses, rate: float, cuts_at: list[float]) -> dict:
         after = np.nonzero(grid >= tc)[0]
         if len(after):
             cut_frames.append(int(after[0]))
-    pos, quat, joint, com = (np.array(a, dtype=float) for a in (p.pos, p.quat, p.joint, p.com))
+    pos, quat, joint, com = (np.stack(a) for a in (p.pos, p.quat, p.joint, p.com))
+    w = w.astype(np.float32)
     lerp = lambda a: a[i] * (1 - w)[:, None] + a[i + 1] * w[:, None]  # noqa: E731
     return {
         "t0": float(t[0]), "rate": rate, "frames": n, "cuts": sorted(set(cut_frames)),
