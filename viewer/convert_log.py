@@ -113,6 +113,10 @@ def convert(log: Path, out: Path, rate: float | None, robot: Path | None, host: 
         raise LogError(f"{log}: the log's modules have {run.poses.n_parts} parts but {robot} builds {parts} "
                        "(fix: pass --robot FILE with the robot file of the run)")
     events = run_data.event_rows(run.events)
+    complete = any(e["kind"] == "END" for e in events)
+    if not complete:
+        print(f"convert_log: warning: {log} has no END event: the run did not finish (interrupted?); "
+              "converting what it holds", file=sys.stderr)
     frames = run_data.resample(run.poses, rate or min(run_data.logged_rate(run.poses), MAX_DEFAULT_RATE),
                                run_data.reconfiguration_times(run.events))
     learner, learner_index = learner_arrays(run.learner, len(names))
@@ -125,7 +129,7 @@ def convert(log: Path, out: Path, rate: float | None, robot: Path | None, host: 
     })
     meta = {
         "format": FORMAT,
-        "log": str(log), "robot": shapes["robot"], "robot_file": str(info.robot), "fmu": info.fmu,
+        "log": str(log), "complete": complete, "robot": shapes["robot"], "robot_file": str(info.robot), "fmu": info.fmu,
         "experiment": info.experiment, "seed": info.seed, "period_s": info.period_s,
         "comm_step_s": info.comm_step_s, "iterations_planned": info.iterations,
         "modules": [{"name": n, "parts": parts[m], "joints": run.poses.n_joints[m],

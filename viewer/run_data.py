@@ -102,8 +102,10 @@ def read(path: Path) -> RunData:
 
 
 def event_rows(events: list) -> list[dict]:
-    return [{"t": e.sim_utime * US, "kind": EVENT_KINDS.get(e.kind, f"KIND_{e.kind}"),
+    """The events in time order (the host logs an END before a failure of the same step)."""
+    rows = [{"t": e.sim_utime * US, "kind": EVENT_KINDS.get(e.kind, f"KIND_{e.kind}"),
              "module": e.module, "detail": e.detail} for e in events]
+    return sorted(rows, key=lambda r: r["t"])
 
 
 def reconfiguration_times(events: list) -> list[float]:

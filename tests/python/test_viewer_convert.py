@@ -220,3 +220,15 @@ def test_missing_robot_file_is_refused(tmp_path):
     assert r.returncode == 1 and "copy.yaml" in r.stderr and "fix: pass --robot FILE" in r.stderr
     r = cli(log, "--out", tmp_path / "o", "--robot", ROOT / "robots" / "atron-crawler.yaml")
     assert r.returncode == 0, r.stderr
+
+
+def test_incomplete_log_is_marked(fault_run, tmp_path):
+    """An interrupted run's log (no END event) converts with a warning and says so."""
+    log, _, _ = fault_run
+    cut = tmp_path / "cut.lcmlog"
+    cut.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
+    r = cli(cut, "--out", tmp_path / "o")
+    assert r.returncode == 0 and "has no END event" in r.stderr
+    meta = json.loads((tmp_path / "o" / "run.json").read_text())
+    assert meta["complete"] is False and 30 < meta["duration_s"] < 60
+    assert json.loads((fault_run[1] / "run.json").read_text())["complete"] is True

@@ -67,15 +67,15 @@ function readPixel(scene) {
 async function main() {
   const params = new URLSearchParams(window.location.search);
   if (params.has('video')) document.body.classList.add('video');
-  let run;
+  const canvas = $('view');
+  let run; let scene;
   try {
     run = await loadRun('.');
+    scene = new RobotScene(canvas, run); // throws without WebGL
   } catch (err) {
     fail(err);
     return;
   }
-  const canvas = $('view');
-  const scene = new RobotScene(canvas, run);
   const player = new Player(run.duration);
   let dirty = true;
   const markDirty = () => { dirty = true; };
@@ -92,7 +92,8 @@ async function main() {
   new ResizeObserver(fit).observe(canvas);
   fit();
   renderLegend($('legend'), run);
-  $('title').textContent = `${run.meta.robot} · ${run.meta.fmu.split('/').pop()} · seed ${run.meta.seed}`;
+  $('title').textContent = `${run.meta.robot} · ${run.meta.fmu.split('/').pop()} · seed ${run.meta.seed}`
+    + `${run.meta.complete ? '' : ' · incomplete log (the run did not finish)'}`;
 
   const draw = (t) => {
     states = run.modules.map((_, m) => moduleState(run, m, t));
