@@ -69,6 +69,11 @@ def main(argv=None) -> int:
     ap.add_argument("--sync", action="store_true",
                     help="wait for each frame's pixels, so the work includes rasterising")
     a = ap.parse_args(argv)
+    try:
+        sizes = [tuple(int(v) for v in s.split("x")) for s in a.sizes.split(",")]
+        speeds = [float(s) for s in a.speeds.split(",")]
+    except ValueError:
+        ap.error(f"--sizes {a.sizes!r} / --speeds {a.speeds!r}: use e.g. --sizes 640x400,1280x800 --speeds 1,10")
     print(f"bench_viewer: load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory() as tmp:
         view = Path(tmp)
@@ -79,8 +84,7 @@ def main(argv=None) -> int:
                   f"in {time.perf_counter() - t0:.1f} s -> {meta['frames']['frames']} frames, "
                   f"{meta['data_bytes'] / 1e6:.1f} MB data.bin")
             serve.install_page(view, a.page)
-            sizes = [tuple(int(v) for v in s.split("x")) for s in a.sizes.split(",")]
-            measure(view, a.play, [float(s) for s in a.speeds.split(",")], sizes, a.sync)
+            measure(view, a.play, speeds, sizes, a.sync)
         except (LogError, serve.ViewError, browser.BrowserError) as exc:
             print(f"bench_viewer: error: {exc}", file=sys.stderr)
             return 1

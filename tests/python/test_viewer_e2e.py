@@ -171,6 +171,20 @@ def test_click_picks_a_module(viewer):
     assert page.locator("#panel .id").count() == 0
 
 
+def test_a_damaged_run_is_reported_on_the_page(served, viewer, tmp_path):
+    """data.bin that does not match run.json: the page says so and what to do."""
+    view, _ = served
+    for name in ("run.json", "index.html", "viewer.js"):
+        (tmp_path / name).write_bytes((view / name).read_bytes())
+    (tmp_path / "data.bin").write_bytes((view / "data.bin").read_bytes()[:1000])
+    server, address = serve.start(tmp_path)
+    try:
+        with pytest.raises(browser.BrowserError, match="data.bin has 1000 bytes.*fix: convert again"):
+            browser.open_viewer(viewer[0].context.browser, address)
+    finally:
+        server.shutdown()
+
+
 def test_no_console_errors_after_all_that(viewer):
     _, errors = viewer
     assert errors == []
