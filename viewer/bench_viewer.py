@@ -72,6 +72,8 @@ def main(argv=None) -> int:
     try:
         sizes = [tuple(int(v) for v in s.split("x")) for s in a.sizes.split(",")]
         speeds = [float(s) for s in a.speeds.split(",")]
+        if any(len(s) != 2 or min(s) < 100 for s in sizes) or any(not 0 < v <= 1000 for v in speeds):
+            raise ValueError
     except ValueError:
         ap.error(f"--sizes {a.sizes!r} / --speeds {a.speeds!r}: use e.g. --sizes 640x400,1280x800 --speeds 1,10")
     print(f"bench_viewer: load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
