@@ -13,6 +13,7 @@ APT_PACKAGES=(
   python3-venv
   openjdk-17-jdk-headless maven
   xvfb xauth
+  chromium ffmpeg
 )
 
 missing=()
