@@ -151,7 +151,9 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
     printf("steps %ld wall %.3f s realtime_factor %.1f health %d "
            "max_latch_gap_mm %.3f\n", r.steps, r.wall,
            (double)r.steps * p->dt / r.wall, r.health, r.max_latch_gap * 1000);
-    return r.health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED) ? 3 : 0;
+    if (r.error[0])
+        fprintf(stderr, "sim_host: physics failure: %s\n", r.error);
+    return r.health & PH_HEALTH_FAILED ? 3 : 0;
 }
 
 static int sh_world_mode(const char *mode, const sh_args *a, const rb_model *m,
@@ -163,23 +165,27 @@ static int sh_world_mode(const char *mode, const sh_args *a, const rb_model *m,
         fprintf(stderr, "error: %s\n", err.msg);
         return 1;
     }
-    int settle = (int)(m->settle / p->dt + 0.5);
+    int settle = (int)(m->settle / p->dt + 0.5), rc = 0;
     if (strcmp(mode, "--dump-geometry") == 0) {
         if (a->settled)
-            ph_world_step(w, settle);
-        sh_dump_geometry(stdout, w);
+            rc = ph_world_step(w, settle);
+        if (!rc)
+            sh_dump_geometry(stdout, w);
     } else {
         long n = a->steps > 0 ? a->steps : 1000;
-        ph_world_step(w, settle);
+        rc = ph_world_step(w, settle);
         double t0 = sh_wall_time();
-        ph_world_step(w, (int)n);
+        rc = rc ? rc : ph_world_step(w, (int)n);
         double us = (sh_wall_time() - t0) * 1e6 / (double)n;
-        printf("robot %s modules %d profile %s dt %.4f iterations %d "
-               "us_per_step %.1f\n", m->name, m->n_mod, p->name, p->dt,
-               p->iterations, us);
+        if (!rc)
+            printf("robot %s modules %d profile %s dt %.4f iterations %d "
+                   "us_per_step %.1f\n", m->name, m->n_mod, p->name, p->dt,
+                   p->iterations, us);
     }
+    if (rc)
+        fprintf(stderr, "sim_host: physics failure: %s\n", ph_world_error(w));
     ph_world_destroy(w);
-    return 0;
+    return rc ? 3 : 0;
 }
 
 int main(int argc, char **argv)

@@ -65,6 +65,8 @@ struct ph_world {
     double up_ref[PH_MAX_PARTS][3]; /* initial world up in each part frame */
     double time;
     unsigned long ode_seed;     /* ODE's solver RNG, saved per world */
+    dThreadingImplementationID threads; /* this world's own (ph_guard.h) */
+    char ode_error[300];        /* set when ODE failed in a step: broken */
     dContactGeom cbuf[PH_CONTACT_CAP];
     ph_mod mod[RB_MAX_MODULES];
 };

@@ -3,10 +3,12 @@
 #include "ph_internal.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mg_poly.h"
+#include "ph_guard.h"
 #include "sh_math.h"
 
 /* ODE is built in double precision here (Debian libode-dev), so the model's
@@ -86,6 +88,10 @@ static void ph_world_setup(ph_world *w)
 {
     const ph_profile *p = &w->prof;
     w->world = dWorldCreate();
+    /* A threading implementation of its own (ph_guard.h, why). */
+    w->threads = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(w->world, dThreadingImplementationGetFunctions(w->threads),
+                                         w->threads);
     dWorldSetGravity(w->world, 0, -p->gravity, 0);
     dWorldSetERP(w->world, p->erp);
     dWorldSetCFM(w->world, p->cfm);
@@ -117,6 +123,7 @@ ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err)
         return NULL;
     }
     dInitODE2(0);
+    ph_guard_install();
     w->model = m;
     w->prof = *p;
     ph_world_setup(w);
@@ -141,7 +148,12 @@ void ph_world_destroy(ph_world *w)
             for (int s = 0; s < MT_MAX_SHAPES; s++)
                 if (w->tmdata[t][p][s])
                     dGeomTriMeshDataDestroy(w->tmdata[t][p][s]);
+    dWorldSetStepThreadingImplementation(w->world, NULL, NULL);
     dWorldDestroy(w->world);
+    if (w->ode_error[0])
+        ph_guard_quarantine(w->threads);
+    else
+        dThreadingFreeImplementation(w->threads);
     dCloseODE();
     free(w);
 }
@@ -157,12 +169,23 @@ static void ph_damp(ph_world *w)
     }
 }
 
-void ph_world_step(ph_world *w, int n)
+int ph_world_step(ph_world *w, int n)
 {
+    if (w->ode_error[0])
+        return -1;
     /* ODE's quickstep shuffles constraints with one process-wide RNG; saving
      * it per world keeps each world deterministic even when several run. */
     unsigned long saved = dRandGetSeed();
     dRandSetSeed(w->ode_seed);
+    jmp_buf jb;
+    if (setjmp(jb)) {
+        /* ODE failed inside this step (ph_guard.h): the world is broken. */
+        ph_guard_end();
+        snprintf(w->ode_error, sizeof w->ode_error, "%s", ph_guard_message());
+        dRandSetSeed(saved);
+        return -1;
+    }
+    ph_guard_begin(&jb);
     for (int i = 0; i < n; i++) {
         ph_motor_apply(w);
         ph_conn_update(w);
@@ -176,8 +199,15 @@ void ph_world_step(ph_world *w, int n)
         ph_motor_track(w);
         w->time += w->prof.dt;
     }
+    ph_guard_end();
     w->ode_seed = dRandGetSeed();
     dRandSetSeed(saved);
+    return 0;
+}
+
+const char *ph_world_error(const ph_world *w)
+{
+    return w->ode_error[0] ? w->ode_error : NULL;
 }
 
 void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
@@ -291,7 +321,7 @@ static int ph_fallen(const ph_world *w)
 
 int ph_world_health(const ph_world *w)
 {
-    int h = 0;
+    int h = w->ode_error[0] ? PH_HEALTH_ODE_ERROR : 0;
     for (int i = 0; i < w->n_body; i++)
         h |= ph_body_health(w, w->body[i]);
     if (ph_fallen(w))

@@ -25,8 +25,9 @@ typedef enum {
     PH_CONN_DISCONNECTING  /* still holds until MT_DISCONNECT_TIME */
 } ph_conn_state;
 
-/* Health bits (0 = healthy). */
-enum { PH_HEALTH_NAN = 1, PH_HEALTH_EXPLODED = 2, PH_HEALTH_FALLEN = 4 };
+/* Health bits (0 = healthy).  PH_HEALTH_FAILED: the trial cannot go on. */
+enum { PH_HEALTH_NAN = 1, PH_HEALTH_EXPLODED = 2, PH_HEALTH_FALLEN = 4, PH_HEALTH_ODE_ERROR = 8 };
+#define PH_HEALTH_FAILED (PH_HEALTH_NAN | PH_HEALTH_EXPLODED | PH_HEALTH_ODE_ERROR)
 
 /* Builds the world; initial commands hold every joint at its pose angle. */
 ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err);
@@ -34,7 +35,13 @@ void ph_world_destroy(ph_world *w);
 
 void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
                           double value);
-void ph_world_step(ph_world *w, int n);
+/* n physics steps.  Returns -1 if ODE raised an error or assertion in one
+ * (ph_guard.h): the world is then broken, ph_world_error says why, its
+ * health has PH_HEALTH_ODE_ERROR and every later step returns -1 at once.
+ * The only safe use of a broken world is ph_world_destroy. */
+int ph_world_step(ph_world *w, int n);
+/* The ODE error that broke the world, or NULL. */
+const char *ph_world_error(const ph_world *w);
 
 double ph_world_time(const ph_world *w);
 const ph_profile *ph_world_profile(const ph_world *w);
@@ -67,7 +74,8 @@ int ph_world_n_connections(const ph_world *w);
  * merged bodies. */
 double ph_world_max_latch_gap(const ph_world *w);
 
-/* PH_HEALTH_* bits for NaN, exploding velocities, robot fallen over. */
+/* PH_HEALTH_* bits for NaN, exploding velocities, robot fallen over, ODE
+ * error. */
 int ph_world_health(const ph_world *w);
 
 #endif

@@ -26,36 +26,42 @@ int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
     double start = sh_wall_time();
     res->health = 0;
     res->max_latch_gap = 0;
+    res->error[0] = 0;
     ph_world *w = ph_world_create(m, p, err);
     if (!w)
         return -1;
     int settle = (int)lround(m->settle / p->dt);
-    ph_world_step(w, settle);
+    long n = lround(o->duration / p->dt), i = 0;
+    /* A broken world (an ODE error) ends the run early: health says so. */
+    if (ph_world_step(w, settle))
+        n = 0;
     ph_world_com(w, res->com0);
-    long n = lround(o->duration / p->dt);
     int trace_every = (int)lround(0.1 / p->dt);
     gt_run run;
     gt_run_init(&run, g, o->seed);
     if (o->trace)
         fprintf(o->trace, "t,com_x,com_y,com_z\n");
-    for (long i = 0; i < n; i++) {
+    for (; i < n; i++) {
         double t = (double)i * p->dt;
         if (i % trace_every == 0) {
             if (o->trace)
                 sh_run_trace(o->trace, w, t);
-            res->health |= ph_world_health(w) & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED);
+            res->health |= ph_world_health(w) & PH_HEALTH_FAILED;
             double gap = ph_world_max_latch_gap(w);
             res->max_latch_gap = gap > res->max_latch_gap ? gap : res->max_latch_gap;
         }
         gt_apply(g, &run, w, t);
-        ph_world_step(w, 1);
+        if (ph_world_step(w, 1))
+            break;
     }
     ph_world_com(w, res->com1);
     for (int k = 0; k < 3; k++)
         res->vel[k] = o->duration > 0 ? (res->com1[k] - res->com0[k]) / o->duration : 0;
     res->speed = hypot(res->vel[0], res->vel[2]);
-    res->steps = settle + n;
+    res->steps = settle + i;
     res->health |= ph_world_health(w);
+    if (ph_world_error(w))
+        snprintf(res->error, sizeof res->error, "%s", ph_world_error(w));
     ph_world_destroy(w);
     res->wall = sh_wall_time() - start;
     return 0;

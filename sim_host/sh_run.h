@@ -25,6 +25,7 @@ typedef struct {
     double wall;             /* s of wall-clock time */
     int health;              /* PH_HEALTH_* bits seen at the end */
     double max_latch_gap;    /* m, worst latch drift sampled every 0.1 s */
+    char error[300];         /* the ODE error that ended the run early, or "" */
 } sh_run_result;
 
 int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,

@@ -171,6 +171,9 @@ int cs_cli_run(int argc, char **argv)
                 "summary was written\n", out);
         return 130;
     }
+    if (r.outcome != CS_OUTCOME_COMPLETED)
+        fprintf(stderr, "sim_host: the trial ended early after %d iterations: %s (%s); log and "
+                "summary are in %s/\n", r.iterations, cs_outcome_name(r.outcome), r.detail, out);
     return r.outcome == CS_OUTCOME_COMPLETED ? 0 : 3;
 }
 

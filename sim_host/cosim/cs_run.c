@@ -487,6 +487,18 @@ static void progress(const run *r, double sim, int it, double wall0, bool done)
 
 /* ---- the loop ------------------------------------------------------------ */
 
+/* The trial ends; the event says why (an ODE error names ODE's message). */
+static cs_outcome physics_failure(run *r, int64_t now, cs_result *res)
+{
+    int health = ph_world_health(r->world);
+    const char *why = ph_world_error(r->world) ? ph_world_error(r->world)
+                    : health & PH_HEALTH_NAN   ? "NaN in the world state"
+                                               : "exploding velocity";
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_PHYSICS_FAILURE, -1, why);
+    snprintf(res->detail, sizeof res->detail, "%s", why);
+    return CS_OUTCOME_PHYSICS_FAILURE;
+}
+
 static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
 {
     const cs_experiment *e = r->exp;
@@ -495,7 +507,7 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     int64_t next_boundary = period_us, next_pose = 0;
     int it = 0;
     /* The robot settles onto the ground holding its pose before time 0. */
-    ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
+    int settled = ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
     char *names[RB_MAX_MODULES];
     for (int i = 0; i < r->n; i++)
@@ -503,6 +515,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     cs_bus_run_info(r->bus, e->robot, e->fmu, fi_fmu_guid(r->fmu), e->file, (int64_t)o->seed,
                     e->period, e->comm_step, e->iterations, r->n, names);
     cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, e->robot);
+    if (settled != 0)
+        return physics_failure(r, 0, res);
     for (int64_t s = 0; it < e->iterations; s++) {
         int64_t now = s * r->h_us, next = (s + 1) * r->h_us;
         if (o->interrupt && *o->interrupt)
@@ -516,15 +530,13 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
         ph_world_step(r->world, r->substeps);
         res->physics_wall_s += wall_now() - t0;
         int health = ph_world_health(r->world);
-        if (health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED)) {
-            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_PHYSICS_FAILURE, -1,
-                         health & PH_HEALTH_NAN ? "NaN in the world state" : "exploding velocity");
-            return CS_OUTCOME_PHYSICS_FAILURE;
-        }
+        if (health & PH_HEALTH_FAILED)
+            return physics_failure(r, next, res);
         /* Only robots that can fall over (M-TRAN walkers) watch for it: an
          * ATRON crawler's body module rolls in its normal gait. */
         if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
             cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
+            snprintf(res->detail, sizeof res->detail, "the robot fell over");
             return CS_OUTCOME_FELL;
         }
         if (next >= next_boundary) {

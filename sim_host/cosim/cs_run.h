@@ -50,6 +50,7 @@ typedef struct {
     double wall_s, sim_s;
     double physics_wall_s;      /* of wall_s, inside the ODE steps */
     int failed_modules;
+    char detail[300];           /* why the trial ended early, or "" */
 } cs_result;
 
 const char *cs_outcome_name(cs_outcome o);

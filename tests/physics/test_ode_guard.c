@@ -1,0 +1,56 @@
+/* ODE's own errors (ph_guard): an internal assertion inside a step must
+ * break only that world, never abort the process; other worlds go on. */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <string.h>
+
+#include "ph_internal.h"
+#include "tp_util.h"
+
+/* A NaN angular velocity makes ODE's dxNormalize4 assertion fire in the
+ * next step (its default handler aborts the process). */
+static void poison(ph_world *w)
+{
+    dBodySetAngularVel(w->body[0], NAN, 0, 0);
+}
+
+Test(ode_guard, assertion_in_a_step_breaks_only_that_world)
+{
+    rb_model *m = tp_load("robots/atron-snake7.yaml");
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    ph_world *bad = tp_world(m, p), *good = tp_world(m, p);
+    cr_assert_eq(ph_world_step(bad, 10), 0);
+    cr_assert_null(ph_world_error(bad));
+    poison(bad);
+    cr_assert_eq(ph_world_step(bad, 10), -1, "the poisoned step did not fail");
+    const char *why = ph_world_error(bad);
+    cr_assert_not_null(why);
+    cr_expect(strstr(why, "ODE error") && strstr(why, "dxNormalize4"), "message: %s", why);
+    cr_expect(ph_world_health(bad) & PH_HEALTH_ODE_ERROR);
+    double t = ph_world_time(bad);
+    cr_expect_eq(ph_world_step(bad, 5), -1, "a broken world must refuse to step");
+    cr_expect_eq(ph_world_time(bad), t);
+    /* The other world (and ODE's handlers outside a step) are unaffected. */
+    cr_expect_eq(ph_world_step(good, 100), 0);
+    cr_expect_eq(ph_world_health(good) & PH_HEALTH_FAILED, 0);
+    ph_world_destroy(bad);
+    ph_world_destroy(good);
+    rb_model_free(m);
+}
+
+Test(ode_guard, many_broken_worlds_in_one_process)
+{
+    /* A sweep worker lives through many failed trials. */
+    rb_model *m = tp_load("robots/atron-snake7.yaml");
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    for (int i = 0; i < 50; i++) {
+        ph_world *w = tp_world(m, p);
+        poison(w);
+        cr_assert_eq(ph_world_step(w, 3), -1, "trial %d", i);
+        ph_world_destroy(w);
+    }
+    ph_world *w = tp_world(m, p);
+    cr_expect_eq(ph_world_step(w, 100), 0);
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
