@@ -239,7 +239,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
         in->log_on[k] = loggingOn;
     /* Errors are always reported, as in the Reference-FMUs: a bad parameter
      * must never fail silently. */
-    in->log_on[CAT_ERROR] = in->log_on[CAT_FATAL] = true;
+    in->log_on[CAT_DISCARD] = in->log_on[CAT_ERROR] = in->log_on[CAT_FATAL] = true;
     set_start_values(in);
     return in;
 }
@@ -673,7 +673,13 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real tc, fmi2Real h, fmi2Boolean noSe
     if (in->stop_defined && tc + h > in->stop_time + tol)
         return fail(in, "fmi2DoStep", "step to t = %g passes the stopTime %g", tc + h, in->stop_time);
     char msg[300] = "";
-    if (M->step(in->data, tc, h, msg, sizeof msg) != 0)
+    int rc = M->step(in->data, tc, h, msg, sizeof msg);
+    if (rc == FMU_STEP_DISCARD) {
+        log_msg(in, fmi2Discard, CAT_DISCARD, "fmi2DoStep: at t = %g: %s", tc, msg);
+        in->state = S_STEP_FAILED;
+        return fmi2Discard;
+    }
+    if (rc != 0)
         return fail(in, "fmi2DoStep", "at t = %g: %s", tc, msg);
     in->time = tc + h; /* never accumulate h: the importer's time is exact */
     return fmi2OK;

@@ -29,6 +29,8 @@ typedef struct {
     const char *description;
 } fmu_var_group;
 
+#define FMU_STEP_DISCARD 1
+
 typedef struct {
     const char *identifier;  /* modelIdentifier and .so name */
     const char *name;
@@ -43,7 +45,9 @@ typedef struct {
     /* Initialise state and outputs at start_time from the parameters. */
     void (*setup)(void *data, double start_time);
     /* Advance from time to time + h using the current inputs; returns 0,
-     * or -1 with the reason in msg (the step then fails with fmi2Error). */
+     * or -1 with the reason in msg (the step then fails with fmi2Error), or
+     * FMU_STEP_DISCARD with the reason (fmi2Discard: the step was not
+     * completed; the instance is then in state StepFailed). */
     int (*step)(void *data, double time, double h, char *msg, size_t len);
 } fmu_model;
 

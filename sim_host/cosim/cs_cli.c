@@ -147,6 +147,9 @@ int cs_cli_run(int argc, char **argv)
 
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    /* Over a file-size limit a write must fail (EFBIG) like a full disk,
+     * so the run reports it, instead of the signal killing the process. */
+    signal(SIGXFSZ, SIG_IGN);
     printer pr = {e.iterations >= 100 ? 10 : 1, 0};
     cs_opts o = {&e, (uint64_t)seed, out, !quiet && isatty(STDERR_FILENO), &interrupted,
                  quiet ? NULL : print_iteration, &pr};

@@ -223,10 +223,12 @@ static void teardown(run *r)
 
 /* ---- one communication step ------------------------------------------------ */
 
-static void fail_module(run *r, int i, int64_t now, const char *what)
+/* `what` failed; a failed call adds the FMU's own message. */
+static void fail_module(run *r, int i, int64_t now, const char *what, bool call)
 {
     char detail[700];
-    snprintf(detail, sizeof detail, "%s: %s", what, fi_inst_last_message(r->ctl[i].inst));
+    snprintf(detail, sizeof detail, "%s%s%s", what, call ? ": " : "",
+             call ? fi_inst_last_message(r->ctl[i].inst) : "");
     r->ctl[i].failed = true;
     for (int k = 0; k < mt_get(r->model->mod[i].type)->n_joint; k++)
         ph_world_set_command(r->world, i, k, PH_MODE_VELOCITY, 0);
@@ -254,7 +256,7 @@ static void feed_inputs(run *r, int64_t now)
         any_angle |= c->reads_angle;
         if (!c->failed && cs_controller_inputs(c, has ? &it : NULL, &reward, (double)r->angles[i],
                                                msgs) > fmi2Warning)
-            fail_module(r, i, now, "setting inputs");
+            fail_module(r, i, now, "setting inputs", true);
     }
     /* Replay feeds exactly these (float) angles back. */
     if (any_angle)
@@ -268,10 +270,10 @@ static void take_outputs(run *r, int i, int64_t now)
     fmi2Real cmd[CS_MAX_JOINTS];
     int32_t before = c->iteration;
     if (cs_controller_outputs(c, mode, cmd, out) > fmi2Warning)
-        return fail_module(r, i, now, "reading outputs");
+        return fail_module(r, i, now, "reading outputs", true);
     for (int k = 0; k < c->n_act; k++) {
         if (!isfinite(cmd[k]))
-            return fail_module(r, i, now, "non-finite actuator command");
+            return fail_module(r, i, now, "non-finite actuator command", false);
         if (!r->faulted[i])
             ph_world_set_command(r->world, i, k, mode[k] ? PH_MODE_POSITION : PH_MODE_VELOCITY,
                                  cmd[k]);
@@ -287,7 +289,10 @@ static void take_outputs(run *r, int i, int64_t now)
         int16_t choices[CS_MAX_CHOICES];
         double q[CS_MAX_Q];
         if (cs_controller_state(c, choices, q) > fmi2Warning)
-            return fail_module(r, i, now, "reading the learner state");
+            return fail_module(r, i, now, "reading the learner state", true);
+        for (int k = 0; k < c->n_q; k++)
+            if (!isfinite(q[k]))
+                return fail_module(r, i, now, "non-finite learner state", false);
         cs_bus_learner(r->bus, now, i, c->iteration, c->n_choice, choices, c->n_q, q);
     }
 }
@@ -298,8 +303,12 @@ static void step_controllers(run *r, int64_t now, double t, double h)
     for (int i = 0; i < r->n; i++) {
         if (r->ctl[i].failed)
             continue;
-        if (cs_controller_step(&r->ctl[i], t, h) > fmi2Warning)
-            fail_module(r, i, now, "fmi2DoStep");
+        fmi2Status st = cs_controller_step(&r->ctl[i], t, h);
+        if (st > fmi2Warning)
+            fail_module(r, i, now, st == fmi2Discard ? "fmi2DoStep returned fmi2Discard"
+                                   : st == fmi2Error ? "fmi2DoStep returned fmi2Error"
+                                   : st == fmi2Fatal ? "fmi2DoStep returned fmi2Fatal"
+                                                     : "fmi2DoStep returned fmi2Pending", true);
         else
             take_outputs(r, i, now);
     }
@@ -587,8 +596,13 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
          * summary: nothing of it looks complete. */
         cs_log_fate fate = rc != 0 ? CS_LOG_DISCARD
                          : res->outcome == CS_OUTCOME_INTERRUPTED ? CS_LOG_PARTIAL : CS_LOG_KEEP;
-        if (cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6), &bus_err) ||
-            cs_bus_finish(r.bus, fate, &bus_err)) {
+        /* Finish even when the last delivery fails (a full disk): the bus
+         * then removes its incomplete log. */
+        int bus_rc = cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6),
+                                    &bus_err);
+        if (bus_rc)
+            fate = CS_LOG_DISCARD;
+        if (cs_bus_finish(r.bus, fate, bus_rc ? NULL : &bus_err) || bus_rc) {
             if (rc == 0)
                 *err = bus_err;
             rc = -1;

@@ -1,17 +1,20 @@
-/* FaultInjector: a test controller whose fmi2DoStep fails on purpose.
+/* FaultInjector: a test controller that fails on purpose.
  *
  * It has the variable interface of AtronBasic (controller_fmu/README.md),
- * holds its joint at home and counts iterations; the module numbered
- * `fail_module` returns fmi2Error from every step from `fail_at` seconds
- * on.  The host must then treat that module as failed and go on. */
+ * holds its joint at home and counts iterations; from `fail_at` seconds on,
+ * the module numbered `fail_module` fails as `fail_kind` says: 0 fmi2Error
+ * from every step, 1 fmi2Discard from every step, 2 a NaN actuator
+ * command, 3 a NaN in its learner state (q).  The host must then treat
+ * that module as failed and go on. */
 #include "fmu_model.h"
 #include "gl_config.h"
 #include "model_common.h"
 
+#include <math.h>
 #include <stdio.h>
 
 typedef struct {
-    int32_t module_id, seed, connectors, fail_module;
+    int32_t module_id, seed, connectors, fail_module, fail_kind;
     double period, fail_at;
     double reward, angle;
     int32_t reward_iteration;
@@ -29,6 +32,7 @@ static const fmu_var_group groups[] = {
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "unused"),
     PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "unused"),
     PARAM_INT("fail_module", OFF(fail_module), -1, -1, 65535, "module that fails; -1 = none"),
+    PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 3, "0 error, 1 discard, 2 NaN command, 3 NaN q"),
     PARAM_REAL_OPEN("period", OFF(period), 7.0, 0, 1e6, "s", "learning iteration T"),
     PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
@@ -60,12 +64,21 @@ static int step(void *p, double time, double h, char *msg, size_t len)
 {
     fault_data *d = p;
     (void)h;
-    if (d->module_id == d->fail_module && time >= d->fail_at) {
-        snprintf(msg, len, "injected failure of module %d", (int)d->module_id);
-        return -1;
-    }
     d->iteration = d->reward_iteration + 1;
-    return 0;
+    if (d->module_id != d->fail_module || time < d->fail_at)
+        return 0;
+    switch (d->fail_kind) {
+    case 2:
+        d->command = NAN;
+        return 0;
+    case 3:
+        d->q[0] = NAN;
+        return 0;
+    default:
+        snprintf(msg, len, "injected %s of module %d", d->fail_kind ? "discard" : "failure",
+                 (int)d->module_id);
+        return d->fail_kind ? FMU_STEP_DISCARD : -1;
+    }
 }
 
 const fmu_model fmu_the_model = {
