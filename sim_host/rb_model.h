@@ -11,6 +11,9 @@
 
 #define RB_NAME_MAX 32
 #define RB_MAX_MODULES 512
+/* Module positions, lattice units: far beyond any robot, and small enough
+ * that the geometry checks stay exact. */
+#define RB_MAX_POS 10000
 
 /* Initial connections must meet within this (the lattice is exact for ATRON;
  * M-TRAN's USSR block offset 0.0375 m is off its 0.07 m lattice by 2.5 mm). */

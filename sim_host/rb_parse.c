@@ -2,6 +2,7 @@
  * Positions stay in lattice units here; rb_model_load places them. */
 #include "rb_model.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,6 +60,11 @@ static int rb_parse_pose(sh_yaml *y, yaml_node_t *n, rb_module *mod,
     double deg[MT_MAX_JOINTS] = {0};
     if (n && sh_yaml_nums(y, n, "pose", t->n_joint, t->n_joint, deg, NULL, err))
         return -1;
+    for (int j = 0; j < t->n_joint; j++)
+        if (fabs(deg[j]) > 360)
+            return sh_err_set(err, y->file, sh_yaml_line(n),
+                              "pose %g deg of joint %d is out of range (fix: an "
+                              "angle within +-360 deg)", deg[j], j);
     for (int j = 0; j < t->n_joint; j++) {
         mod->pose[j] = deg[j] * SH_PI / 180.0;
         const mt_joint *jt = &t->joint[j];
@@ -110,6 +116,11 @@ static int rb_parse_module(sh_yaml *y, yaml_node_t *n, rb_model *m,
         rb_parse_rot(y, sh_yaml_get(y, n, "rot"), mod->R, err) ||
         rb_parse_pose(y, sh_yaml_get(y, n, "pose"), mod, err))
         return -1;
+    for (int k = 0; k < 3; k++)
+        if (fabs(mod->pos[k]) > RB_MAX_POS)
+            return sh_err_set(err, y->file, sh_yaml_line(pn),
+                              "pos %g is out of range (fix: lattice units "
+                              "within +-%d)", mod->pos[k], RB_MAX_POS);
     double unit = lattice > 0 ? lattice : mt_get(mod->type)->lattice;
     for (int k = 0; k < 3; k++)
         mod->pos[k] *= unit;

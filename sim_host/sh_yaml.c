@@ -75,6 +75,25 @@ yaml_node_t *sh_yaml_get(sh_yaml *y, yaml_node_t *map, const char *key)
     return NULL;
 }
 
+/* libyaml keeps every duplicate of a key; only the first would be read,
+ * so a second one is an error rather than silently ignored. */
+static int sh_yaml_unique(sh_yaml *y, yaml_node_t *map, yaml_node_pair_t *p,
+                          const char *what, sh_err *err)
+{
+    yaml_node_t *kn = yaml_document_get_node(&y->doc, p->key);
+    const char *k = sh_yaml_scalar(kn);
+    for (yaml_node_pair_t *q = map->data.mapping.pairs.start; k && q < p; q++) {
+        yaml_node_t *qn = yaml_document_get_node(&y->doc, q->key);
+        const char *qk = sh_yaml_scalar(qn);
+        if (qk && strcmp(qk, k) == 0)
+            return sh_err_set(err, y->file, sh_yaml_line(kn),
+                              "duplicate key '%s' in %s, first on line %d "
+                              "(fix: keep one of them)", k, what,
+                              sh_yaml_line(qn));
+    }
+    return 0;
+}
+
 int sh_yaml_keys(sh_yaml *y, yaml_node_t *map, const char *const *allowed,
                  const char *what, sh_err *err)
 {
@@ -82,6 +101,8 @@ int sh_yaml_keys(sh_yaml *y, yaml_node_t *map, const char *const *allowed,
          p < map->data.mapping.pairs.top; p++) {
         yaml_node_t *kn = yaml_document_get_node(&y->doc, p->key);
         const char *k = sh_yaml_scalar(kn);
+        if (sh_yaml_unique(y, map, p, what, err))
+            return -1;
         int found = 0;
         for (int i = 0; k && allowed[i]; i++)
             found |= strcmp(k, allowed[i]) == 0;
@@ -112,12 +133,16 @@ yaml_node_t *sh_yaml_at(sh_yaml *y, yaml_node_t *seq, int i)
 int sh_yaml_expect(sh_yaml *y, yaml_node_t *n, yaml_node_type_t type,
                    const char *what, sh_err *err)
 {
-    static const char *names[] = {"nothing", "a scalar", "a list", "a mapping"};
+    static const char *names[] = {"nothing", "a single value", "a list",
+                                  "a mapping"};
+    static const char *forms[] = {"", "one value, e.g. 1.5 or x1",
+                                  "a list, e.g. [1, 2] or lines starting with '- '",
+                                  "a mapping, e.g. {key: value}"};
     if (n->type == type)
         return 0;
     return sh_err_set(err, y->file, sh_yaml_line(n),
-                      "%s must be %s (fix: write it as %s)", what, names[type],
-                      names[type]);
+                      "%s must be %s, not %s (fix: write it as %s)", what,
+                      names[type], names[n->type], forms[type]);
 }
 
 int sh_yaml_str(sh_yaml *y, yaml_node_t *n, const char *what, const char **out,
@@ -169,9 +194,9 @@ int sh_yaml_nums(sh_yaml *y, yaml_node_t *n, const char *what, int min, int max,
     if (len < min || len > max) {
         if (min == max)
             return sh_err_set(err, y->file, sh_yaml_line(n),
-                              "%s needs exactly %d numbers, got %d (fix: write "
-                              "[%s])", what, min, len,
-                              min == 3 ? "x, y, z" : "...");
+                              "%s needs exactly %d number%s, got %d (fix: write "
+                              "%s)", what, min, min == 1 ? "" : "s", len,
+                              min == 3 ? "[x, y, z]" : "one number per item");
         return sh_err_set(err, y->file, sh_yaml_line(n),
                           "%s needs %d to %d numbers, got %d (fix: give one "
                           "value per joint)", what, min, max, len);

@@ -142,8 +142,12 @@ int cs_cli_run(int argc, char **argv)
         e.iterations = (int)iterations;
     if (duration > 0)
         e.iterations = (int)ceil(duration / e.period);
-    if (!e.robot[0] || !e.fmu[0])
-        return bad(e.robot[0] ? "--fmu" : "--robot", NULL, "not given here nor in the experiment");
+    if (!e.robot[0] || !e.fmu[0]) {
+        fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
+                "%s)\n", experiment, e.robot[0] ? "FMU" : "robot", e.robot[0] ? "fmu" : "robot",
+                e.robot[0] ? "FILE.fmu" : "FILE.yaml", e.robot[0] ? "--fmu" : "--robot");
+        return 2;
+    }
 
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);

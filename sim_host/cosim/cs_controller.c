@@ -1,6 +1,8 @@
 /* cs_controller: binding a controller FMU instance to a module. */
 #include "cs_controller.h"
 
+#include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -64,21 +66,22 @@ static int set_experiment_params(cs_controller *c, const fi_fmu *f, const cs_exp
         const cs_param *p = &e->params[i];
         const fi_var *v = find(f, p->name);
         if (!v || strcmp(v->causality, "parameter") != 0)
-            return sh_err_set(err, e->file, 0, "controller parameter %s is not a parameter of %s "
+            return sh_err_set(err, e->file, p->line, "controller parameter %s is not a parameter of %s "
                               "(fix: see controller_fmu/README.md for its variables)", p->name,
                               fi_fmu_path(f));
-        fmi2Status st;
-        if (v->type == FI_REAL) {
-            st = c->api->SetReal(c->c, &v->vr, 1, &p->value);
-        } else {
-            fmi2Integer k = (fmi2Integer)p->value;
-            st = (double)k == p->value ? c->api->SetInteger(c->c, &v->vr, 1, &k) : fmi2Error;
-        }
+        /* Integers only when whole and in range: a cast would be undefined. */
+        bool whole = p->value == floor(p->value) && fabs(p->value) <= 2147483647.0;
+        fmi2Integer k = whole ? (fmi2Integer)p->value : 0;
+        fmi2Status st = v->type == FI_REAL      ? c->api->SetReal(c->c, &v->vr, 1, &p->value)
+                      : v->type == FI_INTEGER && whole ? c->api->SetInteger(c->c, &v->vr, 1, &k)
+                                                       : fmi2Error;
         if (st != fmi2OK)
-            return sh_err_set(err, e->file, 0, "controller parameter %s = %g is refused by %s: %s",
+            return sh_err_set(err, e->file, p->line, "controller parameter %s = %g is refused by %s: %s "
+                              "(fix: use a value the FMU allows)",
                               p->name, p->value, fi_fmu_path(f),
-                              (double)(fmi2Integer)p->value != p->value && v->type != FI_REAL
-                                  ? "it must be a whole number"
+                              v->type == FI_INTEGER && !whole ? "it must be a 32-bit whole number"
+                              : v->type != FI_REAL && v->type != FI_INTEGER
+                                  ? "it is not a number parameter"
                                   : fi_inst_last_message(c->inst));
     }
     return 0;

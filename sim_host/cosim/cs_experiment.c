@@ -42,6 +42,19 @@ static int num_field(sh_yaml *y, yaml_node_t *map, const char *key, double lo, d
     return 0;
 }
 
+static int int_field(sh_yaml *y, yaml_node_t *map, const char *key, int lo, int hi, int *out,
+                     sh_err *err)
+{
+    yaml_node_t *n = sh_yaml_get(y, map, key);
+    if (!n)
+        return 0;
+    int v;
+    if (sh_yaml_int(y, n, key, &v, err) || in_range(y, n, key, v, lo, hi, err))
+        return -1;
+    *out = v;
+    return 0;
+}
+
 static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, size_t len,
                      sh_err *err)
 {
@@ -52,8 +65,8 @@ static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, s
     if (sh_yaml_str(y, n, key, &s, err))
         return -1;
     if (strlen(s) >= len)
-        return sh_err_set(err, y->file, sh_yaml_line(n), "%s is longer than %zu characters", key,
-                          len - 1);
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s is longer than %zu characters (fix: "
+                          "shorten it)", key, len - 1);
     strcpy(out, s);
     return 0;
 }
@@ -71,8 +84,8 @@ static int read_links(sh_yaml *y, yaml_node_t *map, cs_links *l, sh_err *err)
         num_field(y, map, "delay_steps", 0, 1000, &delay, err))
         return -1;
     if (delay != floor(delay))
-        return sh_err_set(err, y->file, sh_yaml_line(map), "delay_steps = %g must be a whole number",
-                          delay);
+        return sh_err_set(err, y->file, sh_yaml_line(map), "delay_steps = %g must be a whole number "
+                          "(fix: a whole number of communication steps, e.g. 2)", delay);
     l->delay_steps = (int)delay;
     return 0;
 }
@@ -88,12 +101,21 @@ static int read_params(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *e
         if (sh_yaml_str(y, k, "controller parameter name", &name, err))
             return -1;
         if (e->n_params == CS_MAX_PARAMS)
-            return sh_err_set(err, y->file, sh_yaml_line(k), "more than %d controller parameters",
+            return sh_err_set(err, y->file, sh_yaml_line(k), "more than %d controller parameters "
+                              "(fix: give only the parameters that differ from the FMU's defaults)",
                               CS_MAX_PARAMS);
         if (strlen(name) >= CS_NAME_MAX)
-            return sh_err_set(err, y->file, sh_yaml_line(k), "parameter name %s is too long", name);
+            return sh_err_set(err, y->file, sh_yaml_line(k), "parameter name %s is longer than %d "
+                              "characters (fix: use a parameter name of the FMU)", name,
+                              CS_NAME_MAX - 1);
+        for (int i = 0; i < e->n_params; i++)
+            if (strcmp(e->params[i].name, name) == 0)
+                return sh_err_set(err, y->file, sh_yaml_line(k), "duplicate key '%s' in controller, "
+                                  "first on line %d (fix: keep one of them)", name,
+                                  e->params[i].line);
         cs_param *par = &e->params[e->n_params++];
         strcpy(par->name, name);
+        par->line = sh_yaml_line(k);
         if (sh_yaml_num(y, v, name, &par->value, err))
             return -1;
     }
@@ -108,7 +130,8 @@ static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *er
         sh_yaml_keys(y, map, keys, "event", err))
         return -1;
     if (e->n_events == CS_MAX_EVENTS)
-        return sh_err_set(err, y->file, sh_yaml_line(map), "more than %d events", CS_MAX_EVENTS);
+        return sh_err_set(err, y->file, sh_yaml_line(map), "more than %d events (fix: split the "
+                          "experiment, or raise CS_MAX_EVENTS)", CS_MAX_EVENTS);
     cs_event *ev = &e->events[e->n_events];
     *ev = (cs_event){.line = sh_yaml_line(map), .links = e->links};
     yaml_node_t *it = sh_yaml_get(y, map, "iteration");
@@ -123,7 +146,8 @@ static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *er
     yaml_node_t *reconf = sh_yaml_get(y, map, "reconfigure");
     if (!!fault + !!react + !!links + !!conn + !!disc + !!reconf != 1)
         return sh_err_set(err, y->file, ev->line, "an event needs exactly one of fault, reactivate, "
-                          "links, connect, disconnect, reconfigure");
+                          "links, connect, disconnect, reconfigure (fix: one event per action, "
+                          "both at the same iteration if need be)");
     if (reconf) {
         ev->kind = CS_EV_RECONFIGURE;
         if (str_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, err))
@@ -175,25 +199,29 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
                                        "controller", "events", "stop_on_fall", NULL};
     if (sh_yaml_keys(y, root, keys, "experiment", err))
         return -1;
-    double iterations = e->iterations;
+    int iterations = e->iterations;
     if (str_field(y, root, "name", e->name, sizeof e->name, err) ||
         str_field(y, root, "robot", e->robot, sizeof e->robot, err) ||
         str_field(y, root, "fmu", e->fmu, sizeof e->fmu, err) ||
         str_field(y, root, "profile", e->profile, sizeof e->profile, err) ||
         num_field(y, root, "period", 0.01, 1e4, &e->period, err) ||
         num_field(y, root, "comm_step", 1e-4, 10, &e->comm_step, err) ||
-        num_field(y, root, "iterations", 1, 1e7, &iterations, err) ||
+        int_field(y, root, "iterations", 1, 10000000, &iterations, err) ||
         num_field(y, root, "poses_every", 0, 1e4, &e->poses_every, err))
         return -1;
-    e->iterations = (int)iterations;
-    yaml_node_t *n = sh_yaml_get(y, root, "stop_on_fall");
+    e->iterations = iterations;
+    yaml_node_t *n = sh_yaml_get(y, root, "comm_step");
+    e->comm_step_line = n ? sh_yaml_line(n) : 0;
+    n = sh_yaml_get(y, root, "profile");
+    e->profile_line = n ? sh_yaml_line(n) : 0;
+    n = sh_yaml_get(y, root, "stop_on_fall");
     if (n) {
         const char *s;
         if (sh_yaml_str(y, n, "stop_on_fall", &s, err))
             return -1;
         if (strcmp(s, "true") && strcmp(s, "false"))
-            return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" (fix: true or "
-                              "false)", s);
+            return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" is not a "
+                              "boolean (fix: write true or false)", s);
         e->stop_on_fall = strcmp(s, "true") == 0;
     }
     n = sh_yaml_get(y, root, "reward_distance");

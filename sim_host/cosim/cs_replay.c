@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cs_controller.h"
+#include "cs_log.h"
 #include "fi_fmu.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
@@ -78,67 +79,112 @@ static void free_recording(recording *rec)
     free(rec->jt.v);
 }
 
-static int take_event(recording *rec, const lcm_eventlog_event_t *ev)
+/* RUN_INFO comes first and says what the run was; everything after it
+ * must fit that (module numbers, the run's length). */
+static int check_info(const gaitlearn_run_info_t *in, const char *path, sh_err *err)
+{
+    if (!(in->period_s >= 0.01 && in->period_s <= 1e4) ||
+        !(in->comm_step_s >= 1e-4 && in->comm_step_s <= 10))
+        return sh_err_set(err, path, 0, "RUN_INFO has period %g s and comm_step %g s, outside "
+                          "[0.01, 1e4] and [1e-4, 10]: the log is corrupt " CS_LOG_FIX, in->period_s,
+                          in->comm_step_s);
+    if (in->iterations < 1 || in->iterations > 10000000 || in->n_modules < 1 ||
+        in->n_modules > RB_MAX_MODULES)
+        return sh_err_set(err, path, 0, "RUN_INFO has %d iterations and %d modules, outside "
+                          "[1, 1e7] and [1, %d]: the log is corrupt " CS_LOG_FIX, (int)in->iterations,
+                          (int)in->n_modules, RB_MAX_MODULES);
+    return 0;
+}
+
+static int bad_event(const lcm_eventlog_event_t *ev, const char *path, const char *what,
+                     sh_err *err)
+{
+    return sh_err_set(err, path, 0, "event %lld on channel %s %s: the log is corrupt " CS_LOG_FIX,
+                      (long long)ev->eventnum, ev->channel, what);
+}
+
+static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char *path,
+                      sh_err *err)
 {
     const char *ch = ev->channel;
     void *d = ev->data;
     int n = ev->datalen;
-    if (strcmp(ch, "RUN_INFO") == 0 && !rec->has_info) {
+    if (cs_log_counts_ok(path, ev->eventnum, ch, d, n, err))
+        return -1;
+    if (!rec->has_info) {
+        if (strcmp(ch, "RUN_INFO") != 0)
+            return sh_err_set(err, path, 0, "the first event is on channel %s, not RUN_INFO: not "
+                              "a log written by sim_host", ch);
         if (gaitlearn_run_info_t_decode(d, 0, n, &rec->info) < 0)
-            return -1;
+            return bad_event(ev, path, "cannot be decoded", err);
         rec->has_info = 1;
-    } else if (strcmp(ch, "INPUT") == 0) {
+        return check_info(&rec->info, path, err);
+    }
+    const gaitlearn_run_info_t *info = &rec->info;
+    int64_t end = (int64_t)info->iterations * llround(info->period_s * 1e6);
+    if (ev->timestamp > end)
+        return bad_event(ev, path, "is after the end of the run's planned iterations", err);
+    if (ev->timestamp > rec->end)
+        rec->end = ev->timestamp;
+    if (strcmp(ch, "INPUT") == 0) {
         gaitlearn_module_input_t m;
         if (gaitlearn_module_input_t_decode(d, 0, n, &m) < 0)
-            return -1;
+            return bad_event(ev, path, "cannot be decoded", err);
+        if (m.module < 0 || m.module >= info->n_modules)
+            return bad_event(ev, path, "names a module the run does not have", err);
         PUSH(rec->in, m);
     } else if (strcmp(ch, "NEIGHBOUR") == 0) {
         gaitlearn_neighbour_msg_t m;
         if (gaitlearn_neighbour_msg_t_decode(d, 0, n, &m) < 0)
-            return -1;
+            return bad_event(ev, path, "cannot be decoded", err);
+        if (m.sender_module < 0 || m.sender_module >= info->n_modules)
+            return bad_event(ev, path, "names a module the run does not have", err);
         PUSH(rec->out, ((sent){m.sim_utime, m.sender_module, m.sender_connector, m.payload}));
     } else if (strcmp(ch, "LEARNER") == 0) {
         gaitlearn_learner_state_t m;
         if (gaitlearn_learner_state_t_decode(d, 0, n, &m) < 0)
-            return -1;
+            return bad_event(ev, path, "cannot be decoded", err);
         state s = {m.sim_utime, m.module, m.iteration, m.n_choices, m.n_q, {0}, {0}};
-        bool fits = m.n_choices <= CS_MAX_CHOICES && m.n_q <= CS_MAX_Q;
+        bool fits = m.n_choices >= 0 && m.n_choices <= CS_MAX_CHOICES && m.n_q >= 0 &&
+                    m.n_q <= CS_MAX_Q && m.module >= 0 && m.module < info->n_modules;
         if (fits) {
             memcpy(s.choice, m.choice, sizeof *s.choice * (size_t)m.n_choices);
             memcpy(s.q, m.q, sizeof *s.q * (size_t)m.n_q);
         }
         gaitlearn_learner_state_t_decode_cleanup(&m);
         if (!fits)
-            return -1;
+            return bad_event(ev, path, "has a module or a state size out of range", err);
         PUSH(rec->st, s);
     } else if (strcmp(ch, "JOINTS") == 0) {
         gaitlearn_joints_t m;
         if (gaitlearn_joints_t_decode(d, 0, n, &m) < 0)
-            return -1;
+            return bad_event(ev, path, "cannot be decoded", err);
+        if (m.n_modules != info->n_modules) {
+            gaitlearn_joints_t_decode_cleanup(&m);
+            return bad_event(ev, path, "has a different number of modules than RUN_INFO", err);
+        }
         joints j = {m.sim_utime, m.angle};
         m.angle = NULL; /* ownership moves into the recording */
         m.n_modules = 0;
         PUSH(rec->jt, j);
     }
-    if (ev->timestamp > rec->end)
-        rec->end = ev->timestamp;
     return 0;
 oom:
-    return -2;
+    return sh_err_set(err, path, 0, "event %lld on channel %s does not fit in memory",
+                      (long long)ev->eventnum, ch);
 }
 
 static int read_log(const char *path, recording *rec, sh_err *err)
 {
+    if (cs_log_check(path, err))
+        return -1;
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
     if (!log)
         return sh_err_set(err, path, 0, "cannot open the log (fix: give the run.lcmlog of a run)");
     lcm_eventlog_event_t *ev;
     int rc = 0;
     while (rc == 0 && (ev = lcm_eventlog_read_next_event(log))) {
-        rc = take_event(rec, ev);
-        if (rc)
-            sh_err_set(err, path, 0, "event %lld on channel %s %s", (long long)ev->eventnum,
-                       ev->channel, rc == -2 ? "does not fit in memory" : "cannot be decoded");
+        rc = take_event(rec, ev, path, err);
         lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
@@ -189,6 +235,9 @@ static void compare_state(cs_replay_result *r, const recording *rec, const fi_fm
                        "learner state for it", (int)c->iteration);
     const state *s = &rec->st.v[(*next)++];
     r->states_checked++;
+    if (s->n_choice != c->n_choice || s->n_q != c->n_q)
+        return diverge(r, rec, now, m, "iteration", "the log's learner state has %d choices and %d "
+                       "values; this FMU's has %d and %d", s->n_choice, s->n_q, c->n_choice, c->n_q);
     if (s->iteration != c->iteration)
         return diverge(r, rec, now, m, "iteration", "replay %d, log %d", (int)c->iteration,
                        (int)s->iteration);
@@ -261,6 +310,13 @@ static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu 
     }
 }
 
+/* A file named by the log failed to load: say that the log named it. */
+static int from_log(sh_err *err, const char *log, const char *what)
+{
+    sh_err inner = *err;
+    return sh_err_set(err, log, 0, "the run's %s, as RUN_INFO names it: %s", what, inner.msg);
+}
+
 static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_experiment *e,
                              rb_model **model, fi_fmu **fmu, cs_controller **ctl, sh_err *err)
 {
@@ -278,12 +334,16 @@ static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_e
         e->params[i] = o->set[k];
     }
     if (rb_model_load(info->robot, model, err))
-        return -1;
+        return from_log(err, o->log, "robot");
     if ((*model)->n_mod != info->n_modules)
         return sh_err_set(err, info->robot, 0, "the robot has %d modules; the log has %d",
                           (*model)->n_mod, info->n_modules);
     if (!(*fmu = fi_fmu_open(o->fmu ? o->fmu : info->fmu, err)))
-        return -1;
+        return o->fmu ? -1 : from_log(err, o->log, "FMU");
+    if (!o->fmu && strcmp(fi_fmu_guid(*fmu), info->guid) != 0)
+        return sh_err_set(err, info->fmu, 0, "GUID %s differs from the log's %s: this is not the "
+                          "FMU the run used (fix: pass --fmu to replay against another build on "
+                          "purpose)", fi_fmu_guid(*fmu), info->guid);
     if (!(*ctl = calloc((size_t)info->n_modules, sizeof **ctl)))
         return sh_err_set(err, o->log, 0, "out of memory");
     for (int i = 0; i < info->n_modules; i++) {

@@ -77,7 +77,7 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
         return ph_profile_default(m->mod[0].type);
     const ph_profile *p = ph_profile_find(e->profile);
     if (!p)
-        sh_err_set(err, e->file, 0, "unknown physics profile \"%s\" (fix: use one of %s)",
+        sh_err_set(err, e->file, e->profile_line, "unknown physics profile \"%s\" (fix: use one of %s)",
                    e->profile, ph_profile_names());
     return p;
 }
@@ -137,8 +137,8 @@ static int check_events(run *r, sh_err *err)
             continue;
         int m = rb_model_find(r->model, ev->module);
         if (m < 0)
-            return sh_err_set(err, e->file, ev->line, "no module named %s in %s", ev->module,
-                              e->robot);
+            return sh_err_set(err, e->file, ev->line, "no module named %s in %s (fix: use a module "
+                              "name of the robot file)", ev->module, e->robot);
         const mt_type *t = mt_get(r->model->mod[m].type);
         bool conn_event = ev->kind == CS_EV_CONNECT || ev->kind == CS_EV_DISCONNECT;
         if (conn_event && (ev->connector >= t->n_conn || !t->conn[ev->connector].male)) {
@@ -146,7 +146,7 @@ static int check_events(run *r, sh_err *err)
             for (int c = 0, n = 0; c < t->n_conn; c++)
                 if (t->conn[c].male)
                     n += snprintf(males + n, sizeof males - (size_t)n, "%s%d", n ? ", " : "", c);
-            return sh_err_set(err, e->file, ev->line, "%s.%d is not a male connector of a %s module "
+            return sh_err_set(err, e->file, ev->line, "%s.%d is not a male connector of module type %s "
                               "(fix: connect and disconnect act from the male side: %s)", ev->module,
                               ev->connector, t->name, males);
         }
@@ -165,8 +165,9 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     double steps = e->comm_step / r->profile->dt;
     r->substeps = (int)lround(steps);
     if (r->substeps < 1 || fabs(steps - r->substeps) > 1e-6)
-        return sh_err_set(err, e->file, 0, "comm_step %g s is not a whole number of physics steps "
-                          "of %g s (profile %s)", e->comm_step, r->profile->dt, r->profile->name);
+        return sh_err_set(err, e->file, e->comm_step_line, "comm_step %g s is not a whole number of "
+                          "physics steps of %g s (profile %s) (fix: a multiple of %g s, e.g. 0.05)",
+                          e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
     if (!(r->fmu = fi_fmu_open(e->fmu, err)))
         return -1;

@@ -1,0 +1,140 @@
+/* cs_log: framing and array-count checks of LCM run logs. */
+#include "cs_log.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#define LCM_MAGIC 0xEDA1DA01u
+#define HEADER_BYTES 28 /* magic, event number, timestamp, channel and data lengths */
+
+static uint64_t be(const uint8_t *p, int n)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < n; i++)
+        v = v << 8 | p[i];
+    return v;
+}
+
+static int check_channel(const char *path, long long num, long pos, const char *ch, int len,
+                         sh_err *err)
+{
+    for (int i = 0; i < len; i++)
+        if (!isgraph((unsigned char)ch[i]))
+            return sh_err_set(err, path, 0, "event %lld at byte %ld: the channel name has a "
+                              "non-printable byte: the log is corrupt " CS_LOG_FIX, num, pos);
+    return 0;
+}
+
+/* One event header at `pos`; advances *pos past the event. */
+static int check_event(FILE *f, const char *path, long size, long *pos, long long num,
+                       int64_t *last_ts, sh_err *err)
+{
+    uint8_t h[HEADER_BYTES];
+    char ch[CS_LOG_MAX_CHANNEL];
+    if (size - *pos < HEADER_BYTES || fread(h, 1, HEADER_BYTES, f) != HEADER_BYTES)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld: the file ends inside the event "
+                          "header: the log is truncated (fix: use a complete run.lcmlog)", num, *pos);
+    if (be(h, 4) != LCM_MAGIC)
+        return sh_err_set(err, path, 0, "byte %ld: no LCM event starts here (0x%08llx instead of "
+                          "the magic 0x%08x): %s", *pos, (unsigned long long)be(h, 4), LCM_MAGIC,
+                          num ? "the log is corrupt " CS_LOG_FIX : "not an LCM log (fix: give the run.lcmlog of a run)");
+    long long eventnum = (long long)be(h + 4, 8);
+    int64_t ts = (int64_t)be(h + 12, 8);
+    int32_t chlen = (int32_t)be(h + 20, 4), dlen = (int32_t)be(h + 24, 4);
+    if (eventnum != num)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld is numbered %lld: the log is "
+                          "corrupt " CS_LOG_FIX, num, *pos, eventnum);
+    if (ts < *last_ts)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld: timestamp %lld us is before the "
+                          "previous event's %lld us: the log is corrupt " CS_LOG_FIX, num, *pos, (long long)ts,
+                          (long long)*last_ts);
+    if (chlen < 1 || chlen > CS_LOG_MAX_CHANNEL)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld: channel name length %d is not "
+                          "in [1, %d]: the log is corrupt " CS_LOG_FIX, num, *pos, chlen, CS_LOG_MAX_CHANNEL);
+    if (dlen < 0 || dlen > CS_LOG_MAX_DATA)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld: data length %d is not in "
+                          "[0, %d]: the log is corrupt " CS_LOG_FIX, num, *pos, dlen, CS_LOG_MAX_DATA);
+    long end = *pos + HEADER_BYTES + chlen + dlen;
+    if (end > size)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld: its %d bytes of data run past the "
+                          "end of the file (%ld bytes): the log is truncated (fix: use a complete "
+                          "run.lcmlog)", num, *pos, dlen, size);
+    if (fread(ch, 1, (size_t)chlen, f) != (size_t)chlen || fseek(f, end, SEEK_SET) != 0)
+        return sh_err_set(err, path, 0, "event %lld at byte %ld cannot be read", num, *pos);
+    if (check_channel(path, num, *pos, ch, chlen, err))
+        return -1;
+    *last_ts = ts;
+    *pos = end;
+    return 0;
+}
+
+int cs_log_check(const char *path, sh_err *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sh_err_set(err, path, 0, "cannot open the log: %s (fix: give the run.lcmlog of a "
+                          "run)", strerror(errno));
+    long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+    int rc = size < 0 || fseek(f, 0, SEEK_SET) != 0
+                 ? sh_err_set(err, path, 0, "cannot read the log (fix: give a regular file)")
+             : size == 0 ? sh_err_set(err, path, 0, "the log is empty (fix: give the run.lcmlog "
+                                      "of a run)")
+                         : 0;
+    long pos = 0;
+    int64_t last_ts = 0;
+    for (long long num = 0; rc == 0 && pos < size; num++)
+        rc = check_event(f, path, size, &pos, num, &last_ts, err);
+    fclose(f);
+    return rc;
+}
+
+/* ---- array counts ------------------------------------------------------- */
+
+/* Skips n LCM strings (int32 length including the NUL, then the bytes). */
+static int skip_strings(const uint8_t *d, int len, int *pos, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (len - *pos < 4)
+            return -1;
+        int32_t l = (int32_t)be(d + *pos, 4);
+        if (l < 0 || l > len - *pos - 4)
+            return -1;
+        *pos += 4 + l;
+    }
+    return 0;
+}
+
+/* Byte offset of the one int32 count that feeds an allocation, or -1 if
+ * the type has none (fixed or small counts decode safely). */
+static int count_offset(const char *channel, const uint8_t *d, int len)
+{
+    int pos = 8; /* the type hash */
+    if (strcmp(channel, "JOINTS") == 0)
+        return pos + 8;
+    if (strcmp(channel, "POSES") == 0)
+        return pos + 8 + 24;
+    if (strcmp(channel, "REWARD") == 0)
+        return pos + 8 + 4 + 8 + 8 + 24;
+    if (strcmp(channel, "RUN_INFO") == 0)
+        return skip_strings(d, len, &pos, 4) ? len : pos + 8 + 8 + 8 + 4;
+    return -1;
+}
+
+int cs_log_counts_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
+                     int len, sh_err *err)
+{
+    int at = count_offset(channel, data, len);
+    if (at < 0)
+        return 0;
+    if (at > len - 4)
+        return sh_err_set(err, path, 0, "event %lld on channel %s is too short to decode: the log "
+                          "is corrupt " CS_LOG_FIX, (long long)eventnum, channel);
+    int32_t n = (int32_t)be(data + at, 4);
+    if (n < 0 || n > CS_LOG_MAX_COUNT)
+        return sh_err_set(err, path, 0, "event %lld on channel %s counts %d modules, not in "
+                          "[0, %d]: the log is corrupt " CS_LOG_FIX, (long long)eventnum, channel, (int)n,
+                          CS_LOG_MAX_COUNT);
+    return 0;
+}

@@ -1,0 +1,2 @@
+robot: robots/atron-crawler.yaml
+fmu: robots/atron-crawler.yaml

@@ -1,0 +1,1 @@
+fmu: build/fmus/atron_basic.fmu

@@ -1,0 +1,2 @@
+robot: tests/bad_inputs/robots/overlapping.yaml
+fmu: build/fmus/atron_basic.fmu

@@ -1,0 +1,4 @@
+name: t
+modules:
+  - {name: a, type: atron, pos: [0, 0, 0]}
+name: u

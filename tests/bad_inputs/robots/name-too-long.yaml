@@ -1,0 +1,3 @@
+name: t
+modules:
+  - {name: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa, type: atron, pos: [0, 0, 0]}

@@ -1,0 +1,3 @@
+name: t
+modules:
+  - {name: a.b, type: atron, pos: [0, 0, 0]}

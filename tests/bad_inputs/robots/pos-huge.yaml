@@ -1,0 +1,3 @@
+name: t
+modules:
+  - {name: a, type: atron, pos: [1e300, 0, 0]}

@@ -1,0 +1,3 @@
+name: t
+modules:
+  - {name: a, type: atron, pos: [0, 0, .nan]}
