@@ -1,5 +1,6 @@
 /* fi_fmu: checked FMU archive loading (libzip, expat, dlopen). */
 #include "fi_fmu.h"
+#include "fi_elf.h"
 
 #include <ctype.h>
 #include <stdbool.h>
@@ -52,17 +53,25 @@ static bool safe_name(const char *n)
 /* Unix file-type bits as stored in zip external attributes (POSIX values). */
 enum { MODE_TYPE = 0170000, MODE_FILE = 0100000, MODE_DIR = 0040000 };
 
-/* Refuses links, devices, pipes: only plain files and folders may be in it. */
-static bool plain_entry(zip_t *z, zip_uint64_t i)
+/* NULL for a plain file or folder; else what the entry is (a link, a
+ * device, a pipe: none may be in an FMU). */
+static const char *special_entry(zip_t *z, zip_uint64_t i)
 {
     zip_uint8_t opsys;
     zip_uint32_t attr;
     if (zip_file_get_external_attributes(z, i, 0, &opsys, &attr) != 0)
-        return false;
+        return "unreadable";
     if (opsys != ZIP_OPSYS_UNIX)
-        return true; /* DOS attributes carry no file type */
-    unsigned mode = (attr >> 16) & MODE_TYPE;
-    return mode == 0 || mode == MODE_FILE || mode == MODE_DIR;
+        return NULL; /* DOS attributes carry no file type */
+    switch ((attr >> 16) & MODE_TYPE) {
+    case 0: case MODE_FILE: case MODE_DIR: return NULL;
+    case 0120000: return "a symbolic link";
+    case 0020000: return "a character device";
+    case 0060000: return "a block device";
+    case 0010000: return "a named pipe";
+    case 0140000: return "a socket";
+    default: return "of an unknown file type";
+    }
 }
 
 static int check_entries(zip_t *z, const char *path, sh_err *err)
@@ -80,26 +89,37 @@ static int check_entries(zip_t *z, const char *path, sh_err *err)
         if (!safe_name(st.name))
             return sh_err_set(err, path, 0, "unsafe entry \"%s\": entries must be relative paths "
                               "without \"..\" (fix: rebuild the FMU)", st.name);
-        if (!plain_entry(z, (zip_uint64_t)i))
-            return sh_err_set(err, path, 0, "entry \"%s\" is a link or special file; only files and "
-                              "folders are accepted", st.name);
+        const char *special = special_entry(z, (zip_uint64_t)i);
+        if (special)
+            return sh_err_set(err, path, 0, "entry \"%s\" is %s; only files and folders are "
+                              "accepted (fix: rebuild the FMU)", st.name, special);
         for (zip_int64_t j = 0; j < i; j++)
             if (strcmp(zip_get_name(z, (zip_uint64_t)j, 0), st.name) == 0)
-                return sh_err_set(err, path, 0, "duplicate entry \"%s\"", st.name);
-        total += (st.valid & ZIP_STAT_SIZE) ? st.size : 0;
-        if (total > FI_MAX_UNPACKED)
-            return sh_err_set(err, path, 0, "archive expands beyond %u MiB at entry \"%s\"",
+                return sh_err_set(err, path, 0, "duplicate entry \"%s\": which one would be used "
+                                  "is ambiguous (fix: rebuild the FMU)", st.name);
+        if (!(st.valid & ZIP_STAT_SIZE))
+            return sh_err_set(err, path, 0, "entry \"%s\" has no size", st.name);
+        total += st.size;
+        if (st.size > FI_MAX_UNPACKED || total > FI_MAX_UNPACKED)
+            return sh_err_set(err, path, 0, "archive expands beyond %u MiB at entry \"%s\" "
+                              "(fix: an FMU this large is not a controller of this project)",
                               FI_MAX_UNPACKED >> 20, st.name);
     }
     return 0;
 }
 
 /* Reads a whole entry into a fresh, NUL-terminated buffer. */
-static char *read_entry(zip_t *z, const char *path, const char *name, size_t *len, sh_err *err)
+static char *read_entry(zip_t *z, const char *path, const char *name, zip_uint64_t max,
+                        size_t *len, sh_err *err)
 {
     zip_stat_t st;
     if (zip_stat(z, name, 0, &st) != 0) {
         sh_err_set(err, path, 0, "there is no entry \"%s\" in the archive", name);
+        return NULL;
+    }
+    if (st.size > max) {
+        sh_err_set(err, path, 0, "entry \"%s\" has %llu bytes, more than the %llu accepted",
+                   name, (unsigned long long)st.size, (unsigned long long)max);
         return NULL;
     }
     zip_file_t *zf = zip_fopen(z, name, 0);
@@ -267,29 +287,79 @@ static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err
 
 /* ---- the binary -------------------------------------------------------- */
 
+/* Every FMI 2.0 CS function, in fi_api's order. */
+#define FI_FUNCTIONS(X)                                                                      \
+    X(GetTypesPlatform) X(GetVersion) X(SetDebugLogging) X(Instantiate) X(FreeInstance)      \
+    X(SetupExperiment) X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate)     \
+    X(Reset) X(GetReal) X(GetInteger) X(GetBoolean) X(GetString) X(SetReal) X(SetInteger)    \
+    X(SetBoolean) X(SetString) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)                 \
+    X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)                    \
+    X(GetDirectionalDerivative) X(SetRealInputDerivatives) X(GetRealOutputDerivatives)       \
+    X(DoStep) X(CancelStep) X(GetStatus) X(GetRealStatus) X(GetIntegerStatus)                \
+    X(GetBooleanStatus) X(GetStringStatus)
+
+static const char *const fi_function_names[] = {
+#define FI_NAME(fn) "fmi2" #fn,
+    FI_FUNCTIONS(FI_NAME)
+#undef FI_NAME
+};
+
+#define BIN_DIR "binaries/linux64/"
+
+/* Only BIN_DIR<modelIdentifier>.so is ever loaded: any other shared
+ * object there means the binary and the description disagree. */
+static int check_binaries(zip_t *z, const fi_fmu *f, sh_err *err)
+{
+    zip_int64_t n = zip_get_num_entries(z, 0);
+    size_t pre = strlen(BIN_DIR), id = strlen(f->identifier);
+    for (zip_int64_t i = 0; i < n; i++) {
+        const char *name = zip_get_name(z, (zip_uint64_t)i, 0);
+        size_t len = name ? strlen(name) : 0;
+        if (len < pre + 4 || strncmp(name, BIN_DIR, pre) != 0 || strchr(name + pre, '/') ||
+            strcmp(name + len - 3, ".so") != 0)
+            continue;
+        if (len - pre - 3 != id || strncmp(name + pre, f->identifier, id) != 0)
+            return sh_err_set(err, f->path, 0, "binary \"%s\" does not match modelIdentifier "
+                              "\"%s\" (fix: the binary must be " BIN_DIR "%s.so)", name,
+                              f->identifier, f->identifier);
+    }
+    return 0;
+}
+
+/* The binary's bytes, its exports checked (fi_elf.h): nothing is written
+ * or loaded yet. */
+static uint8_t *read_binary(zip_t *z, const fi_fmu *f, char *entry, size_t n, size_t *len,
+                            sh_err *err)
+{
+    snprintf(entry, n, BIN_DIR "%s.so", f->identifier);
+    zip_stat_t st;
+    if (zip_stat(z, entry, 0, &st) != 0) {
+        sh_err_set(err, f->path, 0, "no binary \"%s\" for modelIdentifier \"%s\" (fix: build the "
+                   "FMU for linux64)", entry, f->identifier);
+        return NULL;
+    }
+    uint8_t *bytes = (uint8_t *)read_entry(z, f->path, entry, FI_MAX_UNPACKED, len, err);
+    if (bytes && fi_elf_check(bytes, *len, f->path, entry, fi_function_names,
+                              sizeof fi_function_names / sizeof *fi_function_names, err)) {
+        free(bytes);
+        return NULL;
+    }
+    return bytes;
+}
+
 /* Writes the binary to a private folder, loads it, and removes the file at
  * once: the mapping stays valid and nothing is left behind. */
-static int load_binary(fi_fmu *f, zip_t *z, sh_err *err)
+static int load_binary(fi_fmu *f, const uint8_t *bytes, size_t len, const char *entry, sh_err *err)
 {
-    char entry[200];
-    snprintf(entry, sizeof entry, "binaries/linux64/%s.so", f->identifier);
-    size_t len;
-    char *bytes = read_entry(z, f->path, entry, &len, err);
-    if (!bytes)
-        return sh_err_set(err, f->path, 0, "no binary \"%s\" for modelIdentifier \"%s\" "
-                          "(fix: build the FMU for linux64)", entry, f->identifier);
     const char *tmp = getenv("TMPDIR");
     char dir[512], so[700];
     snprintf(dir, sizeof dir, "%s/gaitlearn-fmu-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(dir)) {
-        free(bytes);
+    if (!mkdtemp(dir))
         return sh_err_set(err, f->path, 0, "cannot create a temporary folder in %s", dir);
-    }
     snprintf(so, sizeof so, "%s/%s.so", dir, f->identifier);
     FILE *out = fopen(so, "wb");
     bool ok = out && fwrite(bytes, 1, len, out) == len;
     ok = (out && fclose(out) == 0) && ok;
-    free(bytes);
     f->so = ok ? dlopen(so, RTLD_NOW | RTLD_LOCAL) : NULL;
     const char *why = f->so ? NULL : (ok ? dlerror() : "cannot write the temporary copy");
     unlink(so);
@@ -301,24 +371,13 @@ static int load_binary(fi_fmu *f, zip_t *z, sh_err *err)
 
 static int resolve(fi_fmu *f, sh_err *err)
 {
+    /* fi_elf_check saw every name; dlsym failing now means a damaged binary. */
 #define RESOLVE(fn)                                                                       \
-    do {                                                                                  \
-        *(void **)&f->api.fn = dlsym(f->so, "fmi2" #fn);                                  \
-        if (!f->api.fn)                                                                   \
-            return sh_err_set(err, f->path, 0, "binary lacks the function fmi2" #fn       \
-                              " (every FMI 2.0 CS function must exist)");                 \
-    } while (0)
-    RESOLVE(GetTypesPlatform); RESOLVE(GetVersion); RESOLVE(SetDebugLogging);
-    RESOLVE(Instantiate); RESOLVE(FreeInstance); RESOLVE(SetupExperiment);
-    RESOLVE(EnterInitializationMode); RESOLVE(ExitInitializationMode); RESOLVE(Terminate);
-    RESOLVE(Reset); RESOLVE(GetReal); RESOLVE(GetInteger); RESOLVE(GetBoolean);
-    RESOLVE(GetString); RESOLVE(SetReal); RESOLVE(SetInteger); RESOLVE(SetBoolean);
-    RESOLVE(SetString); RESOLVE(GetFMUstate); RESOLVE(SetFMUstate); RESOLVE(FreeFMUstate);
-    RESOLVE(SerializedFMUstateSize); RESOLVE(SerializeFMUstate); RESOLVE(DeSerializeFMUstate);
-    RESOLVE(GetDirectionalDerivative); RESOLVE(SetRealInputDerivatives);
-    RESOLVE(GetRealOutputDerivatives); RESOLVE(DoStep); RESOLVE(CancelStep); RESOLVE(GetStatus);
-    RESOLVE(GetRealStatus); RESOLVE(GetIntegerStatus); RESOLVE(GetBooleanStatus);
-    RESOLVE(GetStringStatus);
+    *(void **)&f->api.fn = dlsym(f->so, "fmi2" #fn);                                      \
+    if (!f->api.fn)                                                                       \
+        return sh_err_set(err, f->path, 0, "binary lacks the function fmi2" #fn            \
+                          " (every FMI 2.0 CS function must exist)");
+    FI_FUNCTIONS(RESOLVE)
 #undef RESOLVE
     if (strcmp(f->api.GetVersion(), "2.0") != 0)
         return sh_err_set(err, f->path, 0, "binary reports FMI version \"%s\", expected \"2.0\"",
@@ -326,14 +385,45 @@ static int resolve(fi_fmu *f, sh_err *err)
     return 0;
 }
 
-fi_fmu *fi_fmu_open(const char *path, sh_err *err)
+/* Every check, then (if `load`) the binary is extracted and loaded. */
+static fi_fmu *from_zip(zip_t *z, const char *path, bool load, sh_err *err)
 {
     fi_fmu *f = calloc(1, sizeof *f);
     if (!f) {
+        zip_discard(z);
         sh_err_set(err, path, 0, "out of memory");
         return NULL;
     }
     snprintf(f->path, sizeof f->path, "%s", path);
+    size_t len = 0, bin_len = 0;
+    char *xml = NULL, entry[200];
+    uint8_t *bin = NULL;
+    int rc = check_entries(z, path, err);
+    if (rc == 0)
+        rc = (xml = read_entry(z, path, "modelDescription.xml", FI_MAX_DESCRIPTION, &len, err))
+                 ? 0 : -1;
+    if (rc == 0)
+        rc = parse_description(f, xml, len, err);
+    if (rc == 0)
+        rc = check_binaries(z, f, err);
+    if (rc == 0)
+        rc = (bin = read_binary(z, f, entry, sizeof entry, &bin_len, err)) ? 0 : -1;
+    if (rc == 0 && load)
+        rc = load_binary(f, bin, bin_len, entry, err);
+    if (rc == 0 && load)
+        rc = resolve(f, err);
+    free(xml);
+    free(bin);
+    zip_discard(z);
+    if (rc != 0) {
+        fi_fmu_close(f);
+        return NULL;
+    }
+    return f;
+}
+
+static fi_fmu *open_path(const char *path, bool load, sh_err *err)
+{
     int zerr = 0;
     zip_t *z = zip_open(path, ZIP_RDONLY, &zerr);
     if (!z) {
@@ -342,27 +432,35 @@ fi_fmu *fi_fmu_open(const char *path, sh_err *err)
         sh_err_set(err, path, 0, "cannot open the FMU archive: %s (fix: give the path of a .fmu "
                    "file, e.g. build/fmus/atron_basic.fmu)", zip_error_strerror(&ze));
         zip_error_fini(&ze);
-        free(f);
         return NULL;
     }
-    size_t len = 0;
-    char *xml = NULL;
-    int rc = check_entries(z, path, err);
-    if (rc == 0)
-        rc = (xml = read_entry(z, path, "modelDescription.xml", &len, err)) ? 0 : -1;
-    if (rc == 0)
-        rc = parse_description(f, xml, len, err);
-    if (rc == 0)
-        rc = load_binary(f, z, err);
-    if (rc == 0)
-        rc = resolve(f, err);
-    free(xml);
-    zip_discard(z);
-    if (rc != 0) {
-        fi_fmu_close(f);
+    return from_zip(z, path, load, err);
+}
+
+fi_fmu *fi_fmu_open(const char *path, sh_err *err)
+{
+    return open_path(path, true, err);
+}
+
+fi_fmu *fi_fmu_inspect(const char *path, sh_err *err)
+{
+    return open_path(path, false, err);
+}
+
+fi_fmu *fi_fmu_inspect_buffer(const void *data, size_t len, const char *label, sh_err *err)
+{
+    zip_error_t ze;
+    zip_error_init(&ze);
+    zip_source_t *src = zip_source_buffer_create(data, len, 0, &ze);
+    zip_t *z = src ? zip_open_from_source(src, ZIP_RDONLY, &ze) : NULL;
+    if (!z) {
+        sh_err_set(err, label, 0, "cannot open the FMU archive: %s", zip_error_strerror(&ze));
+        zip_source_free(src);
+        zip_error_fini(&ze);
         return NULL;
     }
-    return f;
+    zip_error_fini(&ze);
+    return from_zip(z, label, false, err);
 }
 
 void fi_fmu_close(fi_fmu *f)
@@ -429,6 +527,10 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 
 fi_inst *fi_inst_new(const fi_fmu *f, const char *name, sh_err *err)
 {
+    if (!f->so) {
+        sh_err_set(err, f->path, 0, "the FMU was only inspected, not loaded (fix: use fi_fmu_open)");
+        return NULL;
+    }
     fi_inst *in = calloc(1, sizeof *in);
     if (!in) {
         sh_err_set(err, f->path, 0, "out of memory");

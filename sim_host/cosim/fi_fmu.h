@@ -1,13 +1,15 @@
 /* fi_fmu: loading FMI 2.0 Co-Simulation FMUs into the host.
  *
  * An FMU archive is untrusted input until proven otherwise: before anything
- * is extracted, every entry is checked (no absolute path, no "..", no link
- * or device, bounded size, no duplicate), modelDescription.xml is read with
- * expat, and the binary must be binaries/linux64/<modelIdentifier>.so.  Only
- * that binary is extracted, into a private temporary folder, and loaded;
- * every fmi2* function must resolve.  An opened fi_fmu is immutable; any
- * number of instances may be made from it.  (The FMU's code then runs in
- * this process, as in every FMI importer.) */
+ * is extracted, every entry is checked (no absolute path, no "..", no link,
+ * device or pipe, bounded size, no duplicate), modelDescription.xml is read
+ * with expat, the only shared object in binaries/linux64 must be
+ * <modelIdentifier>.so, and its ELF dynamic symbols must define every fmi2*
+ * function (fi_elf.h), all read from memory.  Only then is that binary
+ * extracted, into a private temporary folder, and loaded.  An opened fi_fmu
+ * is immutable; any number of instances may be made from it.  (The FMU's
+ * code then runs in this process, as in every FMI importer; a GUID that
+ * the binary does not know is refused by its fmi2Instantiate.) */
 #ifndef FI_FMU_H
 #define FI_FMU_H
 
@@ -19,6 +21,7 @@
 
 #define FI_MAX_ENTRIES 4096
 #define FI_MAX_UNPACKED (256u << 20) /* bytes, all entries together */
+#define FI_MAX_DESCRIPTION (16u << 20) /* bytes of modelDescription.xml */
 
 typedef enum { FI_REAL = 'R', FI_INTEGER = 'I', FI_BOOLEAN = 'B', FI_STRING = 'S' } fi_type;
 
@@ -32,6 +35,11 @@ typedef struct {
 typedef struct fi_fmu fi_fmu;
 
 fi_fmu *fi_fmu_open(const char *path, sh_err *err);
+/* Every check of fi_fmu_open, nothing extracted or loaded: the description
+ * can be read, instances cannot be made. */
+fi_fmu *fi_fmu_inspect(const char *path, sh_err *err);
+/* The same for an archive in memory; `label` names it in messages. */
+fi_fmu *fi_fmu_inspect_buffer(const void *data, size_t len, const char *label, sh_err *err);
 void fi_fmu_close(fi_fmu *f);
 
 const char *fi_fmu_path(const fi_fmu *f);

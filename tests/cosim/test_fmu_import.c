@@ -111,11 +111,18 @@ static void extra_link(zip_t *z)
     zip_file_set_external_attributes(z, (zip_uint64_t)i, 0, ZIP_OPSYS_UNIX, (zip_uint32_t)(0120777) << 16 /* symlink */);
 }
 
+static void extra_fifo(zip_t *z)
+{
+    zip_int64_t i = zip_file_add(z, "resources/pipe", zip_source_buffer(z, "x", 1, 0), 0);
+    zip_file_set_external_attributes(z, (zip_uint64_t)i, 0, ZIP_OPSYS_UNIX, (zip_uint32_t)(0010644) << 16 /* FIFO */);
+}
+
 Test(fmu_import, unsafe_entries_are_refused_before_extraction)
 {
     refused(tampered("dotdot.fmu", NULL, extra_dotdot), "unsafe entry \"sources/../../evil.c\"");
     refused(tampered("absolute.fmu", NULL, extra_absolute), "unsafe entry \"/etc/evil\"");
-    refused(tampered("link.fmu", NULL, extra_link), "entry \"binaries/linux64/link.so\" is a link");
+    refused(tampered("link.fmu", NULL, extra_link), "entry \"binaries/linux64/link.so\" is a symbolic link");
+    refused(tampered("fifo.fmu", NULL, extra_fifo), "entry \"resources/pipe\" is a named pipe");
 }
 
 static void drop_binary(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
@@ -133,6 +140,20 @@ static void rename_binary(zip_t *out, const char *name, const char *data, size_t
         zip_file_add(out, "binaries/linux64/other.so", zip_source_buffer(out, copy, len, 1), 0);
         *keep = false;
     }
+}
+
+/* The real binary with its fmi2DoStep symbol renamed (same length). */
+static void drop_function(zip_t *out, const char *name, const char *data, size_t len, bool *keep)
+{
+    if (strcmp(name, "binaries/linux64/atron_basic.so") != 0)
+        return;
+    char *copy = malloc(len);
+    memcpy(copy, data, len);
+    for (size_t i = 0; i + 11 <= len; i++)
+        if (memcmp(copy + i, "fmi2DoStep", 11) == 0)
+            memcpy(copy + i, "fmi2DoStXp", 11);
+    zip_file_add(out, name, zip_source_buffer(out, copy, len, 1), 0);
+    *keep = false;
 }
 
 static char *replace(const char *s, const char *from, const char *to, size_t *len)
@@ -180,7 +201,10 @@ static void edit_xml(zip_t *out, const char *name, const char *data, size_t len,
 Test(fmu_import, inconsistent_archives_are_refused)
 {
     refused(tampered("nobin.fmu", drop_binary, NULL), "no binary \"binaries/linux64/atron_basic.so\"");
-    refused(tampered("renamed.fmu", rename_binary, NULL), "no binary \"binaries/linux64/atron_basic.so\"");
+    refused(tampered("renamed.fmu", rename_binary, NULL),
+            "binary \"binaries/linux64/other.so\" does not match modelIdentifier \"atron_basic\"");
+    refused(tampered("nofn.fmu", drop_function, NULL),
+            "binaries/linux64/atron_basic.so lacks the function fmi2DoStep");
     refused(tampered("badxml.fmu", bad_xml, NULL), "modelDescription.xml line 1:");
     xml_from = "fmiVersion=\"2.0\"";
     xml_to = "fmiVersion=\"3.0\"";
