@@ -197,6 +197,8 @@ int main(int argc, char **argv)
         return sh_check(argc, argv);
     if (strcmp(mode, "--replay") == 0)
         return cs_cli_replay(argc, argv);
+    if (strcmp(mode, "--check-fmu") == 0)
+        return cs_cli_check_fmu(argc, argv);
     if (strcmp(mode, "--help") == 0) {
         sh_usage();
         return 0;

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cs_replay.h"
+#include "fi_fmu.h"
 #include "cs_run.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
@@ -27,7 +28,8 @@ void cs_cli_usage(void)
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
           "                [--iterations N | --duration S] [--out DIR] [--quiet]\n"
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
-          "                [--set NAME=VALUE]...\n",
+          "                [--set NAME=VALUE]...\n"
+          "       sim_host --check-fmu F.fmu...\n",
           stderr);
 }
 
@@ -225,4 +227,24 @@ int cs_cli_replay(int argc, char **argv)
     printf("replay: no divergence: %ld steps, %ld learner states and %ld messages match %s\n",
            r.steps, r.states_checked, r.messages_checked, o.log);
     return 0;
+}
+
+int cs_cli_check_fmu(int argc, char **argv)
+{
+    int bad = 0;
+    for (int i = 2; i < argc; i++) {
+        sh_err err = {0};
+        fi_fmu *f = fi_fmu_inspect(argv[i], &err);
+        if (!f) {
+            fprintf(stderr, "sim_host: error: %s\n", err.msg);
+            bad = 1;
+            continue;
+        }
+        printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked, not loaded)\n",
+               argv[i], fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
+        fi_fmu_close(f);
+    }
+    if (argc < 3)
+        cs_cli_usage();
+    return argc < 3 ? 2 : bad;
 }

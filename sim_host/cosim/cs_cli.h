@@ -4,6 +4,7 @@
  *            [--iterations N | --duration S] [--out DIR] [--quiet]
  *   sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]
  *            [--set NAME=VALUE]...
+ *   sim_host --check-fmu F.fmu...   (every archive check; nothing loaded)
  *
  * Exit codes: 0 done (a replay: no divergence); 1 error or a replay that
  * diverged; 2 bad command line; 3 the trial ended early (the robot fell
@@ -13,6 +14,7 @@
 
 int cs_cli_run(int argc, char **argv);
 int cs_cli_replay(int argc, char **argv);
+int cs_cli_check_fmu(int argc, char **argv);
 void cs_cli_usage(void);
 
 #endif

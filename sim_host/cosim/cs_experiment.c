@@ -48,10 +48,13 @@ static int int_field(sh_yaml *y, yaml_node_t *map, const char *key, int lo, int 
     yaml_node_t *n = sh_yaml_get(y, map, key);
     if (!n)
         return 0;
-    int v;
-    if (sh_yaml_int(y, n, key, &v, err) || in_range(y, n, key, v, lo, hi, err))
+    double v;
+    if (sh_yaml_num(y, n, key, &v, err) || in_range(y, n, key, v, lo, hi, err))
         return -1;
-    *out = v;
+    if (v != floor(v))
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s = %g must be a whole number (fix: drop "
+                          "the fraction)", key, v);
+    *out = (int)v;
     return 0;
 }
 

@@ -114,7 +114,7 @@ static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char
     if (!rec->has_info) {
         if (strcmp(ch, "RUN_INFO") != 0)
             return sh_err_set(err, path, 0, "the first event is on channel %s, not RUN_INFO: not "
-                              "a log written by sim_host", ch);
+                              "a log written by sim_host (fix: give the run.lcmlog of a run)", ch);
         if (gaitlearn_run_info_t_decode(d, 0, n, &rec->info) < 0)
             return bad_event(ev, path, "cannot be decoded", err);
         rec->has_info = 1;
@@ -189,7 +189,8 @@ static int read_log(const char *path, recording *rec, sh_err *err)
     }
     lcm_eventlog_destroy(log);
     if (rc == 0 && !rec->has_info)
-        rc = sh_err_set(err, path, 0, "no RUN_INFO message: not a log written by sim_host");
+        rc = sh_err_set(err, path, 0, "no RUN_INFO message: not a log written by sim_host "
+                          "(fix: give the run.lcmlog of a run)");
     return rc;
 }
 

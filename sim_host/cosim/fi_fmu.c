@@ -114,7 +114,8 @@ static char *read_entry(zip_t *z, const char *path, const char *name, zip_uint64
 {
     zip_stat_t st;
     if (zip_stat(z, name, 0, &st) != 0) {
-        sh_err_set(err, path, 0, "there is no entry \"%s\" in the archive", name);
+        sh_err_set(err, path, 0, "there is no entry \"%s\" in the archive (fix: rebuild the "
+                   "FMU)", name);
         return NULL;
     }
     if (st.size > max) {
@@ -164,7 +165,7 @@ static void xml_fail(xml_ctx *x, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    sh_err_set(x->err, x->f->path, 0, "modelDescription.xml line %lu: %s",
+    sh_err_set(x->err, x->f->path, 0, "modelDescription.xml line %lu: %s (fix: rebuild the FMU)",
                (unsigned long)XML_GetCurrentLineNumber(x->p), what);
     x->failed = true;
     XML_StopParser(x->p, XML_FALSE);
@@ -266,7 +267,7 @@ static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err
     XML_SetUserData(p, &x);
     XML_SetElementHandler(p, on_start, on_end);
     if (XML_Parse(p, xml, (int)len, XML_TRUE) == XML_STATUS_ERROR && !x.failed) {
-        sh_err_set(err, f->path, 0, "modelDescription.xml line %lu: %s",
+        sh_err_set(err, f->path, 0, "modelDescription.xml line %lu: %s (fix: rebuild the FMU)",
                    (unsigned long)XML_GetCurrentLineNumber(p), XML_ErrorString(XML_GetErrorCode(p)));
         x.failed = true;
     }
@@ -274,13 +275,15 @@ static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err
     if (x.failed)
         return -1;
     if (strcmp(f->fmi_version, "2.0") != 0)
-        return sh_err_set(err, f->path, 0, "fmiVersion is \"%s\"; this host loads FMI 2.0 FMUs",
+        return sh_err_set(err, f->path, 0, "fmiVersion is \"%s\"; this host loads FMI 2.0 FMUs (fix: export "
+                          "the model as FMI 2.0)",
                           f->fmi_version);
     if (!f->has_cs)
         return sh_err_set(err, f->path, 0, "no <CoSimulation> element: this host needs a "
-                          "co-simulation FMU");
+                          "co-simulation FMU (fix: export the model for co-simulation)");
     if (!c_identifier(f->identifier))
-        return sh_err_set(err, f->path, 0, "modelIdentifier \"%s\" is not a C identifier",
+        return sh_err_set(err, f->path, 0, "modelIdentifier \"%s\" is not a C identifier (fix: "
+                          "rebuild the FMU)",
                           f->identifier);
     return 0;
 }

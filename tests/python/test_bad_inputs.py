@@ -1,0 +1,119 @@
+"""The bad-input corpus (tests/bad_inputs/manifest.toml): every malformed,
+truncated, out-of-range or tampered robot file, experiment, run log and FMU
+archive gets exactly its expected error from the real sim_host, a non-zero
+exit, and leaves no result file behind."""
+from __future__ import annotations
+
+import re
+import subprocess
+import tomllib
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+from test_cosim import SIM_HOST
+import bad_input_recipes as recipes
+
+CORPUS = ROOT / "tests" / "bad_inputs"
+MANIFEST = tomllib.loads((CORPUS / "manifest.toml").read_text())
+
+
+def run(*args, timeout=120) -> subprocess.CompletedProcess:
+    return subprocess.run([str(SIM_HOST), *map(str, args)], cwd=ROOT, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def expected(case: dict, **fields) -> str:
+    msg = case["error"]
+    for k, v in fields.items():
+        msg = msg.replace("{" + k + "}", str(v))
+    return msg
+
+
+def guid(fmu: Path) -> str:
+    xml = zipfile.ZipFile(fmu).read("modelDescription.xml").decode()
+    return re.search(r'guid="([^"]+)"', xml).group(1)
+
+
+def assert_refused(r, case, message, out: Path | None = None):
+    assert r.returncode == case.get("exit", 1), r.stdout + r.stderr
+    assert r.stderr.strip() == message
+    if out is not None:
+        assert not out.exists() or not any(out.iterdir()), f"results written: {list(out.iterdir())}"
+
+
+def cosim(tmp_path: Path, robot: str, fmu: str):
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(f"robot: {robot}\nfmu: {fmu}\niterations: 2\n")
+    out = tmp_path / "out"
+    return run("--experiment", exp, "--out", out, "--quiet"), out
+
+
+def ids(kind):
+    return [c.get("file", c.get("recipe")) for c in MANIFEST[kind]]
+
+
+def test_the_corpus_is_complete():
+    committed = {str(p.relative_to(ROOT)) for p in CORPUS.glob("*/*") if p.suffix == ".yaml"}
+    listed = {c["file"] for kind in ("robot", "experiment") for c in MANIFEST[kind]}
+    assert committed == listed, "every committed bad input has exactly one manifest entry"
+    assert set(ids("log")) == set(recipes.LOG_RECIPES) and set(ids("fmu")) == set(recipes.FMU_RECIPES)
+    assert sum(len(MANIFEST[k]) for k in ("robot", "experiment", "log", "fmu")) >= 40
+
+
+@pytest.mark.parametrize("case", MANIFEST["robot"], ids=ids("robot"))
+def test_bad_robot_file(tmp_path, case):
+    msg = expected(case, file=case["file"])
+    assert_refused(run("--check", case["file"]), case, f"error: {msg}")
+    r, out = cosim(tmp_path, case["file"], "build/fmus/atron_basic.fmu")
+    assert_refused(r, case, f"sim_host: error: {msg}", out)
+
+
+@pytest.mark.parametrize("case", MANIFEST["experiment"], ids=ids("experiment"))
+def test_bad_experiment_file(tmp_path, case):
+    out = tmp_path / "out"
+    r = run("--experiment", case["file"], "--out", out, "--quiet")
+    first = r.stderr.splitlines()[0] if r.stderr else ""
+    assert r.returncode == case.get("exit", 1), r.stderr
+    assert first == f"sim_host: error: {expected(case, file=case['file'])}"
+    assert not out.exists() or not any(out.iterdir())
+
+
+@pytest.fixture(scope="module")
+def base_log(tmp_path_factory) -> Path:
+    """A real two-iteration crawler run: the source of the damaged logs."""
+    tmp = tmp_path_factory.mktemp("base")
+    exp = tmp / "exp.yaml"
+    exp.write_text("robot: robots/atron-crawler.yaml\nfmu: build/fmus/atron_basic.fmu\n"
+                   "iterations: 2\nposes_every: 0\n")
+    r = run("--experiment", exp, "--out", tmp / "run", "--quiet")
+    assert r.returncode == 0, r.stderr
+    return tmp / "run" / "run.lcmlog"
+
+
+@pytest.mark.parametrize("case", MANIFEST["log"], ids=ids("log"))
+def test_bad_log(tmp_path, base_log, case):
+    data, fields = recipes.LOG_RECIPES[case["recipe"]](base_log.read_bytes(), recipes.events(base_log))
+    log = tmp_path / f"{case['recipe']}.lcmlog"
+    log.write_bytes(data)
+    fields.update(file=log, guid=guid(ROOT / "build/fmus/atron_basic.fmu"),
+                  other_guid=guid(ROOT / "build/fmus/atron_gait_table.fmu"))
+    r = run("--replay", log)
+    assert_refused(r, case, f"sim_host: error: {expected(case, **fields)}")
+    assert [p.name for p in tmp_path.iterdir()] == [log.name], "replay wrote files"
+
+
+@pytest.mark.parametrize("case", MANIFEST["fmu"], ids=ids("fmu"))
+def test_tampered_fmu(tmp_path, case):
+    fmu = tmp_path / f"{case['recipe']}.fmu"
+    recipes.FMU_RECIPES[case["recipe"]](fmu)
+    msg = f"sim_host: error: {expected(case, file=fmu, guid=guid(recipes.SOURCE_FMU))}"
+    r, out = cosim(tmp_path, "robots/atron-crawler.yaml", fmu)
+    assert_refused(r, case, msg, out)
+    check = run("--check-fmu", fmu)
+    if case.get("inspect_ok"):
+        assert check.returncode == 0 and check.stdout.startswith(f"ok: {fmu}: ")
+    else:
+        assert_refused(check, case, msg)
