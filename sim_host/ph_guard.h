@@ -14,7 +14,8 @@
  * world's implementation is therefore kept, never used or freed again, on
  * a per-thread list (ph_guard_quarantine): about 66 KB per failed trial
  * for the snake (measured with LeakSanitizer), bounded by the number of
- * physics failures.
+ * physics failures; the interrupted step's 80 bytes of job records are
+ * unreachable (lost with its stack frame).
  * The jump target is per thread, as ODE's handlers run in the thread that
  * raised the error.  dMessage (ODE's warnings, e.g. an LCP solver that
  * did not converge; they return) goes to stderr, at most PH_GUARD_WARNINGS

@@ -10,6 +10,7 @@ APT_PACKAGES=(
   libode-dev libccd-dev liblcm-dev liblcm-bin libglib2.0-dev
   libcriterion-dev libexpat1-dev libzip-dev libyaml-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi
+  clang libclang-rt-14-dev
   python3-venv
   openjdk-17-jdk-headless maven
 )

@@ -90,51 +90,103 @@ int cs_log_check(const char *path, sh_err *err)
     return rc;
 }
 
-/* ---- array counts ------------------------------------------------------- */
+/* ---- message layouts ---------------------------------------------------- */
 
-/* Skips n LCM strings (int32 length including the NUL, then the bytes). */
-static int skip_strings(const uint8_t *d, int len, int *pos, int n)
+/* The encoding of each type of lcm_types/ after its 8-byte hash: b, s, i, l
+ * are 1, 2, 4, 8 bytes; S an LCM string (int32 length including a final
+ * NUL); N, n, c an int32, int16, int8 count followed by its element in
+ * parentheses; = the same element count again (a second array sized by the
+ * same field).  A message must have exactly this layout, end included. */
+static const struct {
+    const char *channel, *type, *layout;
+} layouts[] = {
+    {"RUN_INFO", "run_info_t", "SSSSllliN(S)"},
+    {"EVENT", "event_t", "lbiS"},
+    {"JOINTS", "joints_t", "lN(i)"},
+    {"LEARNER", "learner_state_t", "liin(s)n(l)"},
+    {"INPUT", "module_input_t", "libiliiiiiiii"},
+    {"NEIGHBOUR", "neighbour_msg_t", "llibibib"},
+    {"POSES", "poses_t", "llllN(ic(lll)=(llll)c(l))"},
+    {"REWARD", "reward_t", "lilllllN(b)"},
+};
+
+static const char *group_end(const char *s)
 {
-    for (int i = 0; i < n; i++) {
-        if (len - *pos < 4)
+    for (int depth = 0;; s++)
+        if (*s == '(')
+            depth++;
+        else if (*s == ')' && --depth == 0)
+            return s;
+}
+
+static int fixed_width(char op)
+{
+    return op == 'b' ? 1 : op == 's' ? 2 : op == 'i' ? 4 : op == 'l' ? 8 : 0;
+}
+
+static int count_width(char op)
+{
+    return op == 'N' ? 4 : op == 'n' ? 2 : op == 'c' ? 1 : 0;
+}
+
+/* Walks the layout [s, e) over d from *pos: 0 if the bytes fit it. */
+static int walk(const char *s, const char *e, const uint8_t *d, int len, int *pos)
+{
+    long last = 0;
+    while (s < e) {
+        char op = *s++;
+        int w = fixed_width(op), cw = count_width(op);
+        if (w) {
+            if (len - *pos < w)
+                return -1;
+            *pos += w;
+            continue;
+        }
+        if (op == 'S') {
+            if (len - *pos < 4)
+                return -1;
+            int32_t l = (int32_t)(uint32_t)be(d + *pos, 4);
+            *pos += 4;
+            if (l < 1 || l > len - *pos || d[*pos + l - 1] != 0)
+                return -1;
+            *pos += l;
+            continue;
+        }
+        long n = last;
+        if (cw) {
+            if (len - *pos < cw)
+                return -1;
+            uint64_t u = be(d + *pos, cw);
+            n = cw == 4 ? (int32_t)(uint32_t)u : cw == 2 ? (int16_t)(uint16_t)u : (int8_t)(uint8_t)u;
+            *pos += cw;
+            if (n < 0 || n > CS_LOG_MAX_COUNT)
+                return -1;
+            last = n;
+        } else if (op != '=') {
             return -1;
-        int32_t l = (int32_t)be(d + *pos, 4);
-        if (l < 0 || l > len - *pos - 4)
-            return -1;
-        *pos += 4 + l;
+        }
+        const char *ge = group_end(s);
+        for (long k = 0; k < n; k++)
+            if (walk(s + 1, ge, d, len, pos))
+                return -1;
+        s = ge + 1;
     }
     return 0;
 }
 
-/* Byte offset of the one int32 count that feeds an allocation, or -1 if
- * the type has none (fixed or small counts decode safely). */
-static int count_offset(const char *channel, const uint8_t *d, int len)
+int cs_log_message_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
+                      int len, sh_err *err)
 {
-    int pos = 8; /* the type hash */
-    if (strcmp(channel, "JOINTS") == 0)
-        return pos + 8;
-    if (strcmp(channel, "POSES") == 0)
-        return pos + 8 + 24;
-    if (strcmp(channel, "REWARD") == 0)
-        return pos + 8 + 4 + 8 + 8 + 24;
-    if (strcmp(channel, "RUN_INFO") == 0)
-        return skip_strings(d, len, &pos, 4) ? len : pos + 8 + 8 + 8 + 4;
-    return -1;
-}
-
-int cs_log_counts_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
-                     int len, sh_err *err)
-{
-    int at = count_offset(channel, data, len);
-    if (at < 0)
+    for (size_t i = 0; i < sizeof layouts / sizeof *layouts; i++) {
+        if (strcmp(channel, layouts[i].channel) != 0)
+            continue;
+        const char *l = layouts[i].layout;
+        int pos = 8;
+        if (len < 8 || walk(l, l + strlen(l), data, len, &pos) || pos != len)
+            return sh_err_set(err, path, 0, "event %lld on channel %s is not a well-formed %s: the "
+                              "log is corrupt " CS_LOG_FIX, (long long)eventnum, channel,
+                              layouts[i].type);
         return 0;
-    if (at > len - 4)
-        return sh_err_set(err, path, 0, "event %lld on channel %s is too short to decode: the log "
-                          "is corrupt " CS_LOG_FIX, (long long)eventnum, channel);
-    int32_t n = (int32_t)be(data + at, 4);
-    if (n < 0 || n > CS_LOG_MAX_COUNT)
-        return sh_err_set(err, path, 0, "event %lld on channel %s counts %d modules, not in "
-                          "[0, %d]: the log is corrupt " CS_LOG_FIX, (long long)eventnum, channel, (int)n,
-                          CS_LOG_MAX_COUNT);
+    }
     return 0;
 }

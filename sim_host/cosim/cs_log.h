@@ -11,9 +11,11 @@
  *     CS_LOG_MAX_CHANNEL printable characters, a data length of at most
  *     CS_LOG_MAX_DATA that ends inside the file, timestamps that never go
  *     back; the log must end exactly after its last event;
- *   - cs_log_counts_ok checks, before a message is decoded, that every
- *     array count of the project's types that feeds an allocation is in
- *     [0, CS_LOG_MAX_COUNT].
+ *   - cs_log_message_ok checks, before a message is decoded, that its bytes
+ *     have exactly the layout of its channel's type: every string ends in
+ *     its NUL, every array count is in [0, CS_LOG_MAX_COUNT] and fits the
+ *     bytes there are.  The generated decoders then cannot fail half-way
+ *     (which leaks what they allocated) nor read past a string.
  * Each error names the byte or event and what is wrong. */
 #ifndef CS_LOG_H
 #define CS_LOG_H
@@ -30,8 +32,8 @@
 
 int cs_log_check(const char *path, sh_err *err);
 /* 0 if `data` (one message on `channel`) may be handed to its decoder;
- * unknown channels are not decoded, so they pass. */
-int cs_log_counts_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
-                     int len, sh_err *err);
+ * channels of no project type are not decoded, so they pass. */
+int cs_log_message_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
+                      int len, sh_err *err);
 
 #endif

@@ -109,7 +109,7 @@ static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char
     const char *ch = ev->channel;
     void *d = ev->data;
     int n = ev->datalen;
-    if (cs_log_counts_ok(path, ev->eventnum, ch, d, n, err))
+    if (cs_log_message_ok(path, ev->eventnum, ch, d, n, err))
         return -1;
     if (!rec->has_info) {
         if (strcmp(ch, "RUN_INFO") != 0)

@@ -450,6 +450,24 @@ fi_fmu *fi_fmu_inspect(const char *path, sh_err *err)
     return open_path(path, false, err);
 }
 
+fi_fmu *fi_fmu_from_description(const char *xml, size_t len, const char *label, sh_err *err)
+{
+    fi_fmu *f = calloc(1, sizeof *f);
+    if (!f) {
+        sh_err_set(err, label, 0, "out of memory");
+        return NULL;
+    }
+    snprintf(f->path, sizeof f->path, "%s", label);
+    if (len > FI_MAX_DESCRIPTION || parse_description(f, xml, len, err) != 0) {
+        if (len > FI_MAX_DESCRIPTION)
+            sh_err_set(err, label, 0, "modelDescription.xml has %zu bytes, more than the %u "
+                       "accepted", len, FI_MAX_DESCRIPTION);
+        fi_fmu_close(f);
+        return NULL;
+    }
+    return f;
+}
+
 fi_fmu *fi_fmu_inspect_buffer(const void *data, size_t len, const char *label, sh_err *err)
 {
     zip_error_t ze;

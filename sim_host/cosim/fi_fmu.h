@@ -40,6 +40,8 @@ fi_fmu *fi_fmu_open(const char *path, sh_err *err);
 fi_fmu *fi_fmu_inspect(const char *path, sh_err *err);
 /* The same for an archive in memory; `label` names it in messages. */
 fi_fmu *fi_fmu_inspect_buffer(const void *data, size_t len, const char *label, sh_err *err);
+/* Only the checks of a modelDescription.xml's text (for fuzzing and tools). */
+fi_fmu *fi_fmu_from_description(const char *xml, size_t len, const char *label, sh_err *err);
 void fi_fmu_close(fi_fmu *f);
 
 const char *fi_fmu_path(const fi_fmu *f);

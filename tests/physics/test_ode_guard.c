@@ -7,6 +7,15 @@
 #include "ph_internal.h"
 #include "tp_util.h"
 
+/* Under LeakSanitizer: the job records of the interrupted step are lost
+ * with its stack (80 bytes per broken world, ph_guard.h); nothing else of a
+ * broken world may leak. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:PreallocateJobInfos\n";
+}
+
 /* A NaN angular velocity makes ODE's dxNormalize4 assertion fire in the
  * next step (its default handler aborts the process). */
 static void poison(ph_world *w)
