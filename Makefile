@@ -26,6 +26,8 @@ help:
 	@echo "make run       main job: a learning trial of the ATRON crawler, log in runs/crawler"
 	@echo "make test      all tests (C unit tests with Criterion, Python tests with pytest)"
 	@echo "make test-asan the C tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+	@echo "make test-leaks 1000 life cycles of every FMU under LeakSanitizer"
+	@echo "make fuzz      every fuzz target for FUZZ_SECONDS (default 60) each"
 	@echo "make synthetic the standalone FMU sweep on the synthetic millipede, with plot"
 	@echo "make bench     physics and co-simulation timings"
 	@echo "make robot-images  a PNG of every robot in build/robot-images"
@@ -44,6 +46,7 @@ include controller_fmu/controller_fmu.mk
 include sim_host/cosim/cosim.mk
 include sim_host/sim_host.mk
 include tests/fuzz/fuzz.mk
+include tests/leak/leak.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c
@@ -59,8 +62,9 @@ test-py: fmus $(TEST_FMUS) sim_host lcm-types lcm-java | $(PY)
 # UndefinedBehaviorSanitizer, in a build folder of their own.
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 test-asan: deps fmus $(TEST_FMUS) lcm-types
-	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c sim_host
-	SIM_HOST=$(BUILD)/asan/bin/sim_host $(PY) -m pytest -q tests/python/test_cosim.py
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c sim_host leak-check
+	SIM_HOST=$(BUILD)/asan/bin/sim_host $(PY) -m pytest -q tests/python/test_cosim.py \
+	  tests/python/test_faults.py tests/python/test_bad_inputs.py
 
 # Main job: a real learning trial of the ATRON crawler (FMUs, ODE, LCM),
 # printing its velocity as it learns; log and summary in runs/crawler/.

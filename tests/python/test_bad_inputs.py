@@ -117,3 +117,12 @@ def test_tampered_fmu(tmp_path, case):
         assert check.returncode == 0 and check.stdout.startswith(f"ok: {fmu}: ")
     else:
         assert_refused(check, case, msg)
+
+
+@pytest.mark.parametrize("log", sorted((ROOT / "tests/fuzz/regressions/fuzz_lcm_log").glob("*")),
+                         ids=lambda p: p.name)
+def test_fuzzer_findings_are_refused_cleanly(log):
+    """Logs the fuzzer found a bug with (tests/fuzz/regressions): a clear error,
+    and under the sanitiser build no leak or overflow."""
+    r = run("--replay", log)
+    assert r.returncode == 1 and r.stderr.startswith(f"sim_host: error: {log}: "), r.stderr
