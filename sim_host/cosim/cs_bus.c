@@ -157,13 +157,12 @@ int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err)
         lcm_eventlog_destroy(b->log);
         if (fate != CS_LOG_DISCARD && !ok) {
             rc = sh_err_set(err, b->log_path, 0, "the run log could not be written completely "
-                            "(disk full?); nothing was kept");
-            fate = CS_LOG_DISCARD;
+                            "(disk full?); the events written so far are in %s", b->part_path);
+            fate = CS_LOG_PARTIAL;
         }
-        if (fate == CS_LOG_KEEP && rename(b->part_path, b->log_path) != 0) {
-            rc = sh_err_set(err, b->log_path, 0, "cannot move the finished log into place");
-            fate = CS_LOG_DISCARD;
-        }
+        if (fate == CS_LOG_KEEP && rename(b->part_path, b->log_path) != 0)
+            rc = sh_err_set(err, b->log_path, 0, "cannot move the finished log into place; it is "
+                            "%s", b->part_path);
         if (fate == CS_LOG_DISCARD)
             unlink(b->part_path);
     }
@@ -318,9 +317,12 @@ int cs_bus_deliver(cs_bus *b, int64_t now, sh_err *err)
     int rc;
     while ((rc = lcm_handle_timeout(b->lc, 0)) > 0)
         ;
+    if ((rc < 0 || b->failed) && !b->log_path[0])
+        return sh_err_set(err, "sim_host", 0, "the LCM bus failed to carry a message");
     if (rc < 0 || b->failed)
-        return sh_err_set(err, b->log_path[0] ? b->log_path : "sim_host", 0,
-                          "the LCM bus failed to carry or log a message (disk full?)");
+        return sh_err_set(err, b->log_path, 0, "the LCM bus failed to carry or log a message (disk "
+                          "full?); the run stops, and the events logged so far are in %s",
+                          b->part_path);
     /* A connector holds one word per step; later ones wait their turn. */
     int kept = 0;
     for (int i = 0; i < b->n_queue; i++) {

@@ -37,8 +37,8 @@ cs_bus *cs_bus_create(int n_modules, const cs_links *links, uint64_t seed,
                       const char *log_path, sh_err *err);
 typedef enum {
     CS_LOG_KEEP,    /* complete: renamed into place */
-    CS_LOG_PARTIAL, /* interrupted: flushed and left as log_path.part */
-    CS_LOG_DISCARD  /* failed: removed */
+    CS_LOG_PARTIAL, /* interrupted or failed: flushed and left as log_path.part */
+    CS_LOG_DISCARD  /* never started: removed */
 } cs_log_fate;
 
 /* Closes the log as `fate` says and frees b. */

@@ -593,16 +593,15 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
         for (int i = 0; i < r.n; i++)
             res->failed_modules += r.ctl[i].failed;
         sh_err bus_err = {0};
-        /* An interrupted run keeps its log as run.lcmlog.part and writes no
-         * summary: nothing of it looks complete. */
-        cs_log_fate fate = rc != 0 ? CS_LOG_DISCARD
-                         : res->outcome == CS_OUTCOME_INTERRUPTED ? CS_LOG_PARTIAL : CS_LOG_KEEP;
-        /* Finish even when the last delivery fails (a full disk): the bus
-         * then removes its incomplete log. */
+        /* An interrupted or failed run keeps what it logged as
+         * run.lcmlog.part and writes no summary: nothing of it looks
+         * complete, and nothing it wrote is thrown away. */
+        cs_log_fate fate = rc == 0 && res->outcome != CS_OUTCOME_INTERRUPTED ? CS_LOG_KEEP
+                                                                           : CS_LOG_PARTIAL;
         int bus_rc = cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6),
                                     &bus_err);
         if (bus_rc)
-            fate = CS_LOG_DISCARD;
+            fate = CS_LOG_PARTIAL;
         if (cs_bus_finish(r.bus, fate, bus_rc ? NULL : &bus_err) || bus_rc) {
             if (rc == 0)
                 *err = bus_err;

@@ -71,19 +71,24 @@ def limit_file_size(limit: int):
     return preexec
 
 
-def test_a_full_disk_stops_the_run_with_an_error_and_keeps_nothing_incomplete(tmp_path):
+def test_a_full_disk_stops_the_run_with_an_error_and_keeps_what_was_written(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
     keep = out / "notes.txt"  # something already there, not the run's
     keep.write_text("field notes\n")
     exp = experiment(tmp_path, iterations=100000)
     t0 = time.monotonic()
-    # Files may grow to 300 kB: the log hits the limit after a few iterations.
+    limit = 300_000  # bytes a file may grow to: the log hits it after a few iterations
     r = subprocess.run([str(SIM_HOST), "--experiment", str(exp), "--out", str(out), "--quiet"],
-                       capture_output=True, text=True, timeout=120, preexec_fn=limit_file_size(300_000))
+                       capture_output=True, text=True, timeout=120, preexec_fn=limit_file_size(limit))
     assert r.returncode == 1, r.stderr
     assert r.stderr.strip() == (f"sim_host: error: {out}/run.lcmlog: the LCM bus failed to carry or "
-                                "log a message (disk full?)")
+                                "log a message (disk full?); the run stops, and the events logged so "
+                                f"far are in {out}/run.lcmlog.part")
     assert time.monotonic() - t0 < 60, "the run must stop at the first failed write"
-    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "run.lcmlog.part"]
     assert keep.read_text() == "field notes\n"
+    # What was written is the run's start, up to the limit (the last event may be cut).
+    part = (out / "run.lcmlog.part").read_bytes()
+    assert 0 < len(part) <= limit
+    assert next(lcm_log.events(out / "run.lcmlog.part"))[1] == "RUN_INFO"
