@@ -52,8 +52,14 @@ def events(path: str | Path):
         log = lcm.EventLog(str(path), "r")
     except Exception as exc:
         raise LogError(f"{path}: cannot open as an LCM log: {exc}") from None
-    n = 0
+    # LCM's reader skips garbage to the next event and stops quietly at a
+    # cut-off one: event numbers and the bytes accounted for show both.
+    n = end = 0
     for ev in log:
+        end += 28 + len(ev.channel.encode()) + len(ev.data)  # header, channel, data
+        if ev.eventnum != n:
+            raise LogError(f"{path}: event {n} is missing (the next is numbered {ev.eventnum}): "
+                           "the log is corrupt")
         n += 1
         decoder = CHANNEL_TYPES.get(ev.channel)
         if decoder is None:
@@ -63,9 +69,13 @@ def events(path: str | Path):
         except ValueError as exc:
             raise LogError(f"{path}: event {ev.eventnum} ({ev.channel}) does not decode: {exc}") from None
         yield ev.timestamp, ev.channel, msg
+    size = path.stat().st_size
     log.close()
     if n == 0:
         raise LogError(f"{path}: the log holds no events")
+    if end != size:
+        raise LogError(f"{path}: byte {end} of {size} after event {n - 1} is not a whole event: "
+                       "the log is truncated or corrupt")
 
 
 def flatten(msg) -> dict:

@@ -72,3 +72,15 @@ def test_reader_refuses_bad_files_clearly(tmp_path):
         list(lcm_log.events(bad))
     with pytest.raises(lcm_log.LogError, match="no such log file"):
         list(lcm_log.events(tmp_path / "missing.lcmlog"))
+
+
+def test_reader_refuses_truncated_and_damaged_logs(run_log, tmp_path):
+    data = run_log.read_bytes()
+    cut = tmp_path / "cut.lcmlog"
+    cut.write_bytes(data[:-5])
+    with pytest.raises(lcm_log.LogError, match=r"is not a whole event: the log is truncated or corrupt"):
+        list(lcm_log.events(cut))
+    garbled = tmp_path / "garbled.lcmlog"
+    garbled.write_bytes(b"\xff" * 4 + data[4:])  # the first event's magic: LCM skips to the second
+    with pytest.raises(lcm_log.LogError, match="event 0 is missing"):
+        list(lcm_log.events(garbled))
