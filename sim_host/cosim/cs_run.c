@@ -77,8 +77,8 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
         return ph_profile_default(m->mod[0].type);
     const ph_profile *p = ph_profile_find(e->profile);
     if (!p)
-        sh_err_set(err, e->file, e->profile_line, "unknown physics profile \"%s\" (fix: use one of %s)",
-                   e->profile, ph_profile_names());
+        sh_err_set(err, e->file, e->profile_line, "unknown physics profile \"%s\" (fix: use one "
+                   "of %s)", e->profile, ph_profile_names());
     return p;
 }
 
@@ -298,6 +298,18 @@ static void take_outputs(run *r, int i, int64_t now)
     }
 }
 
+/* fmi2Discard (the step was not done) fails the module like an error: the
+ * host cannot retry a controller's step with a shorter one. */
+static const char *step_failure(fmi2Status st)
+{
+    switch (st) {
+    case fmi2Discard: return "fmi2DoStep returned fmi2Discard";
+    case fmi2Error: return "fmi2DoStep returned fmi2Error";
+    case fmi2Fatal: return "fmi2DoStep returned fmi2Fatal";
+    default: return "fmi2DoStep returned fmi2Pending";
+    }
+}
+
 static void step_controllers(run *r, int64_t now, double t, double h)
 {
     feed_inputs(r, now);
@@ -306,10 +318,7 @@ static void step_controllers(run *r, int64_t now, double t, double h)
             continue;
         fmi2Status st = cs_controller_step(&r->ctl[i], t, h);
         if (st > fmi2Warning)
-            fail_module(r, i, now, st == fmi2Discard ? "fmi2DoStep returned fmi2Discard"
-                                   : st == fmi2Error ? "fmi2DoStep returned fmi2Error"
-                                   : st == fmi2Fatal ? "fmi2DoStep returned fmi2Fatal"
-                                                     : "fmi2DoStep returned fmi2Pending", true);
+            fail_module(r, i, now, step_failure(st), true);
         else
             take_outputs(r, i, now);
     }
