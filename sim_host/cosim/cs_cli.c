@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cs_replay.h"
+#include "fi_fmu.h"
 #include "cs_run.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
@@ -27,7 +28,8 @@ void cs_cli_usage(void)
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
           "                [--iterations N | --duration S] [--out DIR] [--quiet]\n"
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
-          "                [--set NAME=VALUE]...\n",
+          "                [--set NAME=VALUE]...\n"
+          "       sim_host --check-fmu F.fmu...\n",
           stderr);
 }
 
@@ -142,11 +144,18 @@ int cs_cli_run(int argc, char **argv)
         e.iterations = (int)iterations;
     if (duration > 0)
         e.iterations = (int)ceil(duration / e.period);
-    if (!e.robot[0] || !e.fmu[0])
-        return bad(e.robot[0] ? "--fmu" : "--robot", NULL, "not given here nor in the experiment");
+    if (!e.robot[0] || !e.fmu[0]) {
+        fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
+                "%s)\n", experiment, e.robot[0] ? "FMU" : "robot", e.robot[0] ? "fmu" : "robot",
+                e.robot[0] ? "FILE.fmu" : "FILE.yaml", e.robot[0] ? "--fmu" : "--robot");
+        return 2;
+    }
 
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    /* Over a file-size limit a write must fail (EFBIG) like a full disk,
+     * so the run reports it, instead of the signal killing the process. */
+    signal(SIGXFSZ, SIG_IGN);
     printer pr = {e.iterations >= 100 ? 10 : 1, 0};
     cs_opts o = {&e, (uint64_t)seed, out, !quiet && isatty(STDERR_FILENO), &interrupted,
                  quiet ? NULL : print_iteration, &pr};
@@ -171,6 +180,9 @@ int cs_cli_run(int argc, char **argv)
                 "summary was written\n", out);
         return 130;
     }
+    if (r.outcome != CS_OUTCOME_COMPLETED)
+        fprintf(stderr, "sim_host: the trial ended early after %d iterations: %s (%s); log and "
+                "summary are in %s/\n", r.iterations, cs_outcome_name(r.outcome), r.detail, out);
     return r.outcome == CS_OUTCOME_COMPLETED ? 0 : 3;
 }
 
@@ -215,4 +227,24 @@ int cs_cli_replay(int argc, char **argv)
     printf("replay: no divergence: %ld steps, %ld learner states and %ld messages match %s\n",
            r.steps, r.states_checked, r.messages_checked, o.log);
     return 0;
+}
+
+int cs_cli_check_fmu(int argc, char **argv)
+{
+    int bad = 0;
+    for (int i = 2; i < argc; i++) {
+        sh_err err = {0};
+        fi_fmu *f = fi_fmu_inspect(argv[i], &err);
+        if (!f) {
+            fprintf(stderr, "sim_host: error: %s\n", err.msg);
+            bad = 1;
+            continue;
+        }
+        printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked, not loaded)\n",
+               argv[i], fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
+        fi_fmu_close(f);
+    }
+    if (argc < 3)
+        cs_cli_usage();
+    return argc < 3 ? 2 : bad;
 }

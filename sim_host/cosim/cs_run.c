@@ -77,8 +77,8 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
         return ph_profile_default(m->mod[0].type);
     const ph_profile *p = ph_profile_find(e->profile);
     if (!p)
-        sh_err_set(err, e->file, 0, "unknown physics profile \"%s\" (fix: use one of %s)",
-                   e->profile, ph_profile_names());
+        sh_err_set(err, e->file, e->profile_line, "unknown physics profile \"%s\" (fix: use one "
+                   "of %s)", e->profile, ph_profile_names());
     return p;
 }
 
@@ -137,8 +137,8 @@ static int check_events(run *r, sh_err *err)
             continue;
         int m = rb_model_find(r->model, ev->module);
         if (m < 0)
-            return sh_err_set(err, e->file, ev->line, "no module named %s in %s", ev->module,
-                              e->robot);
+            return sh_err_set(err, e->file, ev->line, "no module named %s in %s (fix: use a module "
+                              "name of the robot file)", ev->module, e->robot);
         const mt_type *t = mt_get(r->model->mod[m].type);
         bool conn_event = ev->kind == CS_EV_CONNECT || ev->kind == CS_EV_DISCONNECT;
         if (conn_event && (ev->connector >= t->n_conn || !t->conn[ev->connector].male)) {
@@ -146,7 +146,7 @@ static int check_events(run *r, sh_err *err)
             for (int c = 0, n = 0; c < t->n_conn; c++)
                 if (t->conn[c].male)
                     n += snprintf(males + n, sizeof males - (size_t)n, "%s%d", n ? ", " : "", c);
-            return sh_err_set(err, e->file, ev->line, "%s.%d is not a male connector of a %s module "
+            return sh_err_set(err, e->file, ev->line, "%s.%d is not a male connector of module type %s "
                               "(fix: connect and disconnect act from the male side: %s)", ev->module,
                               ev->connector, t->name, males);
         }
@@ -165,8 +165,9 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     double steps = e->comm_step / r->profile->dt;
     r->substeps = (int)lround(steps);
     if (r->substeps < 1 || fabs(steps - r->substeps) > 1e-6)
-        return sh_err_set(err, e->file, 0, "comm_step %g s is not a whole number of physics steps "
-                          "of %g s (profile %s)", e->comm_step, r->profile->dt, r->profile->name);
+        return sh_err_set(err, e->file, e->comm_step_line, "comm_step %g s is not a whole number of "
+                          "physics steps of %g s (profile %s) (fix: a multiple of %g s, e.g. 0.05)",
+                          e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
     if (!(r->fmu = fi_fmu_open(e->fmu, err)))
         return -1;
@@ -223,10 +224,12 @@ static void teardown(run *r)
 
 /* ---- one communication step ------------------------------------------------ */
 
-static void fail_module(run *r, int i, int64_t now, const char *what)
+/* `what` failed; a failed call adds the FMU's own message. */
+static void fail_module(run *r, int i, int64_t now, const char *what, bool call)
 {
     char detail[700];
-    snprintf(detail, sizeof detail, "%s: %s", what, fi_inst_last_message(r->ctl[i].inst));
+    snprintf(detail, sizeof detail, "%s%s%s", what, call ? ": " : "",
+             call ? fi_inst_last_message(r->ctl[i].inst) : "");
     r->ctl[i].failed = true;
     for (int k = 0; k < mt_get(r->model->mod[i].type)->n_joint; k++)
         ph_world_set_command(r->world, i, k, PH_MODE_VELOCITY, 0);
@@ -254,7 +257,7 @@ static void feed_inputs(run *r, int64_t now)
         any_angle |= c->reads_angle;
         if (!c->failed && cs_controller_inputs(c, has ? &it : NULL, &reward, (double)r->angles[i],
                                                msgs) > fmi2Warning)
-            fail_module(r, i, now, "setting inputs");
+            fail_module(r, i, now, "setting inputs", true);
     }
     /* Replay feeds exactly these (float) angles back. */
     if (any_angle)
@@ -268,10 +271,10 @@ static void take_outputs(run *r, int i, int64_t now)
     fmi2Real cmd[CS_MAX_JOINTS];
     int32_t before = c->iteration;
     if (cs_controller_outputs(c, mode, cmd, out) > fmi2Warning)
-        return fail_module(r, i, now, "reading outputs");
+        return fail_module(r, i, now, "reading outputs", true);
     for (int k = 0; k < c->n_act; k++) {
         if (!isfinite(cmd[k]))
-            return fail_module(r, i, now, "non-finite actuator command");
+            return fail_module(r, i, now, "non-finite actuator command", false);
         if (!r->faulted[i])
             ph_world_set_command(r->world, i, k, mode[k] ? PH_MODE_POSITION : PH_MODE_VELOCITY,
                                  cmd[k]);
@@ -287,8 +290,23 @@ static void take_outputs(run *r, int i, int64_t now)
         int16_t choices[CS_MAX_CHOICES];
         double q[CS_MAX_Q];
         if (cs_controller_state(c, choices, q) > fmi2Warning)
-            return fail_module(r, i, now, "reading the learner state");
+            return fail_module(r, i, now, "reading the learner state", true);
+        for (int k = 0; k < c->n_q; k++)
+            if (!isfinite(q[k]))
+                return fail_module(r, i, now, "non-finite learner state", false);
         cs_bus_learner(r->bus, now, i, c->iteration, c->n_choice, choices, c->n_q, q);
+    }
+}
+
+/* fmi2Discard (the step was not done) fails the module like an error: the
+ * host cannot retry a controller's step with a shorter one. */
+static const char *step_failure(fmi2Status st)
+{
+    switch (st) {
+    case fmi2Discard: return "fmi2DoStep returned fmi2Discard";
+    case fmi2Error: return "fmi2DoStep returned fmi2Error";
+    case fmi2Fatal: return "fmi2DoStep returned fmi2Fatal";
+    default: return "fmi2DoStep returned fmi2Pending";
     }
 }
 
@@ -298,8 +316,9 @@ static void step_controllers(run *r, int64_t now, double t, double h)
     for (int i = 0; i < r->n; i++) {
         if (r->ctl[i].failed)
             continue;
-        if (cs_controller_step(&r->ctl[i], t, h) > fmi2Warning)
-            fail_module(r, i, now, "fmi2DoStep");
+        fmi2Status st = cs_controller_step(&r->ctl[i], t, h);
+        if (st > fmi2Warning)
+            fail_module(r, i, now, step_failure(st), true);
         else
             take_outputs(r, i, now);
     }
@@ -487,6 +506,18 @@ static void progress(const run *r, double sim, int it, double wall0, bool done)
 
 /* ---- the loop ------------------------------------------------------------ */
 
+/* The trial ends; the event says why (an ODE error names ODE's message). */
+static cs_outcome physics_failure(run *r, int64_t now, cs_result *res)
+{
+    int health = ph_world_health(r->world);
+    const char *why = ph_world_error(r->world) ? ph_world_error(r->world)
+                    : health & PH_HEALTH_NAN   ? "NaN in the world state"
+                                               : "exploding velocity";
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_PHYSICS_FAILURE, -1, why);
+    snprintf(res->detail, sizeof res->detail, "%s", why);
+    return CS_OUTCOME_PHYSICS_FAILURE;
+}
+
 static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
 {
     const cs_experiment *e = r->exp;
@@ -495,7 +526,7 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     int64_t next_boundary = period_us, next_pose = 0;
     int it = 0;
     /* The robot settles onto the ground holding its pose before time 0. */
-    ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
+    int settled = ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
     char *names[RB_MAX_MODULES];
     for (int i = 0; i < r->n; i++)
@@ -503,6 +534,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     cs_bus_run_info(r->bus, e->robot, e->fmu, fi_fmu_guid(r->fmu), e->file, (int64_t)o->seed,
                     e->period, e->comm_step, e->iterations, r->n, names);
     cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, e->robot);
+    if (settled != 0)
+        return physics_failure(r, 0, res);
     for (int64_t s = 0; it < e->iterations; s++) {
         int64_t now = s * r->h_us, next = (s + 1) * r->h_us;
         if (o->interrupt && *o->interrupt)
@@ -516,15 +549,13 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
         ph_world_step(r->world, r->substeps);
         res->physics_wall_s += wall_now() - t0;
         int health = ph_world_health(r->world);
-        if (health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED)) {
-            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_PHYSICS_FAILURE, -1,
-                         health & PH_HEALTH_NAN ? "NaN in the world state" : "exploding velocity");
-            return CS_OUTCOME_PHYSICS_FAILURE;
-        }
+        if (health & PH_HEALTH_FAILED)
+            return physics_failure(r, next, res);
         /* Only robots that can fall over (M-TRAN walkers) watch for it: an
          * ATRON crawler's body module rolls in its normal gait. */
         if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
             cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
+            snprintf(res->detail, sizeof res->detail, "the robot fell over");
             return CS_OUTCOME_FELL;
         }
         if (next >= next_boundary) {
@@ -571,12 +602,16 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
         for (int i = 0; i < r.n; i++)
             res->failed_modules += r.ctl[i].failed;
         sh_err bus_err = {0};
-        /* An interrupted run keeps its log as run.lcmlog.part and writes no
-         * summary: nothing of it looks complete. */
-        cs_log_fate fate = rc != 0 ? CS_LOG_DISCARD
-                         : res->outcome == CS_OUTCOME_INTERRUPTED ? CS_LOG_PARTIAL : CS_LOG_KEEP;
-        if (cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6), &bus_err) ||
-            cs_bus_finish(r.bus, fate, &bus_err)) {
+        /* An interrupted or failed run keeps what it logged as
+         * run.lcmlog.part and writes no summary: nothing of it looks
+         * complete, and nothing it wrote is thrown away. */
+        cs_log_fate fate = rc == 0 && res->outcome != CS_OUTCOME_INTERRUPTED ? CS_LOG_KEEP
+                                                                           : CS_LOG_PARTIAL;
+        int bus_rc = cs_bus_deliver(r.bus, res->iterations * llround(r.exp->period * 1e6),
+                                    &bus_err);
+        if (bus_rc)
+            fate = CS_LOG_PARTIAL;
+        if (cs_bus_finish(r.bus, fate, bus_rc ? NULL : &bus_err) || bus_rc) {
             if (rc == 0)
                 *err = bus_err;
             rc = -1;

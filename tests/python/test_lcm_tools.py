@@ -97,3 +97,15 @@ def test_lcm_spy_reads_the_log_with_the_generated_types(run_log, tmp_path):
     problems = [l for l in out.splitlines() if "Exception" in l or "Error" in l
                 if "ClassDiscoverer" not in l]
     assert not problems, out
+
+
+def test_reader_refuses_truncated_and_damaged_logs(run_log, tmp_path):
+    data = run_log.read_bytes()
+    cut = tmp_path / "cut.lcmlog"
+    cut.write_bytes(data[:-5])
+    with pytest.raises(lcm_log.LogError, match=r"is not a whole event: the log is truncated or corrupt"):
+        list(lcm_log.events(cut))
+    garbled = tmp_path / "garbled.lcmlog"
+    garbled.write_bytes(b"\xff" * 4 + data[4:])  # the first event's magic: LCM skips to the second
+    with pytest.raises(lcm_log.LogError, match="event 0 is missing"):
+        list(lcm_log.events(garbled))
