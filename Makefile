@@ -68,11 +68,12 @@ test-asan: deps fmus $(TEST_FMUS) lcm-types
 	  tests/python/test_faults.py tests/python/test_bad_inputs.py
 
 # Main job: a real learning trial of the ATRON crawler (FMUs, ODE, LCM),
-# printing its velocity as it learns; log and summary in runs/crawler/.
+# printing its velocity as it learns; log and summary in runs/crawler/,
+# replaced by each `make run` (RUN_OUT=DIR keeps them elsewhere).
 RUN_OUT ?= runs/crawler
 run: deps
 	@$(MAKE) --no-print-directory fmus sim_host
-	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT)
+	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT) --overwrite
 
 # The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.
 synthetic: deps fmus

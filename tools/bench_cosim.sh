@@ -15,7 +15,7 @@ for spec in "robots/atron-crawler.yaml build/fmus/atron_basic.fmu" \
             "robots/atron-millipede-L20.yaml build/fmus/atron_basic.fmu" \
             "robots/atron-millipede-L36.yaml build/fmus/atron_basic.fmu"; do
   set -- $spec
-  line=$("$HOST" --experiment "$EXP" --robot "$1" --fmu "$2" --iterations 30 --out "$OUT/run" | tail -1)
+  line=$("$HOST" --experiment "$EXP" --robot "$1" --fmu "$2" --iterations 30 --out "$OUT/run" --overwrite | tail -1)
   wall=$(sed -E 's/.* in ([0-9.]+) s, .*/\1/' <<<"$line")
   phys=$(sed -E 's/.*, ([0-9.]+) s of it in physics.*/\1/' <<<"$line")
   rtf=$(sed -E 's/.* ([0-9]+)x real time.*/\1/' <<<"$line")
@@ -35,7 +35,7 @@ if command -v valgrind >/dev/null; then
               "robots/atron-millipede3.yaml build/fmus/atron_gait_table.fmu"; do
     set -- $spec
     valgrind -q --tool=callgrind --callgrind-out-file="$OUT/callgrind.out" \
-      "$HOST" --experiment "$EXP" --robot "$1" --fmu "$2" --iterations 10 --out "$OUT/run" --quiet
+      "$HOST" --experiment "$EXP" --robot "$1" --fmu "$2" --iterations 10 --out "$OUT/run" --overwrite --quiet
     incl=$(callgrind_annotate --inclusive=yes "$OUT/callgrind.out" | tr -d ,)
     run=$(awk '/ sim_host\/cosim\/cs_run.c:cs_run / { print $1; exit }' <<<"$incl")
     phys=$(awk '/ sim_host\/ph_world.c:ph_world_step / { print $1; exit }' <<<"$incl")

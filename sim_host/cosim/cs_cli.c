@@ -26,7 +26,7 @@ static void on_signal(int sig)
 void cs_cli_usage(void)
 {
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
-          "                [--iterations N | --duration S] [--out DIR] [--quiet]\n"
+          "                [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]\n"
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
           "                [--set NAME=VALUE]...\n"
           "       sim_host --check-fmu F.fmu...\n",
@@ -95,11 +95,15 @@ int cs_cli_run(int argc, char **argv)
     const char *experiment = NULL, *robot = NULL, *fmu = NULL, *out = "runs/latest";
     long seed = 1, iterations = 0;
     double duration = 0;
-    int quiet = 0;
+    int quiet = 0, overwrite = 0;
     for (int i = 1; i < argc; i++) {
         const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(k, "--quiet") == 0) {
             quiet = 1;
+            continue;
+        }
+        if (strcmp(k, "--overwrite") == 0) {
+            overwrite = 1;
             continue;
         }
         if (strcmp(k, "--help") == 0) {
@@ -157,7 +161,7 @@ int cs_cli_run(int argc, char **argv)
      * so the run reports it, instead of the signal killing the process. */
     signal(SIGXFSZ, SIG_IGN);
     printer pr = {e.iterations >= 100 ? 10 : 1, 0};
-    cs_opts o = {&e, (uint64_t)seed, out, !quiet && isatty(STDERR_FILENO), &interrupted,
+    cs_opts o = {&e, (uint64_t)seed, out, overwrite, !quiet && isatty(STDERR_FILENO), &interrupted,
                  quiet ? NULL : print_iteration, &pr};
     cs_result r;
     if (!quiet)

@@ -154,6 +154,21 @@ static int check_events(run *r, sh_err *err)
     return 0;
 }
 
+/* An earlier run's results in the output folder are kept unless the user
+ * asked to replace them: a second run must not silently lose the first. */
+static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
+{
+    char part[620];
+    snprintf(part, sizeof part, "%s.part", r->log_path);
+    const char *found = access(r->summary_path, F_OK) == 0 ? "summary.json"
+                        : access(r->log_path, F_OK) == 0 ? "run.lcmlog"
+                        : access(part, F_OK) == 0        ? "run.lcmlog.part" : NULL;
+    if (!found || o->overwrite)
+        return 0;
+    return sh_err_set(err, o->out_dir, 0, "holds %s of an earlier run (fix: choose another "
+                      "--out, or pass --overwrite to replace it)", found);
+}
+
 static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
@@ -188,6 +203,8 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           "writable --out)");
     snprintf(r->log_path, sizeof r->log_path, "%s/run.lcmlog", o->out_dir);
     snprintf(r->summary_path, sizeof r->summary_path, "%s/summary.json", o->out_dir);
+    if (earlier_results(r, o, err))
+        return -1;
     /* Stale results of an earlier run must not pass for this one's. */
     unlink(r->log_path);
     unlink(r->summary_path);

@@ -36,6 +36,7 @@ typedef struct {
     const cs_experiment *exp;   /* robot and fmu paths are taken from it */
     uint64_t seed;
     const char *out_dir;        /* run.lcmlog and summary.json go here */
+    bool overwrite;             /* replace an earlier run's results there */
     bool progress;              /* a progress line on stderr */
     volatile int *interrupt;    /* set to nonzero (by a signal) to stop */
     /* Called after each iteration with its number (from 1) and velocity. */

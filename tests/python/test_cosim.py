@@ -180,3 +180,16 @@ def test_reconfiguration_to_another_robot_is_refused(tmp_path):
     r = sim_host("--experiment", exp, "--out", tmp_path / "run", check=False)
     assert r.returncode == 1
     assert "is not a reconfiguration of" in r.stderr and f"{exp}:" in r.stderr
+
+
+def test_a_second_run_into_the_same_folder_keeps_the_first(tmp_path):
+    exp = experiment(tmp_path, iterations=2)
+    sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet")
+    first = {n: (tmp_path / "run" / n).read_bytes() for n in ("run.lcmlog", "summary.json")}
+    again = sim_host("--experiment", exp, "--seed", 2, "--out", tmp_path / "run", "--quiet", check=False)
+    assert again.returncode == 1
+    assert (f"{tmp_path / 'run'}: holds summary.json of an earlier run (fix: choose another --out, "
+            "or pass --overwrite to replace it)") in again.stderr
+    assert {n: (tmp_path / "run" / n).read_bytes() for n in first} == first
+    sim_host("--experiment", exp, "--seed", 2, "--out", tmp_path / "run", "--overwrite", "--quiet")
+    assert (tmp_path / "run" / "summary.json").read_bytes() != first["summary.json"]
