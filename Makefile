@@ -43,6 +43,7 @@ include controller_fmu/controller_fmu.mk
 # cosim.mk first: sim_host.mk links its library into the sim_host binary.
 include sim_host/cosim/cosim.mk
 include sim_host/sim_host.mk
+include tools/experiments.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c

@@ -1,0 +1,158 @@
+"""The paper's experiments as Dask sweeps (tools/sweep): a QUICK run of all
+four end to end on a real local cluster (real sim_host trials, real
+figures), resumption after Ctrl-C and after killing everything, and the
+same per-trial results on 1 and 2 workers."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tools"))
+from sweep import figures, spec  # noqa: E402
+
+TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
+
+
+def sweep_cmd(args, results: Path, **kw):
+    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    return subprocess.Popen([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+
+
+def sweep_run(args, results: Path) -> str:
+    p = sweep_cmd(args, results)
+    out, _ = p.communicate(timeout=600)
+    assert p.returncode == 0, out
+    return out
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory) -> Path:
+    results = tmp_path_factory.mktemp("quick")
+    sweep_run(["run", "fig3", "fig4", "fig5", "fig6", "--quick", "--workers", "2"], results)
+    return results
+
+
+def load(results: Path, tag: str) -> dict:
+    return json.loads((results / tag / "results.json").read_text())
+
+
+def trial_files(folder: Path) -> dict:
+    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.glob("trials/*/*/*/trial.json"))}
+
+
+def test_quick_run_of_all_four_writes_results_figures_and_report(quick):
+    for tag in TAGS:
+        res = load(quick, tag)
+        assert res["quick"] and res["complete"], tag
+        for png in {"fig4-quick": ["fig4a", "fig4b"]}.get(tag, [tag[:4]]):
+            assert (quick / tag / f"{png}.png").stat().st_size > 10_000
+    assert [g["trials_done"] for g in load(quick, "fig3-quick")["groups"]] == [2, 2]
+    assert [g["legs"] for g in load(quick, "fig4-quick")["groups"]] == [4, 8]
+    assert len(load(quick, "fig5-quick")["groups"]) == 12
+    for g in load(quick, "fig6-quick")["groups"]:  # until 2 completed, at most 4 trials
+        done = [t["outcome"] for t in g["trials"]]
+        assert done.count("completed") == 2 or len(done) == 4
+        assert done[-1] == "completed" or len(done) == 4
+    report = (quick / "REPORT-quick.md").read_text()
+    assert "**QUICK RUN**" in report and report.count("Status: complete") == 4
+    assert "| millipede-3, learning, cm/s | 13.3 |" in report and "| mtran-walker | 47 % |" in report
+
+
+def test_seeds_are_derived_and_recorded(quick):
+    for p in (quick / "fig5-quick").glob("trials/*/*/*/trial.json"):
+        rec = json.loads(p.read_text())
+        name = f"fig5-{rec['condition']}"
+        assert rec["seed"] == spec.seed_of(name, rec["robot"], rec["trial"])
+        summary = json.loads((p.parent / "summary.json").read_text())
+        assert summary["seed"] == rec["seed"] and summary["velocity_mps"] == rec["velocity_mps"]
+
+
+def labels(ax) -> list[str]:
+    return ax.get_legend_handles_labels()[1]
+
+
+def test_figures_hold_the_expected_series(quick):
+    f3 = figures.fig3(load(quick, "fig3-quick"))
+    ax = f3.axes[0]
+    assert labels(ax) == ["learning (n=2)", "random movement (n=2)"]
+    assert len([ln for ln in ax.lines if ln.get_linestyle() == "--"]) == 3  # the three events
+    assert "QUICK" in ax.get_title()
+    r4 = load(quick, "fig4-quick")
+    assert any(lb.startswith("paper: 52 s/module + 182 s") for lb in labels(figures.fig4a(r4).axes[0]))
+    assert labels(figures.fig4b(r4).axes[0]) == ["divergences per hour"]
+    f5 = figures.fig5(load(quick, "fig5-quick"))
+    assert [a.get_title() for a in f5.axes] == ["atron-snake7", "atron-millipede2", "atron-millipede3",
+                                                "atron-quadrupedal-gt"]
+    for a in f5.axes:
+        assert labels(a) == ["learning (n=2)", "random movement (n=2)", "blind random search (n=2)"]
+    f6 = figures.fig6(load(quick, "fig6-quick"))
+    assert len(f6.axes) == 3 and all(labels(a)[0].startswith("learning") for a in f6.axes)
+
+
+def test_fig4_trials_record_contributing_legs(quick):
+    for p in (quick / "fig4-quick").glob("trials/*/*/*/trial.json"):
+        rec = json.loads(p.read_text())
+        legs = rec["legs"]
+        assert len(legs["forward"]) == len(legs["backward"]) == rec["iterations"] + 1
+        assert all(0 <= f <= 1 for f in legs["forward"] + legs["backward"])
+        assert legs["forward"][0] == 0  # nothing learned before the first reward
+        assert max(max(legs["forward"]), max(legs["backward"])) > 0
+
+
+def test_one_and_two_workers_give_identical_trials(quick, tmp_path):
+    sweep_run(["run", "fig3", "--quick", "--workers", "1"], tmp_path)
+    one, two = trial_files(tmp_path / "fig3-quick"), trial_files(quick / "fig3-quick")
+    assert len(one) == 4 and one == two
+    assert (tmp_path / "fig3-quick/results.json").read_bytes() == (quick / "fig3-quick/results.json").read_bytes()
+
+
+def wait_for_trials(folder: Path, n: int, proc, limit=120.0):
+    t0 = time.monotonic()
+    while len(list(folder.glob("trials/*/*/*/trial.json"))) < n:
+        assert proc.poll() is None, proc.stdout.read()
+        assert time.monotonic() - t0 < limit, "no trial finished in time"
+        time.sleep(0.02)
+
+
+def test_interrupted_and_killed_sweep_resumes_to_the_same_results(quick, tmp_path):
+    tag, n = "fig5-quick", 24
+    folder = tmp_path / tag
+    p = sweep_cmd(["run", "fig5", "--quick", "--workers", "2"], tmp_path)
+    wait_for_trials(folder, 1, p)
+    p.send_signal(signal.SIGINT)  # Ctrl-C
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 130, out
+    first = trial_files(folder)
+    assert 1 <= len(first) < n and not (folder / "results.json").exists()
+    # everything at once: driver, scheduler, workers and sim_host
+    p = sweep_cmd(["run", "fig5", "--quick", "--workers", "2"], tmp_path, start_new_session=True)
+    wait_for_trials(folder, len(first) + 1, p)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.communicate(timeout=60)
+    second = trial_files(folder)
+    assert len(second) < n and all(second[k] == v for k, v in first.items())
+    assert list(folder.glob("trials/*/*/*/*.part")) or len(second) > len(first)
+    out = sweep_run(["run", "fig5", "--quick", "--workers", "2"], tmp_path)
+    assert f"{len(second)} trials already done, {n - len(second)} to run" in out
+    assert trial_files(folder) == trial_files(quick / tag)
+    assert (folder / "results.json").read_bytes() == (quick / tag / "results.json").read_bytes()
+
+
+def test_bad_sweep_file_is_refused_with_file_and_fix(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nanalysis: fig3\nconditions:\n"
+                   "  - {label: a, experiment: tools/experiments/fig3-learning.yaml, robots: [robots/nope.yaml], trials: 1}\n")
+    p = sweep_cmd(["run", str(bad)], tmp_path)
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 1
+    assert f"{bad}: conditions[0].robots: robots/nope.yaml does not exist (fix:" in out
+    assert not any(tmp_path.glob("bad/trials/**/trial.json"))

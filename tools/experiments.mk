@@ -1,0 +1,27 @@
+# The paper's four experiments (issue 5): resumable sweeps on Dask
+# distributed, figures and results/REPORT.md.  QUICK=1 shrinks trials and
+# durations (outputs under results/<fig>-quick/, marked QUICK).
+# SCHEDULER=tcp://host:port runs on an existing Dask cluster; WORKERS=N sets
+# the local cluster's size (default: all cores).
+SWEEP      := PYTHONPATH=tools $(PY) -m sweep
+SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
+
+.PHONY: fig3 fig4 fig5 fig6 reproduce report sweep-ready bench-sweep
+
+sweep-ready: deps
+	@$(MAKE) --no-print-directory fmus sim_host lcm-types
+
+fig3 fig4 fig5 fig6: sweep-ready
+	nice $(SWEEP) run $@ $(SWEEP_ARGS)
+
+# All four at the paper's trial counts and durations (hours on 2 cores;
+# interrupt and rerun at will: finished trials are kept).
+reproduce: sweep-ready
+	nice $(SWEEP) run fig3 fig5 fig6 fig4 $(SWEEP_ARGS)
+
+report: sweep-ready
+	$(SWEEP) report $(if $(QUICK),--quick)
+
+bench: bench-sweep
+bench-sweep: sweep-ready
+	nice $(SWEEP) bench

@@ -1,0 +1,25 @@
+# Paper V-B, Fig. 4: the scalable millipede (4..36 legs; the sweep gives the
+# robot with --robot) learning with Algorithm 1, Table I: alpha 0.1,
+# 1 - epsilon 0.8, T 7 s.
+# Choices the paper leaves open:
+# - trial length 1030 iterations (7210 s, 2 h): the length of the authors'
+#   older ATRON learning runs (ussr-models.md section 4: "7x1030 s"), and
+#   1.5 times the 4862 s that the paper's fit (52 s/module + 182 s) predicts
+#   for the largest robot (90 modules), so every size has time to converge
+#   and then to diverge.
+# - convergence and divergence are computed from the LEARNER channel by
+#   tools/sweep/sweep_analysis.py (definitions in results/REPORT.md).
+# - poses_every 0: small logs; the analysis reads LEARNER and REWARD only.
+name: fig4-millipede
+robot: robots/atron-millipede-L04.yaml
+fmu: build/fmus/atron_basic.fmu
+profile: ussr
+period: 7.0
+comm_step: 0.05
+iterations: 1030
+reward_distance: horizontal
+poses_every: 0
+controller:
+  alpha: 0.1
+  epsilon: 0.2
+  strategy: 0

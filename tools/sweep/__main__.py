@@ -1,0 +1,95 @@
+"""Command line: python -m sweep (PYTHONPATH=tools), see `--help`.
+
+    run fig3 [fig4 ...] [--quick]   run what is missing, then results, figures, report
+    report [--quick]                results, figures and report from the trials on disk
+    bench                           sweep throughput with 1 and 2 workers
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from . import analysis, figures, report, runner
+from . import spec as sp
+from .trial import TrialError, write_json_atomic
+
+
+def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
+    res = analysis.results(sweep, groups, runner.modules_of)
+    folder = root / sweep.tag
+    write_json_atomic(folder / "results.json", res)
+    figures.write(res, sweep.analysis, folder)
+    return res
+
+
+def _log_session(folder: Path, elapsed: float, workers, n_new: int):
+    path = folder / "sessions.json"
+    sessions = json.loads(path.read_text()) if path.is_file() else []
+    sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
+                     "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
+    write_json_atomic(path, sessions)
+
+
+def cmd_run(args) -> int:
+    root = sp.results_root()
+    sweeps = [sp.load(n, args.quick) for n in args.sweeps]
+    before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
+    t0 = time.monotonic()
+    try:
+        groups = runner.run(sweeps, root, args.workers, not args.no_logs, args.stop_after)
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        elapsed = time.monotonic() - t0
+    for s in sweeps:
+        mine = [g for g in groups if g.sweep is s]
+        n_new = sum(len(g.records) for g in mine) - before[s.tag]
+        if n_new:
+            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new)
+        res = finish(s, mine, root)
+        state = "complete" if res["complete"] else "PARTIAL"
+        print(f"{s.tag}: {state}, {res['trials_done']} trials -> {root / s.tag}/results.json")
+    print(f"report: {report.write(root, args.quick)}")
+    return 0
+
+
+def cmd_report(args) -> int:
+    root = sp.results_root()
+    for name in report.NAMES:
+        s = sp.load(name, args.quick)
+        groups = runner.groups_of(s, root, True)
+        if any(g.records for g in groups):
+            finish(s, groups, root)
+    print(f"report: {report.write(root, args.quick)}")
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="sweep", description="the paper's experiments as resumable Dask sweeps")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run what is missing of the named sweeps")
+    r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6 or a sweep file")
+    r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
+    r.add_argument("--workers", type=int, help="LocalCluster workers (default: all cores)")
+    r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
+    r.add_argument("--stop-after", type=int, default=0, help=argparse.SUPPRESS)
+    p = sub.add_parser("report", help="results, figures and report from the trials on disk")
+    p.add_argument("--quick", action="store_true")
+    b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
+    b.add_argument("--trials", type=int, default=8)
+    args = ap.parse_args(argv)
+    try:
+        if args.cmd == "bench":
+            from .bench import main as bench_main
+            return bench_main(args.trials)
+        return {"run": cmd_run, "report": cmd_report}[args.cmd](args)
+    except (sp.SpecError, TrialError) as exc:
+        print(f"sweep: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

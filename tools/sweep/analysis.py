@@ -1,0 +1,206 @@
+"""From trial records to one sweep's results (results.json): velocity
+series, and the numbers each of the paper's experiments states.
+
+Definitions (also in results/REPORT.md):
+- final velocity: a trial's mean velocity over its last 10 % of iterations.
+- contributing legs (Fig. 4): at iteration k, the fraction c(k) of leg
+  modules whose greedy action (unique largest Q) turns them the right way for
+  their side, for the better of the two walking directions.
+- convergence: the first k with c(k) >= 0.85; time k * T.
+- divergence: after convergence, c(k) falls below 0.5 (half the legs lost:
+  a major drop); one event per fall, counted again only after c(k) has come
+  back to >= 0.85.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+CONVERGED, DIVERGED = 0.85, 0.5
+PAPER_FIT = (52.0, 182.0)             # s per module, s (paper V-B)
+PAPER_FALL = {"mtran-mini-walker": 0.23, "mtran-caterpillar": 0.08, "mtran-walker": 0.47}
+PAPER_MILLIPEDE3 = {"learning": 13.3, "blind": 9.9}   # cm/s (paper V-C)
+FIT_MAX_MODULES = 60                  # the paper's fit interval: 4..24 legs
+
+
+def _r(x, nd=6):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return None
+    return round(float(x), nd)
+
+
+def window_of(n_iter: int) -> int:
+    """Iterations averaged per plotted point: at most ~100 points a curve."""
+    return max(1, math.ceil(n_iter / 100))
+
+
+def final_velocity(v: list[float]) -> float:
+    n = max(1, len(v) // 10)
+    return float(np.mean(v[-n:])) * 100
+
+
+def series(records: list[dict], n_iter: int) -> dict:
+    """Mean and standard deviation over trials of window-mean velocities
+    (cm/s), from the trials that ran all iterations."""
+    w = window_of(n_iter)
+    full = [r["velocity_mps"] for r in records if len(r["velocity_mps"]) == n_iter]
+    if not full:
+        return {"window": w, "t_min": [], "mean_cms": [], "std_cms": [], "n": 0}
+    n_win = n_iter // w
+    v = np.asarray(full)[:, :n_win * w].reshape(len(full), n_win, w).mean(axis=2) * 100
+    period = records[0]["period_s"]
+    return {"window": w, "n": len(full),
+            "t_min": [_r((i + 1) * w * period / 60, 3) for i in range(n_win)],
+            "mean_cms": [_r(x, 4) for x in v.mean(axis=0)],
+            "std_cms": [_r(x, 4) for x in v.std(axis=0)]}
+
+
+def converged_at(c: np.ndarray) -> int | None:
+    hit = np.flatnonzero(c >= CONVERGED)
+    return int(hit[0]) if len(hit) else None
+
+
+def divergences(c: np.ndarray) -> int:
+    n, armed = 0, False
+    for x in c:
+        if armed and x < DIVERGED:
+            n, armed = n + 1, False
+        elif x >= CONVERGED:
+            armed = True
+    return n
+
+
+def _mean_std(xs):
+    xs = [x for x in xs if x is not None]
+    if not xs:
+        return None, None
+    return _r(np.mean(xs), 4), _r(np.std(xs), 4)
+
+
+def _ms(xs) -> dict:
+    mean, std = _mean_std(xs)
+    return {"mean": mean, "std": std, "n": len(xs)}
+
+
+def group_result(g, n_iter: int) -> dict:
+    records, complete = g.selected()
+    fin = [final_velocity(r["velocity_mps"]) for r in records if r["outcome"] == "completed"]
+    mean, std = _mean_std(fin)
+    out = {
+        "condition": g.cond.label, "robot": Path(g.robot).stem, "iterations": n_iter,
+        "complete": complete, "trials_done": len(records),
+        "trials_wanted": g.cond.until_completed or g.cond.trials, "dynamic": g.dynamic,
+        "trials": [{"trial": r["trial"], "seed": r["seed"], "outcome": r["outcome"],
+                    "iterations": r["iterations"],
+                    "final_velocity_cms": _r(final_velocity(r["velocity_mps"]), 4)} for r in records],
+        "final_velocity_cms": {"mean": mean, "std": std, "n": len(fin)},
+        "series": series([r for r in records if r["outcome"] == "completed"], n_iter),
+    }
+    if g.sweep.analysis == "fig4":
+        out.update(_legs(records))
+    return out
+
+
+def _legs(records: list[dict]) -> dict:
+    per = []
+    for r in records:
+        c = np.maximum(r["legs"]["forward"], r["legs"]["backward"])
+        k = converged_at(c)
+        hours = r["iterations"] * r["period_s"] / 3600
+        per.append({"trial": r["trial"], "converged_iteration": k,
+                    "converged_s": _r(k * r["period_s"], 1) if k is not None else None,
+                    "divergences": divergences(c), "hours": _r(hours, 4),
+                    "final_contributing": _r(c[-1], 4)})
+    t_mean, t_std = _mean_std([p["converged_s"] for p in per])
+    d_mean, d_std = _mean_std([p["divergences"] / p["hours"] for p in per if p["hours"]])
+    n_legs = records[0]["legs"]["n_legs"] if records else None
+    return {"legs": n_legs, "per_trial": per,
+            "converged": sum(p["converged_iteration"] is not None for p in per),
+            "convergence_s": {"mean": t_mean, "std": t_std},
+            "divergences_per_hour": {"mean": d_mean, "std": d_std}}
+
+
+def fit(points: list[tuple[int, float]]) -> dict | None:
+    """Least squares time = a * modules + b over individual trials."""
+    if len({m for m, _ in points}) < 2:
+        return None
+    x, y = np.array([p[0] for p in points], float), np.array([p[1] for p in points], float)
+    a, b = np.polyfit(x, y, 1)
+    resid = y - (a * x + b)
+    r2 = 1 - resid.var() / y.var() if y.var() > 0 else 1.0
+    return {"per_module_s": _r(a, 2), "offset_s": _r(b, 1), "r2": _r(r2, 3), "n": len(points),
+            "modules": sorted({int(m) for m, _ in points})}
+
+
+def results(sweep, objs, modules_of) -> dict:
+    """The sweep's results file: every group, the experiment's numbers, and
+    how much of it is done.  Only trial records go in, so the same trials
+    give the same file, however and wherever they ran."""
+    groups = []
+    for g in objs:
+        r = group_result(g, g.cond.iterations)
+        r["modules"] = modules_of(g.robot)
+        groups.append(r)
+    fn = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}[sweep.analysis]
+    return {"sweep": sweep.tag, "title": sweep.title, "quick": sweep.quick,
+            "complete": all(g["complete"] for g in groups),
+            "trials_done": sum(g["trials_done"] for g in groups),
+            "groups": groups, "metrics": fn(groups, objs, sweep)}
+
+
+def _fig3(groups, objs, sweep) -> dict:
+    cond = sweep.conditions[0]
+    n = cond.iterations
+    marks = [0] + [ev["iteration"] for ev in cond.experiment_doc.get("events", [])] + [n]
+    names = ["crawler", "quadruped", "fault", "reactivated"]
+    out = {"events": [{"iteration": ev["iteration"], "t_min": _r(ev["iteration"] * cond.experiment_doc["period"] / 60, 3),
+                       "what": next(k for k in ("reconfigure", "fault", "reactivate") if k in ev)}
+
+                      for ev in cond.experiment_doc.get("events", [])], "phases": []}
+    raw = {g.cond.label: [r["velocity_mps"] for r in g.selected()[0]] for g in objs}
+    for i, name in enumerate(names[:len(marks) - 1]):
+        a, b = marks[i], marks[i + 1]
+        late, early = max(a, b - max(1, (b - a) // 5)), min(b, a + max(1, (b - a) // 10))
+        row = {"phase": name, "iterations": [a, b]}
+        for label, v in raw.items():
+            row[label] = {"late_cms": _ms([np.mean(x[late:b]) * 100 for x in v if len(x) >= b]),
+                          "early_cms": _ms([np.mean(x[a:early]) * 100 for x in v if len(x) >= b])}
+        out["phases"].append(row)
+    return out
+
+
+def _fig4(groups, objs, sweep) -> dict:
+    pts_paper, pts_all = [], []
+    for g in groups:
+        modules = g["modules"]
+        for p in g["per_trial"]:
+            if p["converged_s"] is not None:
+                pts_all.append((modules, p["converged_s"]))
+                if modules <= FIT_MAX_MODULES:
+                    pts_paper.append((modules, p["converged_s"]))
+    return {"fit_to_60_modules": fit(pts_paper), "fit_all": fit(pts_all),
+            "paper_fit": {"per_module_s": PAPER_FIT[0], "offset_s": PAPER_FIT[1]},
+            "definitions": {"converged_fraction": CONVERGED, "diverged_fraction": DIVERGED}}
+
+
+def _fig5(groups, objs, sweep) -> dict:
+    out = {}
+    for g in groups:
+        out.setdefault(g["robot"], {})[g["condition"]] = g["final_velocity_cms"]
+    return {"final_velocity_cms": out, "paper_millipede3_cms": PAPER_MILLIPEDE3}
+
+
+def _fig6(groups, objs, sweep) -> dict:
+    out = {}
+    for g in groups:
+        outcomes = [t["outcome"] for t in g["trials"]]
+        row = {"trials_run": len(outcomes), "completed": outcomes.count("completed"),
+               "fell": outcomes.count("fell"), "physics_failure": outcomes.count("physics_failure"),
+               "fall_rate": _r(outcomes.count("fell") / len(outcomes), 4) if outcomes else None,
+               "final_velocity_cms": g["final_velocity_cms"]}
+        if g["condition"] == "learning":
+            row["paper_fall_rate"] = PAPER_FALL.get(g["robot"])
+        out.setdefault(g["robot"], {})[g["condition"]] = row
+    return {"robots": out}

@@ -1,0 +1,118 @@
+"""The paper's figures from a sweep's results.json (matplotlib, PNG).
+Each function returns the figure so tests can check its series."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STYLE = {"learning": ("tab:blue", "learning"), "random": ("tab:gray", "random movement"),
+         "blind": ("tab:orange", "blind random search")}
+
+
+def _title(res: dict, text: str) -> str:
+    tag = " [QUICK: reduced trials and durations, not the paper's]" if res["quick"] else ""
+    part = "" if res["complete"] else f" [partial: {res['trials_done']} trials]"
+    return text + tag + part
+
+
+def _curve(ax, g: dict, label=None):
+    s = g["series"]
+    color, name = STYLE.get(g["condition"], ("k", g["condition"]))
+    if not s["n"]:
+        return
+    ax.errorbar(s["t_min"], s["mean_cms"], yerr=s["std_cms"], color=color, lw=1, elinewidth=0.5,
+                capsize=0, label=f"{label or name} (n={s['n']})")
+
+
+def fig3(res: dict):
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for g in res["groups"]:
+        _curve(ax, g)
+    for ev in res["metrics"]["events"]:
+        ax.axvline(ev["t_min"], color="k", ls="--", lw=0.8)
+        ax.annotate(ev["what"], (ev["t_min"], 1), xycoords=("data", "axes fraction"),
+                    xytext=(3, -12), textcoords="offset points", fontsize=8)
+    ax.set(xlabel="time (min)", ylabel="velocity (cm/s)",
+           title=_title(res, "Fig. 3: crawler -> quadruped, fault, reactivation"))
+    ax.legend(loc="upper right", fontsize=8)
+    ax.title.set_fontsize(9)
+    return fig
+
+
+def fig4a(res: dict):
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    gs = sorted(res["groups"], key=lambda g: g["modules"])
+    xs = [g["modules"] for g in gs if g["convergence_s"]["mean"] is not None]
+    ys = [g["convergence_s"]["mean"] for g in gs if g["convergence_s"]["mean"] is not None]
+    es = [g["convergence_s"]["std"] for g in gs if g["convergence_s"]["mean"] is not None]
+    ax.errorbar(xs, ys, yerr=es, fmt="o-", color="tab:blue", capsize=3, label="measured (converged trials)")
+    m = res["metrics"]
+    span = [min([g["modules"] for g in gs] or [10]), max([g["modules"] for g in gs] or [90])]
+    p = m["paper_fit"]
+    ax.plot(span, [p["per_module_s"] * x + p["offset_s"] for x in span], "k--",
+            label=f"paper: {p['per_module_s']:g} s/module + {p['offset_s']:g} s")
+    f = m["fit_to_60_modules"] or m["fit_all"]
+    if f:
+        ax.plot(span, [f["per_module_s"] * x + f["offset_s"] for x in span], "tab:red",
+                label=f"fit here: {f['per_module_s']:g} s/module + {f['offset_s']:g} s")
+    ax.set(xlabel="modules", ylabel="convergence time (s)",
+           title=_title(res, "Fig. 4(a): convergence time"))
+    ax.title.set_fontsize(9)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def fig4b(res: dict):
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    gs = sorted(res["groups"], key=lambda g: g["modules"])
+    xs = [g["modules"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
+    ys = [g["divergences_per_hour"]["mean"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
+    es = [g["divergences_per_hour"]["std"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
+    ax.errorbar(xs, ys, yerr=es, fmt="o-", color="tab:blue", capsize=3, label="divergences per hour")
+    ax.set(xlabel="modules", ylabel="divergences per hour of learning",
+           title=_title(res, "Fig. 4(b): divergence"))
+    ax.title.set_fontsize(9)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _per_robot(res: dict, text: str):
+    robots = list(dict.fromkeys(g["robot"] for g in res["groups"]))
+    fig, axes = plt.subplots(len(robots), 1, figsize=(8, 3 * len(robots)), squeeze=False)
+    for ax, robot in zip(axes[:, 0], robots):
+        for g in res["groups"]:
+            if g["robot"] == robot:
+                _curve(ax, g)
+        ax.set(ylabel="velocity (cm/s)", title=robot)
+        ax.legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("time (min)")
+    fig.suptitle(_title(res, text), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def fig5(res: dict):
+    return _per_robot(res, "Fig. 5: gait tables on joint-limited ATRON")
+
+
+def fig6(res: dict):
+    return _per_robot(res, "Fig. 6: gait tables on M-TRAN (completed trials)")
+
+
+FIGURES = {"fig3": {"fig3": fig3}, "fig4": {"fig4a": fig4a, "fig4b": fig4b},
+           "fig5": {"fig5": fig5}, "fig6": {"fig6": fig6}}
+
+
+def write(res: dict, analysis: str, folder: Path) -> list[Path]:
+    out = []
+    for name, fn in FIGURES[analysis].items():
+        fig = fn(res)
+        path = folder / f"{name}.png"
+        fig.savefig(path, dpi=110, metadata={"Software": None})
+        plt.close(fig)
+        out.append(path)
+    return out

@@ -1,0 +1,242 @@
+"""results/REPORT.md from the sweeps' results files: the paper's numbers,
+the measured ones and the difference, how far each sweep got, timings, and
+an estimate of the full reproduction's wall time on this machine."""
+from __future__ import annotations
+
+import json
+import os
+import platform
+from pathlib import Path
+
+from . import spec as sp
+
+NAMES = ["fig3", "fig4", "fig5", "fig6"]
+CHOICES = """\
+| setting the paper leaves open | chosen | why |
+|---|---|---|
+| Fig. 3 faulty module and its position | x3 (ID 2) held at 90 deg | the authors' SRFAULT code fails module ID 2; a quarter turn is far from home |
+| Fig. 3 self-reconfiguration | world rebuilt as `robots/atron-quadruped.yaml`, controllers kept | the authors' script forms no new connection in simulation (robots/README.md) |
+| Fig. 4 trial length | 1030 iterations (7210 s) | the authors' older ATRON runs (7 x 1030 s); 1.5 x the paper fit's 4862 s for 90 modules |
+| Fig. 4 contributing leg | its greedy action (unique largest Q) is the rotation of the best-known gait for its side, for the better of the two walking directions | the paper's "learned to contribute"; the played action also carries 20 % exploration |
+| Fig. 4 convergence | first iteration with >= 85 % of legs contributing | paper V-B |
+| Fig. 4 divergence | after convergence, contributing legs fall below 50 %; counted again only after returning to 85 % | "a major drop": half the legs lost |
+| Fig. 5 trial length | 520 iterations (3640 s) | "typically learned within one hour"; the authors' 7 x 520 s runs |
+| Fig. 5 blind random search | best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper; the basic strategy's exploration rate |
+| Fig. 5/6 velocity after learning | mean over the last 10 % of iterations | the paper gives no window |
+| Fig. 6 trial length, falls | 4800 iterations (7200 s); a fall ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
+| initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
+| seeds | sha256(experiment name / robot / trial) mod 2^31-1, + 1 | same on every machine; recorded per trial |
+"""
+
+
+def _fmt(x, nd=1):
+    return "-" if x is None else f"{x:.{nd}f}"
+
+
+def _ms(d, nd=1):
+    if not d or d.get("mean") is None:
+        return "-"
+    return f"{d['mean']:.{nd}f} +- {d['std']:.{nd}f}"
+
+
+def _diff(measured, paper, nd=1):
+    if measured is None or paper is None:
+        return "-"
+    return f"{measured - paper:+.{nd}f}"
+
+
+def machine() -> str:
+    cpu = "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{platform.node()}: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def timings(folder: Path) -> dict:
+    walls = [json.loads(p.read_text())["wall_s"] for p in folder.glob("trials/*/*/*/timing.json")
+             if (p.parent / "trial.json").is_file()]
+    sessions = []
+    if (folder / "sessions.json").is_file():
+        sessions = json.loads((folder / "sessions.json").read_text())
+    return {"trial_s": sum(walls), "trials": len(walls),
+            "elapsed_s": sum(s["elapsed_s"] for s in sessions), "sessions": sessions}
+
+
+def _status(res: dict) -> str:
+    if res["complete"]:
+        return f"complete: {res['trials_done']} trials"
+    wanted = sum(g["trials_wanted"] for g in res["groups"])
+    return (f"**PARTIAL**: {res['trials_done']} trials done; groups complete "
+            f"{sum(g['complete'] for g in res['groups'])} of {len(res['groups'])} (at least {wanted} trials wanted)")
+
+
+def _groups_table(res: dict) -> list[str]:
+    out = ["| condition | robot | trials done / wanted | outcomes | final velocity (cm/s) |", "|---|---|---|---|---|"]
+    for g in res["groups"]:
+        oc = {}
+        for t in g["trials"]:
+            oc[t["outcome"]] = oc.get(t["outcome"], 0) + 1
+        wanted = f"{g['trials_wanted']} completed" if g["dynamic"] else str(g["trials_wanted"])
+        out.append(f"| {g['condition']} | {g['robot']} | {g['trials_done']} / {wanted} | "
+                   f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} |")
+    return out
+
+
+def _fig3(res):
+    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
+    ph = {p["phase"]: p for p in res["metrics"]["phases"]}
+
+    def late(name, c="learning"):
+        return ph.get(name, {}).get(c, {}).get("late_cms", {})
+
+    def early(name, c="learning"):
+        return ph.get(name, {}).get(c, {}).get("early_cms", {})
+    for name in ph:
+        rows.append(f"| learning, end of {name} phase (last 20 %), cm/s | not stated | {_ms(late(name), 2)} | - |")
+        rows.append(f"| random, end of {name} phase, cm/s | not stated | {_ms(late(name, 'random'), 2)} | - |")
+
+    def claim(text, a, b, paper="yes"):
+        ok = a.get("mean") is not None and b.get("mean") is not None
+        got = ("yes" if a["mean"] < b["mean"] else "no") if ok else "-"
+        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)}) | "
+                    f"{'same' if got == paper else 'differs' if ok else '-'} |")
+    if {"crawler", "quadruped"} <= ph.keys():
+        claim("velocity drops after self-reconfiguration (first 10 % of quadruped < end of crawler)",
+              early("quadruped"), late("crawler"))
+        claim("learning regains velocity as a quadruped (first 10 % < last 20 %)", early("quadruped"), late("quadruped"))
+    if {"quadruped", "fault"} <= ph.keys():
+        claim("velocity drops after the fault", early("fault"), late("quadruped"))
+        claim("learning regains velocity with the fault", early("fault"), late("fault"))
+    if {"fault", "reactivated"} <= ph.keys():
+        claim("velocity drops on reactivation (first 10 % reactivated < end of fault)",
+              early("reactivated"), late("fault"), paper="no")
+        claim("velocity rises again after reactivation", late("fault"), late("reactivated"))
+    for name in ph:
+        claim(f"learning beats random movement, end of {name}", late(name, "random"), late(name))
+    return rows
+
+
+def _fig4(res):
+    m = res["metrics"]
+    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
+    for key, text in (("fit_to_60_modules", "10-60 modules (the paper's interval)"), ("fit_all", "all sizes")):
+        f = m[key]
+        if f:
+            rows.append(f"| convergence time per module, fit over {text}, s | 52 | {f['per_module_s']:.1f} "
+                        f"(R^2 {f['r2']:.2f}, {f['n']} trials) | {f['per_module_s'] - 52:+.1f} |")
+            rows.append(f"| convergence time offset, fit over {text}, s | 182 | {f['offset_s']:.0f} | {f['offset_s'] - 182:+.0f} |")
+        else:
+            rows.append(f"| fit over {text} | 52 s/module + 182 s | not enough converged sizes | - |")
+    rows += ["", "| legs | modules | trials | converged | convergence time (s) | paper fit (s) | divergences per hour |",
+             "|---|---|---|---|---|---|---|"]
+    for g in sorted(res["groups"], key=lambda g: g["modules"]):
+        rows.append(f"| {g['legs']} | {g['modules']} | {g['trials_done']} | {g['converged']} | "
+                    f"{_ms(g['convergence_s'], 0)} | {52 * g['modules'] + 182} | {_ms(g['divergences_per_hour'], 2)} |")
+    return rows
+
+
+def _fig5(res):
+    fv = res["metrics"]["final_velocity_cms"]
+    rows = ["| robot | learning (cm/s) | random | blind random search | paper |", "|---|---|---|---|---|"]
+    for robot, c in fv.items():
+        paper = "learning 13.3, blind 9.9" if robot == "atron-millipede3" else "not stated (better than random)"
+        rows.append(f"| {robot} | {_ms(c.get('learning'), 2)} | {_ms(c.get('random'), 2)} | {_ms(c.get('blind'), 2)} | {paper} |")
+    m3 = fv.get("atron-millipede3", {})
+    rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|"]
+    for cond, paper in (("learning", 13.3), ("blind", 9.9)):
+        got = (m3.get(cond) or {}).get("mean")
+        rows.append(f"| millipede-3, {cond}, cm/s | {paper} | {_fmt(got, 2)} | {_diff(got, paper, 2)} |")
+    return rows
+
+
+def _fig6(res):
+    rows = ["| robot | fall-over rate, paper | measured (fell / trials run) | difference | learning (cm/s) | random (cm/s) |",
+            "|---|---|---|---|---|---|"]
+    for robot, c in res["metrics"]["robots"].items():
+        lr = c.get("learning", {})
+        rate, paper = lr.get("fall_rate"), lr.get("paper_fall_rate")
+        rows.append(f"| {robot} | {_fmt(paper and paper * 100, 0)} % | {_fmt(rate and rate * 100, 0)} % "
+                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | "
+                    f"{_diff(rate and rate * 100, paper and paper * 100, 0)} points | "
+                    f"{_ms(lr.get('final_velocity_cms'), 2)} | {_ms((c.get('random') or {}).get('final_velocity_cms'), 2)} |")
+    return rows
+
+
+TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}
+
+
+def estimate(root: Path, workers: int) -> list[str]:
+    """Full-reproduction wall time from measured per-trial times: each
+    group's mean, or, where a group has no trial yet, its cost (module x
+    steps) at the sweep's measured seconds per unit of cost."""
+    from .runner import groups_of
+    rows, total = [], 0.0
+    rate_all = []
+    per = {}
+    for name in NAMES:
+        sweep = sp.load(name, quick=False)
+        gs = groups_of(sweep, root, keep_logs=True)
+        per[name] = gs
+        for g in gs:
+            for t in g.records:
+                p = g.folder(root, t) / "timing.json"
+                if p.is_file():
+                    rate_all.append(json.loads(p.read_text())["wall_s"] / g.cost)
+    rate = sum(rate_all) / len(rate_all) if rate_all else None
+    for name, gs in per.items():
+        secs, measured = 0.0, 0
+        for g in gs:
+            walls = [json.loads((g.folder(root, t) / "timing.json").read_text())["wall_s"]
+                     for t in g.records if (g.folder(root, t) / "timing.json").is_file()]
+            n = g.cond.trials
+            if g.dynamic:
+                fall = sum(r["outcome"] != "completed" for r in g.records.values()) / max(1, len(g.records))
+                n = g.cond.until_completed / max(0.1, 1 - fall)
+            per_trial = sum(walls) / len(walls) if walls else (rate * g.cost if rate else None)
+            measured += len(walls)
+            if per_trial is None:
+                return ["no trial measured yet: no estimate"]
+            secs += n * per_trial
+        total += secs
+        rows.append(f"| {name} | {secs / 3600:.2f} h | {secs / workers / 3600:.2f} h | {measured} |")
+    return (["| sweep | trial time (one worker) | wall time on %d workers | trials measured |" % workers,
+             "|---|---|---|---|"] + rows +
+            [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |"])
+
+
+def write(root: Path, quick: bool, workers: int = 2) -> Path:
+    tags = [f"{n}-quick" if quick else n for n in NAMES]
+    out = ["# Reproduction of the paper's experiments: results", ""]
+    if quick:
+        out += ["**QUICK RUN**: reduced trials, iterations and robots (`QUICK=1`). These numbers are a "
+                "smoke test, not a reproduction of the paper.", ""]
+    out += [f"Generated by `make report{' QUICK=1' if quick else ''}` (tools/sweep/report.py) from "
+            f"`{root.name}/<sweep>/results.json`. Machine: {machine()}.", ""]
+    for name, tag in zip(NAMES, tags):
+        path = root / tag / "results.json"
+        cmd = f"make {name}{' QUICK=1' if quick else ''}"
+        if not path.is_file():
+            out += [f"## {name}", "", f"Not run yet (`{cmd}`).", ""]
+            continue
+        res = json.loads(path.read_text())
+        t = timings(root / tag)
+        out += [f"## {res['title']}", "", f"Status: {_status(res)}. Command: `{cmd}` (niced, on a local Dask cluster). "
+                f"Trial time {t['trial_s']:.0f} s over {t['trials']} trials; sweep wall time {t['elapsed_s']:.0f} s "
+                f"in {len(t['sessions'])} session(s).", ""]
+        out += TABLES[name](res) + [""] + _groups_table(res)
+        figs = sorted(p.name for p in (root / tag).glob("*.png"))
+        out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    if not quick:
+        out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
+    out += ["## Choices where the paper is silent", "", CHOICES]
+    notes = root / "DISCUSSION.md"
+    if notes.is_file() and not quick:
+        out += [notes.read_text()]
+    path = root / ("REPORT-quick.md" if quick else "REPORT.md")
+    path.write_text("\n".join(out) + "\n")
+    return path

@@ -1,0 +1,197 @@
+"""Running sweeps on Dask distributed, resumably.
+
+Every trial is a task; its result lives in its own folder and counts only
+when trial.json is there with the current spec hash, so a rerun after any
+interruption runs exactly the missing trials.  By default the tasks run on a
+LocalCluster with one single-threaded worker process per core; with
+SCHEDULER=tcp://host:port they go to an existing cluster whose workers see
+this repository at the same path.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from . import spec as sp
+from .progress import Progress
+from .trial import TrialError, read_record, run_trial
+
+
+@dataclass
+class Group:
+    """The trials of one condition on one robot."""
+    sweep: sp.Sweep
+    cond: sp.Condition
+    robot: str
+    exp_file: Path
+    exp_text: str
+    records: dict = field(default_factory=dict)    # trial -> record
+    running: set = field(default_factory=set)
+    cost: float = 0.0
+
+    @property
+    def dynamic(self) -> bool:
+        return self.cond.until_completed > 0
+
+    def folder(self, root: Path, trial: int) -> Path:
+        return root / self.sweep.tag / "trials" / self.cond.label / Path(self.robot).stem / f"{trial:02d}"
+
+    def task(self, root: Path, trial: int, keep_logs: bool) -> dict:
+        name = self.cond.experiment_doc.get("name", Path(self.cond.experiment).stem)
+        seed = sp.seed_of(name, self.robot, trial)
+        return {
+            "id": f"{self.sweep.tag}/{self.cond.label}/{Path(self.robot).stem}/{trial:02d}",
+            "sweep": self.sweep.tag, "condition": self.cond.label, "robot": self.robot,
+            "trial": trial, "seed": seed, "quick": self.sweep.quick,
+            "experiment_file": str(self.exp_file), "folder": str(self.folder(root, trial)),
+            "spec_hash": sp.spec_hash(self.exp_text, self.robot, seed),
+            "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
+        }
+
+    def selected(self) -> tuple[list[dict], bool]:
+        """The records that make the result, in trial order, and whether the
+        group is complete.  until_completed: the shortest prefix 0..n-1 that
+        holds the wanted number of completed trials (independent of which
+        trials happened to finish first)."""
+        out, ok = [], 0
+        limit = self.cond.max_trials if self.dynamic else self.cond.trials
+        for t in range(limit):
+            rec = self.records.get(t)
+            if rec is None:
+                return out, False
+            out.append(rec)
+            ok += rec["outcome"] == "completed"
+            if self.dynamic and ok >= self.cond.until_completed:
+                return out, True
+        return out, True
+
+    def next_trials(self) -> list[int]:
+        """Trials to start now."""
+        if not self.dynamic:
+            return [t for t in range(self.cond.trials) if t not in self.records and t not in self.running]
+        if self.selected()[1]:
+            return []
+        ok = sum(r["outcome"] == "completed" for r in self.records.values())
+        want = self.cond.until_completed - ok - len(self.running)
+        fresh = [t for t in range(self.cond.max_trials) if t not in self.records and t not in self.running]
+        return fresh[:max(0, want)]
+
+
+def modules_of(robot: str) -> int:
+    return len(yaml.safe_load((sp.ROOT / robot).read_text())["modules"])
+
+
+def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
+    exp_dir = root / sweep.tag / "experiments"
+    exp_dir.mkdir(parents=True, exist_ok=True)
+    out = []
+    for cond in sweep.conditions:
+        text = sp.derived_experiment_text(sweep, cond)
+        exp_file = exp_dir / f"{cond.label}.yaml"
+        if not exp_file.is_file() or exp_file.read_text() != text:
+            exp_file.write_text(text)
+        steps = cond.iterations * cond.experiment_doc["period"] / cond.experiment_doc["comm_step"]
+        for robot in cond.robots:
+            g = Group(sweep, cond, robot, exp_file, text, cost=steps * modules_of(robot))
+            limit = cond.max_trials if g.dynamic else cond.trials
+            for t in range(limit):
+                task = g.task(root, t, keep_logs)
+                rec = read_record(Path(task["folder"]), task["spec_hash"])
+                if rec is not None:
+                    g.records[t] = rec
+            out.append(g)
+    return out
+
+
+def client_for(workers: int | None):
+    """A Dask client: SCHEDULER's cluster, or a LocalCluster of one worker
+    process per core (or `workers`)."""
+    from dask.distributed import Client, LocalCluster
+    address = os.environ.get("SCHEDULER")
+    if address:
+        return Client(address), None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=50)
+    return Client(cluster), cluster
+
+
+def _running(client, pending: int) -> int:
+    """Trials being processed by a worker now (the rest of pending wait);
+    a worker may hold more tasks than threads, so cap at its threads."""
+    try:
+        busy = sum(min(len(keys), client.nthreads()[w]) for w, keys in client.processing().items())
+        return min(pending, busy)
+    except Exception:  # the bar must not end a sweep
+        return pending
+
+
+def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
+        stop_after: int = 0, client=None) -> list[Group]:
+    """Runs what is missing of every sweep, low trial numbers first (in the
+    order the sweeps are given), so a partial run covers every robot.  stop_after > 0
+    ends the run after that many new trials (tests of resumption); a
+    given client is used and left open (the benchmark)."""
+    from dask.distributed import wait
+    groups = [g for s in sweeps for g in groups_of(s, root, keep_logs)]
+    todo = [(g, t) for g in groups for t in g.next_trials()]
+    n_done = sum(len(g.records) for g in groups)
+    label = "+".join(s.tag for s in sweeps)
+    if not todo:
+        print(f"{label}: all {n_done} trials already done")
+        return groups
+    print(f"{label}: {n_done} trials already done, {len(todo)} to run")
+    own = client is None
+    if own:
+        client, cluster = client_for(workers)
+    prog = Progress(label, sum(g.cost for g, _ in todo), len(todo), n_done)
+    futures, order, new = {}, 0, 0
+
+    def submit(g: Group, t: int):
+        nonlocal order
+        order += 1
+        g.running.add(t)
+        f = client.submit(run_trial, g.task(root, t, keep_logs), pure=False, priority=-order)
+        futures[f] = (g, t)
+
+    try:
+        # trial-major order: a partial run has early trials of every sweep and robot
+        for g, t in sorted(todo, key=lambda gt: (gt[1], sweeps.index(gt[0].sweep))):
+            submit(g, t)
+        while futures:
+            try:
+                finished, _ = wait(list(futures), timeout=1.0, return_when="FIRST_COMPLETED")
+            except TimeoutError:  # nothing finished this second: refresh the bar
+                finished = []
+            for f in finished:
+                g, t = futures.pop(f)
+                g.running.discard(t)
+                g.records[t] = f.result()  # a TrialError ends the sweep
+                prog.finished(g.cost)
+                new += 1
+                for t2 in g.next_trials():
+                    prog.grow(g.cost)
+                    submit(g, t2)
+            prog.show(_running(client, len(futures)))
+            if stop_after and new >= stop_after:
+                break
+        prog.show(0, force=True)
+    except KeyboardInterrupt:
+        prog.close()
+        print(f"{label}: interrupted; {n_done + new} finished trials are kept, rerun to go on")
+        raise
+    except TrialError:
+        prog.close()
+        raise
+    finally:
+        for f in futures:
+            f.cancel()
+        if own:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    prog.close()
+    return groups

@@ -1,0 +1,158 @@
+"""Sweep files (tools/experiments/sweeps/*.yaml): what to run, checked.
+
+A sweep lists conditions; each names a sim_host experiment file, the robots
+to run it on, and either a fixed number of trials or `until_completed` (run
+trials until that many ended as "completed", bounded by `max_trials`).
+QUICK shrinks trials, iterations (events scale with them) and robots.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+SWEEPS = ROOT / "tools" / "experiments" / "sweeps"
+SWEEP_KEYS = {"name", "title", "analysis", "conditions", "quick"}
+CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials"}
+QUICK_KEYS = {"trials", "iterations", "robots", "until_completed", "max_trials"}
+ANALYSES = {"fig3", "fig4", "fig5", "fig6"}
+
+
+class SpecError(ValueError):
+    """A sweep file that cannot run; the message names the file and the fix."""
+
+
+@dataclass
+class Condition:
+    label: str
+    experiment: str          # path relative to ROOT
+    robots: list[str]
+    trials: int              # fixed count, or the initial batch of until_completed
+    until_completed: int = 0
+    max_trials: int = 0
+    iterations: int = 0      # after QUICK scaling
+    experiment_doc: dict = field(default_factory=dict)  # the derived experiment
+
+
+@dataclass
+class Sweep:
+    name: str
+    title: str
+    analysis: str
+    quick: bool
+    conditions: list[Condition]
+    path: Path
+
+    @property
+    def tag(self) -> str:
+        return f"{self.name}-quick" if self.quick else self.name
+
+
+def _fail(path: Path, where: str, what: str, fix: str):
+    raise SpecError(f"{path}: {where}: {what} (fix: {fix})")
+
+
+def _int(path, where, value, low=1):
+    if not isinstance(value, int) or isinstance(value, bool) or value < low:
+        _fail(path, where, f"{value!r} is not an integer >= {low}", f"give a whole number >= {low}")
+    return value
+
+
+def sweep_path(name: str) -> Path:
+    """A sweep by name (fig3) or by path."""
+    p = Path(name)
+    if p.suffix in (".yaml", ".yml"):
+        return p if p.is_absolute() else ROOT / p
+    return SWEEPS / f"{name}.yaml"
+
+
+def load(name: str, quick: bool) -> Sweep:
+    path = sweep_path(name)
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in SWEEPS.glob("*.yaml")))
+        raise SpecError(f"{path}: no such sweep file (fix: use one of {known})")
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise SpecError(f"{path}: not valid YAML: {exc} (fix: correct the syntax)") from None
+    if not isinstance(doc, dict):
+        _fail(path, "top level", "not a mapping", "write name:, analysis:, conditions:")
+    for key in doc:
+        if key not in SWEEP_KEYS:
+            _fail(path, f"key '{key}'", "unknown key", f"use only {', '.join(sorted(SWEEP_KEYS))}")
+    for key in ("name", "analysis", "conditions"):
+        if key not in doc:
+            _fail(path, "top level", f"'{key}' is missing", f"add {key}:")
+    if doc["analysis"] not in ANALYSES:
+        _fail(path, "analysis", f"unknown analysis {doc['analysis']!r}", f"use one of {sorted(ANALYSES)}")
+    q = doc.get("quick") or {}
+    for key in q:
+        if key not in QUICK_KEYS:
+            _fail(path, f"quick.{key}", "unknown key", f"use only {', '.join(sorted(QUICK_KEYS))}")
+    conds = [_condition(path, i, c, q if quick else {}) for i, c in enumerate(doc["conditions"])]
+    labels = [c.label for c in conds]
+    if len(set(labels)) != len(labels):
+        _fail(path, "conditions", "two conditions share a label", "give each a distinct label")
+    return Sweep(doc["name"], doc.get("title", doc["name"]), doc["analysis"], quick, conds, path)
+
+
+def _condition(path: Path, i: int, c, quick: dict) -> Condition:
+    where = f"conditions[{i}]"
+    if not isinstance(c, dict):
+        _fail(path, where, "not a mapping", "write {label: ..., experiment: ..., robots: [...], trials: N}")
+    for key in c:
+        if key not in CONDITION_KEYS:
+            _fail(path, f"{where}.{key}", "unknown key", f"use only {', '.join(sorted(CONDITION_KEYS))}")
+    for key in ("label", "experiment", "robots"):
+        if key not in c:
+            _fail(path, where, f"'{key}' is missing", f"add {key}:")
+    if ("trials" in c) == ("until_completed" in c):
+        _fail(path, where, "needs exactly one of trials and until_completed", "give one of them")
+    exp = ROOT / c["experiment"]
+    if not exp.is_file():
+        _fail(path, f"{where}.experiment", f"{c['experiment']} does not exist", "name an experiment file under tools/experiments/")
+    robots = quick.get("robots", c["robots"])
+    for r in robots:
+        if not (ROOT / r).is_file():
+            _fail(path, f"{where}.robots", f"{r} does not exist", "name a robot file under robots/")
+    until = _int(path, f"{where}.until_completed", quick.get("until_completed", c.get("until_completed", 0)), 0)
+    max_trials = _int(path, f"{where}.max_trials", quick.get("max_trials", c.get("max_trials", 4 * until)), 0)
+    trials = until if until else _int(path, f"{where}.trials", quick.get("trials", c.get("trials")))
+    doc = yaml.safe_load(exp.read_text())
+    full = _int(exp, "iterations", doc.get("iterations", 0))
+    iters = min(full, _int(path, "quick.iterations", quick.get("iterations", full)))
+    doc["iterations"] = iters
+    if iters != full:
+        for ev in doc.get("events", []):
+            ev["iteration"] = max(1, round(ev["iteration"] * iters / full))
+    return Condition(c["label"], c["experiment"], list(robots), trials, until, max_trials, iters, doc)
+
+
+def seed_of(experiment_name: str, robot: str, trial: int) -> int:
+    """The trial's seed: a hash of experiment, robot and trial number, in
+    1..2^31-1 (sim_host's range), so any machine derives the same one."""
+    h = hashlib.sha256(f"{experiment_name}/{Path(robot).stem}/{trial}".encode()).digest()
+    return int.from_bytes(h[:8], "big") % (2**31 - 1) + 1
+
+
+def derived_experiment_text(sweep: Sweep, cond: Condition) -> str:
+    head = f"# Generated by tools/sweep from {cond.experiment}"
+    head += " (QUICK: iterations and events scaled)\n" if sweep.quick else "\n"
+    return head + yaml.safe_dump(cond.experiment_doc, sort_keys=False)
+
+
+def spec_hash(exp_text: str, robot: str, seed: int) -> str:
+    """What a finished trial must match to count: the derived experiment,
+    the robot file and the seed."""
+    h = hashlib.sha256(exp_text.encode())
+    h.update((ROOT / robot).read_bytes())
+    h.update(str(seed).encode())
+    return h.hexdigest()[:16]
+
+
+def results_root() -> Path:
+    return Path(os.environ.get("RESULTS", ROOT / "results"))
