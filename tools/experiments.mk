@@ -3,7 +3,7 @@
 # durations (outputs under results/<fig>-quick/, marked QUICK).
 # SCHEDULER=tcp://host:port runs on an existing Dask cluster; WORKERS=N sets
 # the local cluster's size (default: all cores).
-SWEEP      := PYTHONPATH=tools $(PY) -m sweep
+SWEEP      := env PYTHONPATH=tools $(PY) -m sweep
 SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
 
 .PHONY: fig3 fig4 fig5 fig6 reproduce report sweep-ready bench-sweep

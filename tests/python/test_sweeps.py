@@ -156,3 +156,30 @@ def test_bad_sweep_file_is_refused_with_file_and_fix(tmp_path):
     assert p.returncode == 1
     assert f"{bad}: conditions[0].robots: robots/nope.yaml does not exist (fix:" in out
     assert not any(tmp_path.glob("bad/trials/**/trial.json"))
+
+
+def test_contributing_legs_definition_matches_the_physics(tmp_path):
+    """The Fig. 4 analysis counts xleg LeftRotate (+) with yleg RightRotate
+    (-) as one walking direction and the mirror as the other: both walk,
+    legs turning the same way do not."""
+    host = ROOT / "build" / "bin" / "sim_host"
+    speeds = {}
+    for name, (x, y) in {"forward": (60, -60), "backward": (-60, 60), "same": (60, 60)}.items():
+        gait = tmp_path / f"{name}.yaml"
+        gait.write_text(f"name: {name}\nperiod: 7\nentries:\n  - {{modules: \"*\", position_deg: 0}}\n"
+                        f"  - {{modules: \"xleg*\", velocity_dps: {x}}}\n  - {{modules: \"yleg*\", velocity_dps: {y}}}\n")
+        out = subprocess.run([str(host), "--physics-only", "--robot", "robots/atron-millipede-L08.yaml",
+                              "--gait", str(gait), "--duration", "42"], cwd=ROOT, capture_output=True,
+                             text=True, check=True).stdout
+        speeds[name] = float(out.split("com_velocity_mps ")[1].split()[0])
+    assert speeds["forward"] > 0.04 and speeds["backward"] > 0.04 and speeds["same"] < 0.01, speeds
+
+
+def test_existing_cluster_via_scheduler_gives_the_same_trials(quick, tmp_path, monkeypatch):
+    from dask.distributed import LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address="127.0.0.1:0") as cluster:
+        monkeypatch.setenv("SCHEDULER", cluster.scheduler_address)
+        sweep_run(["run", "fig3", "--quick"], tmp_path)
+        assert len(cluster.scheduler.task_prefixes["run_trial"].states) > 0  # it ran there
+    assert trial_files(tmp_path / "fig3-quick") == trial_files(quick / "fig3-quick")

@@ -25,10 +25,11 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     return res
 
 
-def _log_session(folder: Path, elapsed: float, workers, n_new: int):
+def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str]):
     path = folder / "sessions.json"
     sessions = json.loads(path.read_text()) if path.is_file() else []
     sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
+                     "sweeps_run_together": together,
                      "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
     write_json_atomic(path, sessions)
 
@@ -39,7 +40,7 @@ def cmd_run(args) -> int:
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
     t0 = time.monotonic()
     try:
-        groups = runner.run(sweeps, root, args.workers, not args.no_logs, args.stop_after)
+        groups = runner.run(sweeps, root, args.workers, not args.no_logs)
     except KeyboardInterrupt:
         return 130
     finally:
@@ -48,7 +49,7 @@ def cmd_run(args) -> int:
         mine = [g for g in groups if g.sweep is s]
         n_new = sum(len(g.records) for g in mine) - before[s.tag]
         if n_new:
-            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new)
+            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps])
         res = finish(s, mine, root)
         state = "complete" if res["complete"] else "PARTIAL"
         print(f"{s.tag}: {state}, {res['trials_done']} trials -> {root / s.tag}/results.json")
@@ -75,7 +76,6 @@ def main(argv=None) -> int:
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
     r.add_argument("--workers", type=int, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
-    r.add_argument("--stop-after", type=int, default=0, help=argparse.SUPPRESS)
     p = sub.add_parser("report", help="results, figures and report from the trials on disk")
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")

@@ -17,7 +17,7 @@ def _timed(n_workers: int, trials: int) -> float:
     sweep.conditions[0].trials = trials
     with tempfile.TemporaryDirectory(prefix="sweep-bench-") as tmp, \
             LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None, silence_logs=50) as cluster, Client(cluster) as client:
+                         dashboard_address="127.0.0.1:0", silence_logs=50) as cluster, Client(cluster) as client:
         t0 = time.monotonic()
         runner.run([sweep], Path(tmp), client=client, keep_logs=False)
         return time.monotonic() - t0

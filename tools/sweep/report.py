@@ -226,8 +226,9 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         res = json.loads(path.read_text())
         t = timings(root / tag)
         out += [f"## {res['title']}", "", f"Status: {_status(res)}. Command: `{cmd}` (niced, on a local Dask cluster). "
-                f"Trial time {t['trial_s']:.0f} s over {t['trials']} trials; sweep wall time {t['elapsed_s']:.0f} s "
-                f"in {len(t['sessions'])} session(s).", ""]
+                f"Trial time {t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); "
+                f"wall time of the {len(t['sessions'])} session(s) that ran it: {t['elapsed_s']:.0f} s "
+                f"(a session that ran several sweeps together counts for each).", ""]
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]

@@ -115,7 +115,7 @@ def client_for(workers: int | None):
         return Client(address), None
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=50)
+                           dashboard_address="127.0.0.1:0", silence_logs=50)
     return Client(cluster), cluster
 
 
@@ -130,10 +130,9 @@ def _running(client, pending: int) -> int:
 
 
 def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
-        stop_after: int = 0, client=None) -> list[Group]:
+        client=None) -> list[Group]:
     """Runs what is missing of every sweep, low trial numbers first (in the
-    order the sweeps are given), so a partial run covers every robot.  stop_after > 0
-    ends the run after that many new trials (tests of resumption); a
+    order the sweeps are given), so a partial run covers every robot.  A
     given client is used and left open (the benchmark)."""
     from dask.distributed import wait
     groups = [g for s in sweeps for g in groups_of(s, root, keep_logs)]
@@ -176,8 +175,6 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
                     prog.grow(g.cost)
                     submit(g, t2)
             prog.show(_running(client, len(futures)))
-            if stop_after and new >= stop_after:
-                break
         prog.show(0, force=True)
     except KeyboardInterrupt:
         prog.close()
