@@ -38,7 +38,8 @@ def fig3(res: dict):
                     xytext=(3, -12), textcoords="offset points", fontsize=8)
     ax.set(xlabel="time (min)", ylabel="velocity (cm/s)",
            title=_title(res, "Fig. 3: crawler -> quadruped, fault, reactivation"))
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_ylim(bottom=0)
+    ax.legend(loc="lower right", fontsize=8)
     ax.title.set_fontsize(9)
     return fig
 
@@ -88,7 +89,8 @@ def _per_robot(res: dict, text: str):
             if g["robot"] == robot:
                 _curve(ax, g)
         ax.set(ylabel="velocity (cm/s)", title=robot)
-        ax.legend(fontsize=7, loc="upper left")
+        ax.set_ylim(bottom=0)
+        ax.legend(fontsize=7, loc="lower right")
     axes[-1, 0].set_xlabel("time (min)")
     fig.suptitle(_title(res, text), fontsize=9)
     fig.tight_layout()
