@@ -16,7 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import figures, spec  # noqa: E402
+from sweep import analysis, figures, spec  # noqa: E402
 
 TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
 
@@ -183,3 +183,14 @@ def test_existing_cluster_via_scheduler_gives_the_same_trials(quick, tmp_path, m
         sweep_run(["run", "fig3", "--quick"], tmp_path)
         assert len(cluster.scheduler.task_prefixes["run_trial"].states) > 0  # it ran there
     assert trial_files(tmp_path / "fig3-quick") == trial_files(quick / "fig3-quick")
+
+
+def test_convergence_and_divergence_definitions():
+    import numpy as np
+    c = np.array([0, 0.5, 0.8, 0.85, 0.9, 0.55, 0.45, 0.3, 0.6, 0.9, 0.4, 0.2])
+    assert analysis.converged_at(c) == 3
+    assert analysis.divergences(c) == 2          # 0.45 after 0.9, 0.4 after 0.9 again
+    assert analysis.divergences(np.array([0.4, 0.3, 0.8, 0.2])) == 0  # never converged
+    assert analysis.converged_at(np.array([0.84, 0.8])) is None
+    f = analysis.fit([(10, 702.0), (20, 1222.0), (30, 1742.0)])
+    assert f["per_module_s"] == 52.0 and f["offset_s"] == 182.0 and f["r2"] == 1.0

@@ -97,7 +97,7 @@ def _record(task: dict, summary: dict) -> dict:
     }
 
 
-def _learner_types():
+def _lcm_log_module():
     sys.path.insert(0, str(ROOT / "build" / "lcm_gen" / "python"))
     sys.path.insert(0, str(ROOT / "tools"))
     import lcm_log  # noqa: E402
@@ -108,7 +108,7 @@ def leg_fractions(log: Path, iterations: int) -> dict:
     """Per iteration k (state after learning from iterations < k), the
     fraction of leg modules whose greedy action (the unique largest Q) turns
     them the right way for their side, for each walking direction."""
-    lcm_log = _learner_types()
+    lcm_log = _lcm_log_module()
     names, greedy = [], None
     for _, ch, m in lcm_log.events(log):
         if ch == "RUN_INFO":
