@@ -40,17 +40,18 @@ def cmd_run(args) -> int:
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
     t0 = time.monotonic()
     try:
-        groups = runner.run(sweeps, root, args.workers, not args.no_logs)
-    except KeyboardInterrupt:
-        return 130
-    finally:
-        elapsed = time.monotonic() - t0
+        groups, interrupted = runner.run(sweeps, root, args.workers, not args.no_logs), False
+    except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
+        groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
+    elapsed = time.monotonic() - t0
     for s in sweeps:
-        mine = [g for g in groups if g.sweep is s]
-        n_new = sum(len(g.records) for g in mine) - before[s.tag]
+        n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
         if n_new:
             _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps])
-        res = finish(s, mine, root)
+    if interrupted:
+        return 130
+    for s in sweeps:
+        res = finish(s, [g for g in groups if g.sweep is s], root)
         state = "complete" if res["complete"] else "PARTIAL"
         print(f"{s.tag}: {state}, {res['trials_done']} trials -> {root / s.tag}/results.json")
     print(f"report: {report.write(root, args.quick)}")
