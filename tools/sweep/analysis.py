@@ -186,10 +186,20 @@ def _fig4(groups, objs, sweep) -> dict:
 
 
 def _fig5(groups, objs, sweep) -> dict:
-    out = {}
+    """Final velocities, and how many learning trials ended clearly above
+    random movement (final velocity > random mean + 2 sd): the paper's "all
+    the 40 experimental trials converged to good performing gaits"."""
+    out, good = {}, {}
     for g in groups:
         out.setdefault(g["robot"], {})[g["condition"]] = g["final_velocity_cms"]
-    return {"final_velocity_cms": out, "paper_millipede3_cms": PAPER_MILLIPEDE3}
+    for robot, c in out.items():
+        rnd = c.get("random") or {}
+        lrn = next((g for g in groups if g["robot"] == robot and g["condition"] == "learning"), None)
+        if rnd.get("mean") is not None and lrn:
+            bar = rnd["mean"] + 2 * rnd["std"]
+            fins = [t["final_velocity_cms"] for t in lrn["trials"] if t["outcome"] == "completed"]
+            good[robot] = {"above": sum(f > bar for f in fins), "of": len(fins), "threshold_cms": _r(bar, 4)}
+    return {"final_velocity_cms": out, "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good}
 
 
 def _fig6(groups, objs, sweep) -> dict:

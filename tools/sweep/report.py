@@ -146,8 +146,13 @@ def _fig5(res):
     for robot, c in fv.items():
         paper = "learning 13.3, blind 9.9" if robot == "atron-millipede3" else "not stated (better than random)"
         rows.append(f"| {robot} | {_ms(c.get('learning'), 2)} | {_ms(c.get('random'), 2)} | {_ms(c.get('blind'), 2)} | {paper} |")
+    good = res["metrics"].get("learning_above_random", {})
+    total = [sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())]
+    each = ", ".join(f"{r}: {v['above']}/{v['of']}" for r, v in good.items())
+    rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
+             f"| learning trials ending above random movement (mean + 2 sd) | 40 of 40 | {total[0]} of {total[1]} "
+             f"({each}) | {total[0] - total[1]} |"]
     m3 = fv.get("atron-millipede3", {})
-    rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|"]
     for cond, paper in (("learning", 13.3), ("blind", 9.9)):
         got = (m3.get(cond) or {}).get("mean")
         rows.append(f"| millipede-3, {cond}, cm/s | {paper} | {_fmt(got, 2)} | {_diff(got, paper, 2)} |")
