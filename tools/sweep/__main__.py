@@ -18,7 +18,7 @@ from .trial import TrialError, write_json_atomic
 
 
 def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
-    res = analysis.results(sweep, groups, runner.modules_of)
+    res = analysis.results(sweep, groups, runner.module_names)
     folder = root / sweep.tag
     write_json_atomic(folder / "results.json", res)
     figures.write(res, sweep.analysis, folder)

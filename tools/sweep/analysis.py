@@ -115,8 +115,7 @@ def _legs(records: list[dict]) -> dict:
                     "final_contributing": _r(c[-1], 4)})
     t_mean, t_std = _mean_std([p["converged_s"] for p in per])
     d_mean, d_std = _mean_std([p["divergences"] / p["hours"] for p in per if p["hours"]])
-    n_legs = records[0]["legs"]["n_legs"] if records else None
-    return {"legs": n_legs, "per_trial": per,
+    return {"per_trial": per,
             "converged": sum(p["converged_iteration"] is not None for p in per),
             "convergence_s": {"mean": t_mean, "std": t_std},
             "divergences_per_hour": {"mean": d_mean, "std": d_std}}
@@ -134,14 +133,17 @@ def fit(points: list[tuple[int, float]]) -> dict | None:
             "modules": sorted({int(m) for m, _ in points})}
 
 
-def results(sweep, objs, modules_of) -> dict:
+def results(sweep, objs, module_names) -> dict:
     """The sweep's results file: every group, the experiment's numbers, and
     how much of it is done.  Only trial records go in, so the same trials
     give the same file, however and wherever they ran."""
     groups = []
     for g in objs:
         r = group_result(g, g.cond.iterations)
-        r["modules"] = modules_of(g.robot)
+        names = module_names(g.robot)
+        r["modules"] = len(names)
+        if sweep.analysis == "fig4":
+            r["legs"] = sum(n.startswith(("xleg", "yleg")) for n in names)
         groups.append(r)
     fn = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}[sweep.analysis]
     return {"sweep": sweep.tag, "title": sweep.title, "quick": sweep.quick,

@@ -80,8 +80,8 @@ class Group:
         return fresh[:max(0, want)]
 
 
-def modules_of(robot: str) -> int:
-    return len(yaml.safe_load((sp.ROOT / robot).read_text())["modules"])
+def module_names(robot: str) -> list[str]:
+    return [m["name"] for m in yaml.safe_load((sp.ROOT / robot).read_text())["modules"]]
 
 
 def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
@@ -95,7 +95,7 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
             exp_file.write_text(text)
         steps = cond.iterations * cond.experiment_doc["period"] / cond.experiment_doc["comm_step"]
         for robot in cond.robots:
-            g = Group(sweep, cond, robot, exp_file, text, cost=steps * modules_of(robot))
+            g = Group(sweep, cond, robot, exp_file, text, cost=steps * len(module_names(robot)))
             limit = cond.max_trials if g.dynamic else cond.trials
             for t in range(limit):
                 task = g.task(root, t, keep_logs)
