@@ -48,6 +48,7 @@ include sim_host/sim_host.mk
 include viewer/viewer.mk
 include tests/fuzz/fuzz.mk
 include tests/leak/leak.mk
+include tools/experiments.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c
