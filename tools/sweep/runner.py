@@ -17,7 +17,7 @@ import yaml
 
 from . import spec as sp
 from .progress import Progress
-from .trial import TrialError, read_record, run_trial
+from .trial import TrialError, TrialInterrupted, read_record, run_trial
 
 
 @dataclass
@@ -176,10 +176,12 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
                     submit(g, t2)
             prog.show(_running(client, len(futures)))
         prog.show(0, force=True)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, TrialInterrupted):
+        # Ctrl-C reaches the trials' sim_host processes too, which may report
+        # it before this process sees it: either way it is an interruption.
         prog.close()
         print(f"{label}: interrupted; {n_done + new} finished trials are kept, rerun to go on")
-        raise
+        raise KeyboardInterrupt from None
     except TrialError:
         prog.close()
         raise
