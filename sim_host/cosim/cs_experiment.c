@@ -45,15 +45,12 @@ static int num_field(sh_yaml *y, yaml_node_t *map, const char *key, double lo, d
 static int int_field(sh_yaml *y, yaml_node_t *map, const char *key, int lo, int hi, int *out,
                      sh_err *err)
 {
-    yaml_node_t *n = sh_yaml_get(y, map, key);
-    if (!n)
-        return 0;
-    double v;
-    if (sh_yaml_num(y, n, key, &v, err) || in_range(y, n, key, v, lo, hi, err))
+    double v = *out;
+    if (num_field(y, map, key, lo, hi, &v, err))
         return -1;
     if (v != floor(v))
-        return sh_err_set(err, y->file, sh_yaml_line(n), "%s = %g must be a whole number (fix: drop "
-                          "the fraction)", key, v);
+        return sh_err_set(err, y->file, sh_yaml_line(sh_yaml_get(y, map, key)), "%s = %g must "
+                          "be a whole number (fix: drop the fraction)", key, v);
     *out = (int)v;
     return 0;
 }

@@ -44,12 +44,17 @@ def fig3(res: dict):
     return fig
 
 
+def _by_modules(groups: list, key: str):
+    """Modules, means and standard deviations of `key` where it has a mean."""
+    have = [g for g in groups if g[key]["mean"] is not None]
+    return ([g["modules"] for g in have], [g[key]["mean"] for g in have],
+            [g[key]["std"] for g in have])
+
+
 def fig4a(res: dict):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     gs = sorted(res["groups"], key=lambda g: g["modules"])
-    xs = [g["modules"] for g in gs if g["convergence_s"]["mean"] is not None]
-    ys = [g["convergence_s"]["mean"] for g in gs if g["convergence_s"]["mean"] is not None]
-    es = [g["convergence_s"]["std"] for g in gs if g["convergence_s"]["mean"] is not None]
+    xs, ys, es = _by_modules(gs, "convergence_s")
     ax.errorbar(xs, ys, yerr=es, fmt="o-", color="tab:blue", capsize=3, label="measured (converged trials)")
     m = res["metrics"]
     span = [min([g["modules"] for g in gs] or [10]), max([g["modules"] for g in gs] or [90])]
@@ -70,9 +75,7 @@ def fig4a(res: dict):
 def fig4b(res: dict):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     gs = sorted(res["groups"], key=lambda g: g["modules"])
-    xs = [g["modules"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
-    ys = [g["divergences_per_hour"]["mean"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
-    es = [g["divergences_per_hour"]["std"] for g in gs if g["divergences_per_hour"]["mean"] is not None]
+    xs, ys, es = _by_modules(gs, "divergences_per_hour")
     ax.errorbar(xs, ys, yerr=es, fmt="o-", color="tab:blue", capsize=3, label="divergences per hour")
     ax.set(xlabel="modules", ylabel="divergences per hour of learning",
            title=_title(res, "Fig. 4(b): divergence"))
