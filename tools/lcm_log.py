@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import csv
 import signal
+import struct
 import sys
 from collections import Counter
 from pathlib import Path
@@ -39,15 +40,23 @@ CHANNEL_TYPES = {
 EVENT_KINDS = {v: k for k, v in vars(gaitlearn.event_t).items() if k.isupper()}
 
 
+LCM_MAGIC = bytes.fromhex("eda1da01")
+FIX_CORRUPT = " (fix: use an intact copy of the log, or run the experiment again)"
+
+
 class LogError(RuntimeError):
     """The file is not a readable sim_host log; the message says why."""
 
 
-def events(path: str | Path):
-    """(timestamp_us, channel, decoded message) for every event, in order."""
+def events(path: str | Path, channels=None, on_cut=None):
+    """(timestamp_us, channel, decoded message) for every event, in order;
+    with `channels`, only those are decoded and yielded, but every event is
+    still checked. A log that ends inside an event (a run killed while
+    writing) is an error, unless `on_cut` is given: it is then called with
+    what was cut, after the whole events."""
     path = Path(path)
     if not path.is_file():
-        raise LogError(f"{path}: no such log file")
+        raise LogError(f"{path}: no such log file (fix: give the run.lcmlog of a run)")
     try:
         log = lcm.EventLog(str(path), "r")
     except Exception as exc:
@@ -59,23 +68,44 @@ def events(path: str | Path):
         end += 28 + len(ev.channel.encode()) + len(ev.data)  # header, channel, data
         if ev.eventnum != n:
             raise LogError(f"{path}: event {n} is missing (the next is numbered {ev.eventnum}): "
-                           "the log is corrupt")
+                           f"the log is corrupt{FIX_CORRUPT}")
         n += 1
         decoder = CHANNEL_TYPES.get(ev.channel)
         if decoder is None:
-            raise LogError(f"{path}: event {ev.eventnum} is on unknown channel {ev.channel!r}")
+            raise LogError(f"{path}: event {ev.eventnum} is on unknown channel {ev.channel!r} "
+                           "(fix: is this a sim_host run log?)")
+        if channels is not None and ev.channel not in channels:
+            continue
         try:
             msg = decoder.decode(ev.data)
         except ValueError as exc:
-            raise LogError(f"{path}: event {ev.eventnum} ({ev.channel}) does not decode: {exc}") from None
+            raise LogError(f"{path}: event {ev.eventnum} ({ev.channel}) does not decode: {exc} "
+                           "(fix: rebuild the LCM types, `make lcm-types`, or run the experiment again)") from None
         yield ev.timestamp, ev.channel, msg
     size = path.stat().st_size
     log.close()
     if n == 0:
-        raise LogError(f"{path}: the log holds no events")
-    if end != size:
-        raise LogError(f"{path}: byte {end} of {size} after event {n - 1} is not a whole event: "
-                       "the log is truncated or corrupt")
+        raise LogError(f"{path}: the log holds no events (fix: give the run.lcmlog of a run)")
+    if end == size:
+        return
+    if on_cut is not None and _cut_event(path, end, size):
+        on_cut(f"{path}: the last event is cut off at byte {size}: {n} whole events before it")
+        return
+    raise LogError(f"{path}: byte {end} of {size} after event {n - 1} is not a whole event: "
+                   f"the log is truncated or corrupt{FIX_CORRUPT}")
+
+
+def _cut_event(path: Path, offset: int, size: int) -> bool:
+    """Whether an event header starts at offset and the event runs past the
+    end of the file (LCM's reader also drops a whole last event that
+    garbage follows: that is no cut)."""
+    with open(path, "rb") as f:
+        f.seek(offset)
+        head = f.read(28)  # magic, event number, timestamp, channel and data lengths
+    if len(head) < 28:
+        return LCM_MAGIC.startswith(head[:4])
+    chan_len, data_len = struct.unpack(">ii", head[20:28])
+    return head[:4] == LCM_MAGIC and offset + 28 + chan_len + data_len > size
 
 
 def flatten(msg) -> dict:
@@ -104,12 +134,12 @@ def flatten(msg) -> dict:
 def table(path: str | Path, channel: str) -> list[dict]:
     if channel not in CHANNEL_TYPES:
         raise LogError(f"unknown channel {channel!r}; channels: {', '.join(CHANNEL_TYPES)}")
-    return [flatten(m) for _, ch, m in events(path) if ch == channel]
+    return [flatten(m) for _, _, m in events(path, {channel})]
 
 
 def velocity(path: str | Path) -> list[float]:
     """The reward (velocity, m/s) of every iteration, from REWARD."""
-    return [m.reward for _, ch, m in events(path) if ch == "REWARD"]
+    return [m.reward for _, _, m in events(path, {"REWARD"})]
 
 
 def main(argv=None) -> int:

@@ -103,7 +103,7 @@ def pack(arrays: dict) -> tuple[bytes, dict]:
 
 
 def convert(log: Path, out: Path, rate: float | None, robot: Path | None, host: Path) -> dict:
-    run = run_data.read(log)
+    run = run_data.read(log, on_cut=lambda why: print(f"convert_log: warning: {why}", file=sys.stderr))
     info = run.info
     names = [n for n in info.module_names]
     robot = robot or resolve_robot(info.robot, log)

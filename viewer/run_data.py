@@ -1,8 +1,8 @@
 """A run's LCM log as the arrays the viewer draws from.
 
 Reads the channels a viewer needs (RUN_INFO, EVENT, POSES, LEARNER, REWARD)
-with the `lcm` package and the generated types, skips the rest undecoded,
-and resamples the part poses onto a fixed frame rate. A reconfiguration
+through tools/lcm_log.py, which checks the whole log and leaves the rest
+undecoded, and resamples the part poses onto a fixed frame rate. A reconfiguration
 rebuilds the world, so poses are never blended across one: the frame after
 it is a cut.
 """
@@ -12,14 +12,14 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import lcm
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from lcm_log import CHANNEL_TYPES, EVENT_KINDS, LogError  # noqa: E402
+import lcm_log  # noqa: E402
+from lcm_log import EVENT_KINDS, LogError  # noqa: E402
 
-WANTED = ("RUN_INFO", "EVENT", "POSES", "LEARNER", "REWARD")
+WANTED = {"RUN_INFO", "EVENT", "POSES", "LEARNER", "REWARD"}
 US = 1e-6
 
 
@@ -60,39 +60,23 @@ def _add_poses(p: Poses, msg, where: str) -> None:
     p.joint.append(np.array([a for m in msg.modules for a in m.joint], dtype=np.float32))
 
 
-def read(path: Path) -> RunData:
-    """Every message the viewer uses, decoded; LogError names what is wrong."""
-    if not path.is_file():
-        raise LogError(f"{path}: no such log file (fix: give LOG=path/to/run.lcmlog)")
-    try:
-        log = lcm.EventLog(str(path), "r")
-    except Exception as exc:
-        raise LogError(f"{path}: cannot open as an LCM log: {exc}") from None
+def read(path: Path, on_cut=None) -> RunData:
+    """Every message the viewer uses, decoded; LogError names what is wrong.
+    lcm_log.events checks the whole log (numbering, channels) and decodes
+    only the wanted channels; a last event cut off goes to on_cut."""
     info, events, poses, learner, rewards = None, [], Poses(), {}, []
-    for ev in log:
-        if ev.channel not in CHANNEL_TYPES:
-            raise LogError(f"{path}: event {ev.eventnum} is on unknown channel {ev.channel!r} "
-                           "(fix: is this a sim_host run log?)")
-        if ev.channel not in WANTED:
-            continue
-        where = f"{path}: event {ev.eventnum} ({ev.channel})"
-        try:
-            msg = CHANNEL_TYPES[ev.channel].decode(ev.data)
-        except ValueError as exc:
-            raise LogError(f"{where} does not decode: {exc} (fix: rebuild the LCM types, `make lcm-types`, "
-                           "or re-run the trial)") from None
-        if ev.channel == "RUN_INFO":
+    for _, channel, msg in lcm_log.events(path, WANTED, on_cut):
+        if channel == "RUN_INFO":
             info = msg
-        elif ev.channel == "EVENT":
+        elif channel == "EVENT":
             events.append(msg)
-        elif ev.channel == "POSES":
-            _add_poses(poses, msg, where)
-        elif ev.channel == "LEARNER":
+        elif channel == "POSES":
+            _add_poses(poses, msg, f"{path}: POSES at {msg.sim_utime * US:.3f} s")
+        elif channel == "LEARNER":
             learner.setdefault(msg.module, []).append(
                 (msg.sim_utime * US, msg.iteration, list(msg.choice), list(msg.q)))
         else:
             rewards.append((msg.sim_utime * US, msg.iteration, msg.reward))
-    log.close()
     if info is None:
         raise LogError(f"{path}: the log has no RUN_INFO (fix: is this a sim_host run log?)")
     if len(poses.t) < 2:

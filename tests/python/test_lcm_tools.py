@@ -109,3 +109,17 @@ def test_reader_refuses_truncated_and_damaged_logs(run_log, tmp_path):
     garbled.write_bytes(b"\xff" * 4 + data[4:])  # the first event's magic: LCM skips to the second
     with pytest.raises(lcm_log.LogError, match="event 0 is missing"):
         list(lcm_log.events(garbled))
+    # Only a cut-off last event is tolerated on request, never garbage.
+    cuts = []
+    whole = list(lcm_log.events(cut, on_cut=cuts.append))
+    assert len(whole) == len(list(lcm_log.events(run_log))) - 1
+    assert len(cuts) == 1 and f"cut off at byte {len(data) - 5}" in cuts[0]
+    trailing = tmp_path / "trailing.lcmlog"
+    trailing.write_bytes(data + b"\0" * 40)
+    with pytest.raises(lcm_log.LogError, match="is not a whole event"):
+        list(lcm_log.events(trailing, on_cut=cuts.append))
+    # Filtering decodes less but checks as much.
+    rewards = list(lcm_log.events(run_log, {"REWARD"}))
+    assert rewards and {ch for _, ch, _ in rewards} == {"REWARD"}
+    with pytest.raises(lcm_log.LogError, match="event 0 is missing"):
+        list(lcm_log.events(garbled, {"REWARD"}))

@@ -204,6 +204,17 @@ def test_errors_name_the_file_and_the_fix(fault_run, tmp_path):
     assert not (tmp_path / "o" / "run.json").exists()
 
 
+def test_damaged_log_is_refused(fault_run, tmp_path):
+    """A log with an event LCM would skip (a damaged header) is not viewed
+    as if whole: the viewer reads through tools/lcm_log's checks."""
+    log, _, _ = fault_run
+    garbled = tmp_path / "garbled.lcmlog"
+    garbled.write_bytes(b"\xff" * 4 + log.read_bytes()[4:])
+    r = cli(garbled, "--out", tmp_path / "o")
+    assert r.returncode == 1 and "garbled.lcmlog: event 0 is missing" in r.stderr and "fix:" in r.stderr
+    assert not (tmp_path / "o" / "run.json").exists()
+
+
 def test_log_without_poses_is_refused(tmp_path):
     log = run_trial(tmp_path, "noposes", iterations=2, poses_every=0)
     r = cli(log, "--out", tmp_path / "o")
@@ -228,7 +239,7 @@ def test_incomplete_log_is_marked(fault_run, tmp_path):
     cut = tmp_path / "cut.lcmlog"
     cut.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
     r = cli(cut, "--out", tmp_path / "o")
-    assert r.returncode == 0 and "has no END event" in r.stderr
+    assert r.returncode == 0 and "has no END event" in r.stderr and "the last event is cut off" in r.stderr
     meta = json.loads((tmp_path / "o" / "run.json").read_text())
     assert meta["complete"] is False and 30 < meta["duration_s"] < 60
     assert json.loads((fault_run[1] / "run.json").read_text())["complete"] is True
