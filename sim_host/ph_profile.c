@@ -7,33 +7,39 @@
 
 static const ph_profile ph_table[] = {
     {.name = "ussr", .dt = 0.01, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4,
-     .iterations = 15, .surface_layer = 0.001, .linear_damping = 0.5,
-     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
-     .explode_speed = 20.0},
-    /* USSR exactly: latches as fixed joints (for comparison; they drift). */
-    {.name = "ussr-fixed", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .iterations = 15, .fixed_joints = 1, .surface_layer = 0.001,
+     .joint_cfm = 1e-4, .iterations = 15, .surface_layer = 0.001,
      .linear_damping = 0.5, .mu_ground = {1.0, 1.0, 100.0},
      .mu_module = 0.002, .max_contacts = 8, .explode_speed = 20.0},
+    /* USSR exactly: latches as fixed joints (for comparison; they drift). */
+    {.name = "ussr-fixed", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
+     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15, .fixed_joints = 1,
+     .surface_layer = 0.001, .linear_damping = 0.5,
+     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
+     .explode_speed = 20.0},
     /* ussr with trimesh hemispheres, to measure the hull-vs-trimesh choice. */
     {.name = "ussr-trimesh", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .iterations = 15, .dome_trimesh = 1,
+     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15, .dome_trimesh = 1,
      .surface_layer = 0.001, .linear_damping = 0.5,
      .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
      .explode_speed = 20.0},
     /* M-TRAN's light link between two motorised hinges makes quickstep's
      * 15 SOR iterations diverge from the constraints (a held joint yields
-     * 10 deg, stops are passed); the exact solver is cheap at 8 modules. */
+     * 10 deg, stops are passed); the exact solver is cheap at 8 modules.
+     * The walker's ring is a closed loop of hinges whose set-points can
+     * disagree: with joint CFM 1e-4 its LCP degenerates until bodies
+     * explode (sim_host/README.md, "Closed loops"); 1e-3 regularises it. */
     {.name = "ussr-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .exact_solver = 1, .iterations = 15, .surface_layer = 0.001,
-     .linear_damping = 0.5, .mu_ground = {1.0, 1.0, 100.0},
-     .mu_module = 0.002, .max_contacts = 8, .explode_speed = 20.0},
+     .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 15,
+     .surface_layer = 0.001, .linear_damping = 0.5,
+     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
+     .explode_speed = 20.0},
     {.name = "realistic", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .iterations = 30, .surface_layer = 0.001,
-     .linear_damping = 1.0, .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5,
-     .max_contacts = 8, .explode_speed = 20.0},
+     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 30,
+     .surface_layer = 0.001, .linear_damping = 1.0,
+     .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .max_contacts = 8,
+     .explode_speed = 20.0},
     {.name = "realistic-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .exact_solver = 1, .iterations = 30,
+     .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 30,
      .surface_layer = 0.001, .linear_damping = 1.0,
      .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .max_contacts = 8,
      .explode_speed = 20.0},

@@ -94,7 +94,7 @@ static void ph_world_setup(ph_world *w)
                                          w->threads);
     dWorldSetGravity(w->world, 0, -p->gravity, 0);
     dWorldSetERP(w->world, p->erp);
-    dWorldSetCFM(w->world, p->cfm);
+    dWorldSetCFM(w->world, p->joint_cfm);
     dWorldSetQuickStepNumIterations(w->world, p->iterations);
     dWorldSetContactSurfaceLayer(w->world, p->surface_layer);
     dWorldSetAutoDisableFlag(w->world, 0);
@@ -297,26 +297,23 @@ static int ph_body_health(const ph_world *w, dBodyID b)
     return h;
 }
 
-/* Fallen: the heaviest rigid body (the robot's core: the crawler's square,
- * the M-TRAN ring, a spine group) tilted more than 60 deg from how it was
- * built. Its first part's initial up axis stands for it; folding legs or
- * end blocks do not count. */
+/* Fallen: the robot's mass-weighted mean up axis (each part's initial up,
+ * turned with the part since the build) tilted more than 60 deg. A reared
+ * head, a lifted leg or a curled chain moves it little; a robot on its side
+ * or back turns it with the whole robot. */
 static int ph_fallen(const ph_world *w)
 {
-    int best = 0;
-    double best_mass = -1;
+    double u[3] = {0, 0, 0};
     for (int i = 0; i < w->n_part; i++) {
-        dMass ms;
-        dBodyGetMass(w->body[w->part[i].group], &ms);
-        if (ms.mass > best_mass + 1e-12) {
-            best_mass = ms.mass;
-            best = i;
-        }
+        const ph_part *p = &w->part[i];
+        double R[9], pos[3], up[3];
+        ph_world_part_pose(w, p->mod, p->index, pos, R);
+        sh_m3_mulv(up, R, w->up_ref[i]);
+        double m = mt_get(w->model->mod[p->mod].type)->part[p->index].mass;
+        for (int k = 0; k < 3; k++)
+            u[k] += m * up[k];
     }
-    double R[9], pos[3], up[3];
-    ph_world_part_pose(w, w->part[best].mod, w->part[best].index, pos, R);
-    sh_m3_mulv(up, R, w->up_ref[best]);
-    return up[1] < 0.5;
+    return u[1] < 0.5 * sh_v3_norm(u);
 }
 
 int ph_world_health(const ph_world *w)

@@ -6,6 +6,7 @@
 #include <math.h>
 
 #include "sh_math.h"
+#include "sh_run.h"
 #include "tp_util.h"
 
 static void rest_one(const char *file)
@@ -67,9 +68,22 @@ Test(robots, module_counts_match_paper)
     }
 }
 
-/* Two M-TRAN modules stacked upright; the lower one folds its top block
- * 90 deg, so the upper module sticks out sideways and the tower topples.
- * health must say fallen (and the COM must really have dropped). */
+/* How far (deg) a part's up axis has turned since the world was built,
+ * when the part's rotation was R0. */
+static double part_tilt_deg(const ph_world *w, int mod, int part,
+                            const double R0[9])
+{
+    double pos[3], R[9];
+    ph_world_part_pose(w, mod, part, pos, R);
+    /* y component of the built up axis now: row 1 of R R0^T */
+    double y = R[3] * R0[3] + R[4] * R0[4] + R[5] * R0[5];
+    return acos(sh_clamp(y, -1, 1)) * 180 / SH_PI;
+}
+
+/* Two M-TRAN modules stacked upright; the lower one folds both joints
+ * 90 deg, so the tower collapses onto its side (4 of its 6 parts turn
+ * 111 deg). health must say fallen, and the COM must really have dropped.
+ * Folding one joint only leaves it leaning at 55 deg: not fallen. */
 Test(robots, detects_fallen_robot)
 {
     sh_err err;
@@ -80,16 +94,25 @@ Test(robots, detects_fallen_robot)
         "connections:\n  - [b.0, a.3]\n", &err, NULL, 0);
     cr_assert_not_null(m, "%s", err.msg);
     ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    double R0[2][3][9], pos[3];
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 3; k++)
+            ph_world_part_pose(w, i, k, pos, R0[i][k]);
     tp_run(w, 1.0);
     double c0[3], c1[3];
     ph_world_com(w, c0);
     cr_expect_eq(ph_world_health(w), 0, "standing tower flagged");
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
     ph_world_set_command(w, 0, 1, PH_MODE_POSITION, SH_PI / 2);
     tp_run(w, 3.0);
     ph_world_com(w, c1);
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 3; k++)
+            cr_log_info("tower: module %d part %d tilted %.1f deg", i, k,
+                        part_tilt_deg(w, i, k, R0[i][k]));
     cr_log_info("tower: COM height %.1f -> %.1f mm, health %d", c0[1] * 1000,
                 c1[1] * 1000, ph_world_health(w));
-    cr_assert(c0[1] - c1[1] > 0.03, "setup: the tower did not fall");
+    cr_assert(c0[1] - c1[1] > 0.05, "setup: the tower did not fall");
     cr_expect(ph_world_health(w) & PH_HEALTH_FALLEN, "fallen tower not flagged");
     ph_world_destroy(w);
     rb_model_free(m);
@@ -127,5 +150,73 @@ Test(robots, crawler_reconfiguration_script_adds_no_connection)
         cr_expect_eq(ph_world_health(w) & ~PH_HEALTH_FALLEN, 0);
         ph_world_destroy(w);
     }
+    rb_model_free(m);
+}
+
+/* A caterpillar rearing its head is not a fall: only the robot's mean up
+ * axis counts, not its heaviest or first body. */
+Test(robots, caterpillar_rearing_its_head_has_not_fallen)
+{
+    rb_model *m = tp_load("robots/mtran-caterpillar.yaml");
+    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    double R0[9], pos[3];
+    ph_world_part_pose(w, 0, 0, pos, R0);
+    tp_run(w, m->settle);
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
+    tp_run(w, 3.0);
+    double head = part_tilt_deg(w, 0, 0, R0);
+    cr_log_info("caterpillar: head block tilted %.1f deg, health %d", head,
+                ph_world_health(w));
+    cr_assert(head > 60, "setup: the head did not rear (%.1f deg)", head);
+    cr_expect_eq(ph_world_health(w), 0, "a rearing caterpillar flagged");
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
+
+/* Seconds of random set-points until the walker's physics fails, or
+ * `seconds` if it holds (health checked every 0.1 s, after 3 s settling). */
+static double random_walker_fails_at(const rb_model *m, const gt_gait *g,
+                                     const ph_profile *p, uint64_t seed,
+                                     double seconds)
+{
+    ph_world *w = tp_world(m, p);
+    tp_run(w, m->settle);
+    gt_run run;
+    gt_run_init(&run, g, seed);
+    int check = (int)lround(0.1 / p->dt);
+    long i, n = lround(seconds / p->dt);
+    for (i = 0; i < n; i++) {
+        if (i % check == 0 && (ph_world_health(w) & PH_HEALTH_FAILED))
+            break;
+        gt_apply(g, &run, w, (double)i * p->dt);
+        ph_world_step(w, 1);
+    }
+    ph_world_destroy(w);
+    return (double)i * p->dt;
+}
+
+/* The walker's ring is a closed loop of eight hinges, and random set-points
+ * (the Fig. 6 baseline) make them disagree. With ODE's joint CFM at 1e-4
+ * the exact solver's LCP degenerates until bodies explode (seed 5: in
+ * 300 s; 1 of seeds 1-6, sim_host/README.md "Closed loops"); the
+ * ussr-mtran profile's 1e-3 must hold the same run. The stiff run's LCP
+ * warnings show in the test output. */
+Test(robots, walker_ring_survives_random_set_points, .timeout = 600)
+{
+    rb_model *m = tp_load("robots/mtran-walker.yaml");
+    sh_err err;
+    gt_gait *g = gt_gait_load("robots/gaits/random-setpoints.yaml", m, &err);
+    cr_assert_not_null(g, "%s", err.msg);
+    const ph_profile *p = ph_profile_find("ussr-mtran");
+    ph_profile stiff = *p;
+    stiff.joint_cfm = 1e-4;
+    double t_stiff = random_walker_fails_at(m, g, &stiff, 5, 300);
+    double t = random_walker_fails_at(m, g, p, 5, 300);
+    cr_log_info("walker, random set-points, seed 5: joint CFM 1e-4 fails "
+                "after %.1f s, 1e-3 runs %.1f of 300 s", t_stiff, t);
+    cr_assert(t_stiff < 300, "setup: joint CFM 1e-4 no longer explodes "
+              "(fix: pick a seed that does)");
+    cr_expect(t >= 300, "the walker exploded after %.1f s", t);
+    gt_gait_free(g);
     rb_model_free(m);
 }
