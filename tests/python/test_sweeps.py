@@ -126,11 +126,12 @@ def wait_for_trials(folder: Path, n: int, proc, limit=120.0):
 def test_interrupted_and_killed_sweep_resumes_to_the_same_results(quick, tmp_path):
     tag, n = "fig5-quick", 24
     folder = tmp_path / tag
-    p = sweep_cmd(["run", "fig5", "--quick", "--workers", "2"], tmp_path)
+    p = sweep_cmd(["run", "fig5", "--quick", "--workers", "2"], tmp_path, start_new_session=True)
     wait_for_trials(folder, 1, p)
-    p.send_signal(signal.SIGINT)  # Ctrl-C
+    os.killpg(p.pid, signal.SIGINT)  # Ctrl-C in a terminal: the whole process group
     out, _ = p.communicate(timeout=60)
     assert p.returncode == 130, out
+    assert "interrupted;" in out and "Traceback" not in out, out
     first = trial_files(folder)
     assert 1 <= len(first) < n and not (folder / "results.json").exists()
     # everything at once: driver, scheduler, workers and sim_host

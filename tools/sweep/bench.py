@@ -12,12 +12,11 @@ from . import spec as sp
 
 
 def _timed(n_workers: int, trials: int) -> float:
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
     sweep = sp.load("bench", quick=True)
     sweep.conditions[0].trials = trials
     with tempfile.TemporaryDirectory(prefix="sweep-bench-") as tmp, \
-            LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address="127.0.0.1:0", silence_logs=50) as cluster, Client(cluster) as client:
+            runner.local_cluster(n_workers) as cluster, Client(cluster) as client:
         t0 = time.monotonic()
         runner.run([sweep], Path(tmp), client=client, keep_logs=False)
         return time.monotonic() - t0

@@ -10,6 +10,7 @@ this repository at the same path.
 from __future__ import annotations
 
 import os
+import signal
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -106,16 +107,28 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
     return out
 
 
+def local_cluster(n_workers: int):
+    """n single-threaded worker processes on 127.0.0.1.  Ctrl-C in a
+    terminal reaches every process of its group: the workers inherit SIGINT
+    ignored (no KeyboardInterrupt tracebacks from each of them) and this
+    process, which sees it, shuts them down."""
+    from dask.distributed import LocalCluster
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address="127.0.0.1:0", silence_logs=50)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def client_for(workers: int | None):
     """A Dask client: SCHEDULER's cluster, or a LocalCluster of one worker
     process per core (or `workers`)."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
     address = os.environ.get("SCHEDULER")
     if address:
         return Client(address), None
-    n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address="127.0.0.1:0", silence_logs=50)
+    cluster = local_cluster(workers or os.cpu_count() or 1)
     return Client(cluster), cluster
 
 
