@@ -24,6 +24,8 @@ CHOICES = """\
 | Fig. 5 blind random search | best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper; the basic strategy's exploration rate |
 | Fig. 5/6 velocity after learning | mean over the last 10 % of iterations | the paper gives no window |
 | Fig. 6 trial length, falls | 4800 iterations (7200 s); a fall ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
+| Fig. 6 fall | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose | the paper gives no test; a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
+| M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | with 1e-4 the walker's closed ring exploded in every random trial (sim_host/README.md, "Closed loops") |
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
 | seeds | sha256(experiment name / robot / trial) mod 2^31-1, + 1 | same on every machine; recorded per trial |
 """
