@@ -9,9 +9,9 @@ typedef struct {
     const char *name;
     double dt;               /* s per physics step */
     double gravity;          /* m/s^2, along -y */
-    double erp, cfm;         /* world and contact error reduction / mixing */
-    double joint_cfm;        /* world CFM: every joint row and motor (ODE's
-                                default); contacts and joint stops keep cfm */
+    double erp;              /* world and contact error reduction */
+    double cfm;              /* constraint mixing of contacts, joint stops */
+    double joint_cfm;        /* world CFM: every other joint row and motor */
     int exact_solver;        /* 1: dWorldStep (exact LCP), 0: quickstep */
     int dome_trimesh;        /* 1: ATRON hemispheres as ODE trimeshes
                                 (USSR realisticCollision), 0: convex hulls */
