@@ -2,9 +2,9 @@
  * cosim/cs_cli.h), --replay (a run's controllers from its log), --check
  * (validate robot files), --physics-only (scripted gait, no FMU),
  * --dump-geometry (JSON for the pictures) and --bench-step (microseconds
- * per physics step). */
+ * per physics step).  argv[1] picks the mode; sh_cli parses its options. */
+#include <getopt.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cosim/cs_cli.h"
@@ -12,38 +12,37 @@
 #include "ph_profile.h"
 #include "ph_world.h"
 #include "rb_model.h"
+#include "sh_cli.h"
 #include "sh_dump.h"
 #include "sh_run.h"
 
+#define EXAMPLE_ROBOT "robots/atron-crawler.yaml"
+
 typedef struct {
-    const char *robot, *gait, *profile, *trace;
+    int mode;                   /* 'P', 'D' or 'B': sh_opts */
+    const char *robot, *gait, *trace;
+    const ph_profile *profile;  /* NULL: the robot's default */
     double duration;
     long seed, steps, iterations;
     int settled;
 } sh_args;
 
-static int sh_usage(void)
-{
-    cs_cli_usage();
-    fputs("       sim_host --check ROBOT.yaml...\n"
-          "       sim_host --physics-only --robot R.yaml --gait G.yaml "
-          "--duration S [--profile P] [--seed N] [--trace OUT.csv]\n"
-          "       sim_host --dump-geometry R.yaml [--settled] [--profile P]\n"
-          "       sim_host --bench-step R.yaml [--steps N] [--profile P]\n"
-          "options: --iterations N overrides the profile's quickstep "
-          "iterations\n",
-          stderr);
-    return 2;
-}
+static const sh_cli_opt check_opts[] = {{"check", 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
 
 static int sh_check(int argc, char **argv)
 {
+    int rc = sh_cli_parse(argc, argv, check_opts, NULL, NULL, 1);
+    if (rc != SH_CLI_GO)
+        return rc;
+    if (optind == argc)
+        return sh_cli_bad("--check needs at least one robot file (fix: e.g. --check "
+                          EXAMPLE_ROBOT ")");
     int bad = 0;
-    for (int i = 2; i < argc; i++) {
+    for (int i = optind; i < argc; i++) {
         rb_model *m;
         sh_err err;
         if (rb_model_load(argv[i], &m, &err)) {
-            fprintf(stderr, "error: %s\n", err.msg);
+            fprintf(stderr, "sim_host: error: %s\n", err.msg);
             bad = 1;
             continue;
         }
@@ -51,84 +50,89 @@ static int sh_check(int argc, char **argv)
                argv[i], m->name, m->n_mod, m->n_link, rb_model_mass(m));
         rb_model_free(m);
     }
-    return argc > 2 ? bad : sh_usage();
+    return bad;
 }
 
-/* A whole or decimal number option; anything else is an error. */
-static int sh_num(const char *k, const char *v, double *out)
+/* The options of the three physics modes; main picks the mode by argv[1]. */
+static const sh_cli_opt sh_opts[] = {
+    {"physics-only", 'P', NULL, NULL},
+    {"dump-geometry", 'D', "a robot file", EXAMPLE_ROBOT},
+    {"bench-step", 'B', "a robot file", EXAMPLE_ROBOT},
+    {"robot", 'r', "a robot file", EXAMPLE_ROBOT},
+    {"gait", 'g', "a gait file", "robots/gaits/millipede-best.yaml"},
+    {"profile", 'p', "a physics profile", "ussr"},
+    {"trace", 't', "a CSV file to write", "com.csv"},
+    {"duration", 'd', "a non-negative number", "63"},
+    {"seed", 's', "a non-negative number", "1"},
+    {"steps", 'n', "a non-negative number", "3000"},
+    {"iterations", 'i', "a non-negative number", "20"},
+    {"settled", 'S', NULL, NULL},
+    {NULL, 0, NULL, NULL},
+};
+
+/* A mode's option: first the mode itself (main found it in argv[1]); the
+ * same again is harmless, another one a mistake. */
+static int sh_mode(sh_args *a, int id, const char *robot)
 {
-    char *end;
-    *out = strtod(v, &end);
-    if (end == v || *end != '\0' || *out < 0) {
-        fprintf(stderr, "error: %s '%s' is not a non-negative number (fix: "
-                "e.g. %s 10)\n", k, v, k);
+    if (a->mode && a->mode != id)
+        return sh_cli_bad("two modes given (fix: give one of --physics-only, --dump-geometry, "
+                          "--bench-step)");
+    a->mode = id;
+    if (robot)
+        a->robot = robot;
+    return 0;
+}
+
+static int sh_profile(sh_args *a, const char *name)
+{
+    if (!(a->profile = ph_profile_find(name)))
+        return sh_cli_bad("--profile %s: no such profile (fix: use one of %s)", name,
+                          ph_profile_names());
+    return 0;
+}
+
+/* --duration, --seed, --steps, --iterations: any finite number >= 0; the
+ * counts drop the fraction (a seed 1.5 is 1). */
+static int sh_number(sh_args *a, int id, const char *v)
+{
+    double x;
+    if (sh_cli_double(v, &x) || x < 0)
         return -1;
+    switch (id) {
+    case 'd': a->duration = x; break;
+    case 's': a->seed = (long)x; break;
+    case 'n': a->steps = (long)x; break;
+    default: a->iterations = (long)x;
     }
     return 0;
 }
 
-static int sh_parse_args(int argc, char **argv, int first, sh_args *a)
+static int sh_take(void *ctx, int id, const char *v)
 {
-    for (int i = first; i < argc; i++) {
-        const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(k, "--settled") == 0) {
-            a->settled = 1;
-            continue;
-        }
-        if (!v) {
-            fprintf(stderr, "error: %s needs a value (fix: see usage)\n", k);
-            return -1;
-        }
-        i++;
-        double x = 0;
-        int num = strcmp(k, "--duration") == 0 || strcmp(k, "--seed") == 0 ||
-                  strcmp(k, "--steps") == 0 || strcmp(k, "--iterations") == 0;
-        if (num && sh_num(k, v, &x))
-            return -1;
-        if (strcmp(k, "--robot") == 0) a->robot = v;
-        else if (strcmp(k, "--gait") == 0) a->gait = v;
-        else if (strcmp(k, "--profile") == 0) a->profile = v;
-        else if (strcmp(k, "--trace") == 0) a->trace = v;
-        else if (strcmp(k, "--duration") == 0) a->duration = x;
-        else if (strcmp(k, "--seed") == 0) a->seed = (long)x;
-        else if (strcmp(k, "--steps") == 0) a->steps = (long)x;
-        else if (strcmp(k, "--iterations") == 0) a->iterations = (long)x;
-        else {
-            fprintf(stderr, "error: unknown option %s (fix: see usage)\n", k);
-            return -1;
-        }
+    sh_args *a = ctx;
+    switch (id) {
+    case 'P': case 'D': case 'B': return sh_mode(a, id, v);
+    case 'r': a->robot = v; return 0;
+    case 'g': a->gait = v; return 0;
+    case 't': a->trace = v; return 0;
+    case 'S': a->settled = 1; return 0;
+    case 'p': return sh_profile(a, v);
+    default: return sh_number(a, id, v);
     }
-    return 0;
-}
-
-static const ph_profile *sh_profile(const sh_args *a, const rb_model *m)
-{
-    if (!a->profile)
-        return ph_profile_default(m->mod[0].type);
-    const ph_profile *p = ph_profile_find(a->profile);
-    if (!p)
-        fprintf(stderr, "error: unknown profile '%s' (fix: use one of %s)\n",
-                a->profile, ph_profile_names());
-    return p;
 }
 
 static int sh_physics_only(const sh_args *a, const rb_model *m,
                            const ph_profile *p)
 {
     sh_err err;
-    if (!a->gait || a->duration <= 0) {
-        fprintf(stderr, "error: --physics-only needs --gait FILE and "
-                "--duration S > 0 (fix: add them)\n");
-        return 2;
-    }
     gt_gait *g = gt_gait_load(a->gait, m, &err);
     if (!g) {
-        fprintf(stderr, "error: %s\n", err.msg);
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
     FILE *trace = a->trace ? fopen(a->trace, "w") : NULL;
     if (a->trace && !trace) {
-        fprintf(stderr, "error: cannot write %s (fix: check the folder)\n",
+        fprintf(stderr, "sim_host: error: cannot write %s (fix: check the folder)\n",
                 a->trace);
         gt_gait_free(g);
         return 1;
@@ -143,7 +147,7 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
                g->name, p->name, a->duration);
     gt_gait_free(g);
     if (rc) {
-        fprintf(stderr, "error: %s\n", err.msg);
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
     printf("com_velocity_mps %.5f (x %.5f, y %.5f, z %.5f)\n", r.speed,
@@ -156,17 +160,16 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
     return r.health & PH_HEALTH_FAILED ? 3 : 0;
 }
 
-static int sh_world_mode(const char *mode, const sh_args *a, const rb_model *m,
-                         const ph_profile *p)
+static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *p)
 {
     sh_err err;
     ph_world *w = ph_world_create(m, p, &err);
     if (!w) {
-        fprintf(stderr, "error: %s\n", err.msg);
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
     int settle = (int)(m->settle / p->dt + 0.5), rc = 0;
-    if (strcmp(mode, "--dump-geometry") == 0) {
+    if (a->mode == 'D') {
         if (a->settled)
             rc = ph_world_step(w, settle);
         if (!rc)
@@ -188,50 +191,65 @@ static int sh_world_mode(const char *mode, const sh_args *a, const rb_model *m,
     return rc ? 3 : 0;
 }
 
-int main(int argc, char **argv)
+/* The physics modes: SH_CLI_GO, or the exit code. */
+static int sh_physics_args(int argc, char **argv, sh_args *a)
 {
-    if (argc < 2)
-        return sh_usage();
-    const char *mode = argv[1];
-    if (strcmp(mode, "--check") == 0)
-        return sh_check(argc, argv);
-    if (strcmp(mode, "--replay") == 0)
-        return cs_cli_replay(argc, argv);
-    if (strcmp(mode, "--check-fmu") == 0)
-        return cs_cli_check_fmu(argc, argv);
-    if (strcmp(mode, "--help") == 0) {
-        sh_usage();
-        return 0;
-    }
-    if (strcmp(mode, "--physics-only") && strcmp(mode, "--dump-geometry") &&
-        strcmp(mode, "--bench-step"))
-        return cs_cli_run(argc, argv);
+    int rc = sh_cli_parse(argc, argv, sh_opts, sh_take, a, 0);
+    if (rc != SH_CLI_GO || a->mode != 'P')
+        return rc;
+    const char *missing = !a->robot ? "--robot R.yaml" : !a->gait ? "--gait G.yaml"
+                          : a->duration <= 0 ? "--duration S > 0" : NULL;
+    if (missing)
+        return sh_cli_bad("--physics-only needs %s (fix: add it)", missing);
+    return SH_CLI_GO;
+}
+
+static int sh_physics(int argc, char **argv)
+{
     sh_args a = {0};
-    int world_mode = strcmp(mode, "--dump-geometry") == 0 ||
-                     strcmp(mode, "--bench-step") == 0;
-    if (world_mode && argc > 2)
-        a.robot = argv[2];
-    else if (strcmp(mode, "--physics-only") != 0)
-        return sh_usage();
-    if (sh_parse_args(argc, argv, world_mode ? 3 : 2, &a))
-        return 2;
-    if (!a.robot)
-        return sh_usage();
+    int rc = sh_physics_args(argc, argv, &a);
+    if (rc != SH_CLI_GO)
+        return rc;
     rb_model *m;
     sh_err err;
     if (rb_model_load(a.robot, &m, &err)) {
-        fprintf(stderr, "error: %s\n", err.msg);
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
-    const ph_profile *p = sh_profile(&a, m);
+    const ph_profile *p = a.profile ? a.profile : ph_profile_default(m->mod[0].type);
     ph_profile tuned;
-    if (p && a.iterations > 0) {
+    if (a.iterations > 0) {
         tuned = *p;
         tuned.iterations = (int)a.iterations;
         p = &tuned;
     }
-    int rc = !p ? 2 : world_mode ? sh_world_mode(mode, &a, m, p)
-                                 : sh_physics_only(&a, m, p);
+    rc = a.mode == 'P' ? sh_physics_only(&a, m, p) : sh_world_mode(&a, m, p);
     rb_model_free(m);
     return rc;
+}
+
+/* argv[1] "--NAME" or "--NAME=VALUE". */
+static int is_mode(const char *arg, const char *name)
+{
+    size_t n = strlen(name);
+    return strncmp(arg, name, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        sh_cli_usage(stderr);
+        return 2;
+    }
+    const char *mode = argv[1];
+    if (is_mode(mode, "--check"))
+        return sh_check(argc, argv);
+    if (is_mode(mode, "--replay"))
+        return cs_cli_replay(argc, argv);
+    if (is_mode(mode, "--check-fmu"))
+        return cs_cli_check_fmu(argc, argv);
+    if (is_mode(mode, "--physics-only") || is_mode(mode, "--dump-geometry") ||
+        is_mode(mode, "--bench-step"))
+        return sh_physics(argc, argv);
+    return cs_cli_run(argc, argv);
 }

@@ -24,6 +24,18 @@ $(SH_OBJDIR)/%.o: sim_host/%.c $(SH_HDRS) sim_host/sim_host.mk
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) -c $< -o $@
 
+# --version tells the build's `git describe`.  The stamp is rewritten only
+# when that changes, and only then is sh_cli.o rebuilt.
+SH_VERSION := $(or $(shell git describe --always --dirty 2>/dev/null),unknown)
+SH_VSTAMP  := $(BUILD)/version-stamp
+.PHONY: sh-version
+sh-version:
+$(SH_VSTAMP): sh-version
+	@mkdir -p $(@D)
+	@echo '$(SH_VERSION)' | cmp -s - $@ || echo '$(SH_VERSION)' > $@
+$(SH_OBJDIR)/sh_cli.o: $(SH_VSTAMP)
+$(SH_OBJDIR)/sh_cli.o: SH_CFLAGS += -DSH_VERSION='"$(SH_VERSION)"'
+
 $(SH_LIBA): $(SH_LIB_OBJ)
 	@mkdir -p $(@D)
 	$(Q)rm -f $@ && ar rcs $@ $^

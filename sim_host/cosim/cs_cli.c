@@ -1,17 +1,17 @@
 /* cs_cli: argument parsing, signals and printing for the co-simulation. */
 #include "cs_cli.h"
 
-#include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cs_replay.h"
 #include "fi_fmu.h"
 #include "cs_run.h"
+#include "sh_cli.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
  * global.  The run loop polls it and ends the trial cleanly. */
@@ -21,45 +21,6 @@ static void on_signal(int sig)
 {
     (void)sig;
     interrupted = 1;
-}
-
-void cs_cli_usage(void)
-{
-    fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
-          "                [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]\n"
-          "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
-          "                [--set NAME=VALUE]...\n"
-          "       sim_host --check-fmu F.fmu...\n",
-          stderr);
-}
-
-static int bad(const char *opt, const char *value, const char *want)
-{
-    fprintf(stderr, "sim_host: %s %s: %s\n", opt, value ? value : "(missing)", want);
-    cs_cli_usage();
-    return 2;
-}
-
-static int parse_long(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return -1;
-    *out = v;
-    return 0;
-}
-
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || *end || !isfinite(v))
-        return -1;
-    *out = v;
-    return 0;
 }
 
 static int set_path(char *dst, size_t n, const char *v)
@@ -90,104 +51,128 @@ static void print_iteration(void *ctx, int iteration, double sim_s, double veloc
     p->sum = 0;
 }
 
-int cs_cli_run(int argc, char **argv)
-{
-    const char *experiment = NULL, *robot = NULL, *fmu = NULL, *out = "runs/latest";
-    long seed = 1, iterations = 0;
-    double duration = 0;
-    int quiet = 0, overwrite = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(k, "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        }
-        if (strcmp(k, "--overwrite") == 0) {
-            overwrite = 1;
-            continue;
-        }
-        if (strcmp(k, "--help") == 0) {
-            cs_cli_usage();
-            return 0;
-        }
-        if (!v)
-            return bad(k, NULL, "needs a value");
-        i++;
-        if (strcmp(k, "--experiment") == 0) experiment = v;
-        else if (strcmp(k, "--robot") == 0) robot = v;
-        else if (strcmp(k, "--fmu") == 0) fmu = v;
-        else if (strcmp(k, "--out") == 0) out = v;
-        else if (strcmp(k, "--seed") == 0) {
-            if (parse_long(v, 0, 2147483647L, &seed))
-                return bad(k, v, "expected an integer in [0, 2147483647]");
-        } else if (strcmp(k, "--iterations") == 0) {
-            if (parse_long(v, 1, 10000000L, &iterations))
-                return bad(k, v, "expected an integer in [1, 10000000]");
-        } else if (strcmp(k, "--duration") == 0) {
-            if (parse_double(v, &duration) || duration <= 0)
-                return bad(k, v, "expected a positive number of seconds");
-        } else
-            return bad(k, v, "unknown option");
-    }
-    if (!experiment)
-        return bad("--experiment", NULL, "an experiment file is needed (e.g. "
-                   "tools/experiments/crawler-learning.yaml)");
-    if (iterations && duration > 0)
-        return bad("--duration", NULL, "give --iterations or --duration, not both");
+#define EXAMPLE_EXPERIMENT "tools/experiments/crawler-learning.yaml"
+#define EXAMPLE_FMU "build/fmus/atron_basic.fmu"
 
-    cs_experiment e;
+typedef struct {
+    const char *experiment, *robot, *fmu, *out;
+    long seed, iterations;
+    double duration;
+    int quiet, overwrite;
+} run_args;
+
+static const sh_cli_opt run_opts[] = {
+    {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
+    {"robot", 'r', "a robot file", "robots/atron-crawler.yaml"},
+    {"fmu", 'f', "an FMU", EXAMPLE_FMU},
+    {"seed", 's', "an integer in [0, 2147483647]", "7"},
+    {"iterations", 'i', "an integer in [1, 10000000]", "250"},
+    {"duration", 'd', "a positive number of seconds", "1750"},
+    {"out", 'o', "a folder", "runs/crawler"},
+    {"overwrite", 'w', NULL, NULL},
+    {"quiet", 'q', NULL, NULL},
+    {NULL, 0, NULL, NULL},
+};
+
+static int run_take(void *ctx, int id, const char *v)
+{
+    run_args *a = ctx;
+    switch (id) {
+    case 'e': a->experiment = v; break;
+    case 'r': a->robot = v; break;
+    case 'f': a->fmu = v; break;
+    case 'o': a->out = v; break;
+    case 'w': a->overwrite = 1; break;
+    case 'q': a->quiet = 1; break;
+    case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
+    case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
+    default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
+    }
+    return 0;
+}
+
+/* The command line, then the experiment it names with its overrides:
+ * SH_CLI_GO, or the exit code. */
+static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
+{
+    int rc = sh_cli_parse(argc, argv, run_opts, run_take, a, 0);
+    if (rc != SH_CLI_GO)
+        return rc;
+    if (!a->experiment)
+        return sh_cli_bad("no experiment file (fix: give one, e.g. --experiment "
+                          EXAMPLE_EXPERIMENT ")");
+    if (a->iterations && a->duration > 0)
+        return sh_cli_bad("--iterations and --duration both given (fix: give one of them)");
     sh_err err = {0};
-    if (cs_experiment_load(experiment, &e, &err)) {
+    if (cs_experiment_load(a->experiment, e, &err)) {
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
-    if ((robot && set_path(e.robot, sizeof e.robot, robot)) ||
-        (fmu && set_path(e.fmu, sizeof e.fmu, fmu)))
-        return bad("--robot/--fmu", NULL, "path too long");
-    if (iterations)
-        e.iterations = (int)iterations;
-    if (duration > 0)
-        e.iterations = (int)ceil(duration / e.period);
-    if (!e.robot[0] || !e.fmu[0]) {
+    if ((a->robot && set_path(e->robot, sizeof e->robot, a->robot)) ||
+        (a->fmu && set_path(e->fmu, sizeof e->fmu, a->fmu)))
+        return sh_cli_bad("--robot or --fmu: the path is longer than %zu characters (fix: give a "
+                          "shorter one)", sizeof e->robot - 1);
+    if (a->iterations)
+        e->iterations = (int)a->iterations;
+    if (a->duration > 0)
+        e->iterations = (int)ceil(a->duration / e->period);
+    if (!e->robot[0] || !e->fmu[0]) {
         fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
-                "%s)\n", experiment, e.robot[0] ? "FMU" : "robot", e.robot[0] ? "fmu" : "robot",
-                e.robot[0] ? "FILE.fmu" : "FILE.yaml", e.robot[0] ? "--fmu" : "--robot");
+                "%s)\n", a->experiment, e->robot[0] ? "FMU" : "robot", e->robot[0] ? "fmu" : "robot",
+                e->robot[0] ? "FILE.fmu" : "FILE.yaml", e->robot[0] ? "--fmu" : "--robot");
         return 2;
     }
+    return SH_CLI_GO;
+}
 
+/* The trial's end: its line on stdout, anything short of done on stderr. */
+static int run_report(const cs_result *r, const run_args *a)
+{
+    if (!a->quiet)
+        printf("sim_host: %s after %d iterations (%.0f s simulated in %.2f s, %.0fx real time, "
+               "%.2f s of it in physics); velocity %.2f cm/s in the first tenth, %.2f cm/s in the "
+               "last; %d failed modules\n",
+               cs_outcome_name(r->outcome), r->iterations, r->sim_s, r->wall_s,
+               r->wall_s > 0 ? r->sim_s / r->wall_s : 0, r->physics_wall_s,
+               100 * r->mean_velocity_first, 100 * r->mean_velocity_last, r->failed_modules);
+    if (r->outcome == CS_OUTCOME_INTERRUPTED) {
+        fprintf(stderr, "sim_host: interrupted; the log so far is %s/run.lcmlog.part and no "
+                "summary was written\n", a->out);
+        return 130;
+    }
+    if (r->outcome != CS_OUTCOME_COMPLETED)
+        fprintf(stderr, "sim_host: the trial ended early after %d iterations: %s (%s); log and "
+                "summary are in %s/\n", r->iterations, cs_outcome_name(r->outcome), r->detail,
+                a->out);
+    return r->outcome == CS_OUTCOME_COMPLETED ? 0 : 3;
+}
+
+int cs_cli_run(int argc, char **argv)
+{
+    run_args a = {.out = "runs/latest", .seed = 1};
+    cs_experiment e;
+    int rc = run_setup(argc, argv, &a, &e);
+    if (rc != SH_CLI_GO)
+        return rc;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     /* Over a file-size limit a write must fail (EFBIG) like a full disk,
      * so the run reports it, instead of the signal killing the process. */
     signal(SIGXFSZ, SIG_IGN);
     printer pr = {e.iterations >= 100 ? 10 : 1, 0};
-    cs_opts o = {&e, (uint64_t)seed, out, overwrite, !quiet && isatty(STDERR_FILENO), &interrupted,
-                 quiet ? NULL : print_iteration, &pr};
+    cs_opts o = {&e, (uint64_t)a.seed, a.out, a.overwrite, !a.quiet && isatty(STDERR_FILENO),
+                 &interrupted, a.quiet ? NULL : print_iteration, &pr};
     cs_result r;
-    if (!quiet)
+    sh_err err = {0};
+    if (!a.quiet)
         printf("sim_host: %s on %s, %d iterations of %.3g s, seed %ld -> %s/\n", e.fmu, e.robot,
-               e.iterations, e.period, seed, out);
+               e.iterations, e.period, a.seed, a.out);
     fflush(stdout);
     if (cs_run(&o, &r, &err)) {
         fprintf(stderr, "%ssim_host: error: %s\n", o.progress ? "\n" : "", err.msg);
         return 1;
     }
-    if (!quiet)
-        printf("sim_host: %s after %d iterations (%.0f s simulated in %.2f s, %.0fx real time, "
-               "%.2f s of it in physics); velocity %.2f cm/s in the first tenth, %.2f cm/s in the "
-               "last; %d failed modules\n",
-               cs_outcome_name(r.outcome), r.iterations, r.sim_s, r.wall_s,
-               r.wall_s > 0 ? r.sim_s / r.wall_s : 0, r.physics_wall_s, 100 * r.mean_velocity_first,
-               100 * r.mean_velocity_last, r.failed_modules);
-    if (r.outcome == CS_OUTCOME_INTERRUPTED) {
-        fprintf(stderr, "sim_host: interrupted; the log so far is %s/run.lcmlog.part and no "
-                "summary was written\n", out);
-        return 130;
-    }
-    if (r.outcome != CS_OUTCOME_COMPLETED)
-        fprintf(stderr, "sim_host: the trial ended early after %d iterations: %s (%s); log and "
-                "summary are in %s/\n", r.iterations, cs_outcome_name(r.outcome), r.detail, out);
-    return r.outcome == CS_OUTCOME_COMPLETED ? 0 : 3;
+    return run_report(&r, &a);
 }
 
 static int parse_set(const char *v, cs_param *p)
@@ -197,26 +182,39 @@ static int parse_set(const char *v, cs_param *p)
         return -1;
     memcpy(p->name, v, (size_t)(eq - v));
     p->name[eq - v] = 0;
-    return parse_double(eq + 1, &p->value);
+    return sh_cli_double(eq + 1, &p->value);
+}
+
+static const sh_cli_opt replay_opts[] = {
+    {"replay", 'l', "a run log", "runs/crawler/run.lcmlog"},
+    {"fmu", 'f', "an FMU", EXAMPLE_FMU},
+    {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
+    {"set", 's', "NAME=NUMBER", "alpha=0.2"},
+    {NULL, 0, NULL, NULL},
+};
+
+static int replay_take(void *ctx, int id, const char *v)
+{
+    cs_replay_opts *o = ctx;
+    switch (id) {
+    case 'l': o->log = v; break;
+    case 'f': o->fmu = v; break;
+    case 'e': o->experiment = v; break;
+    default:
+        if (o->n_set == CS_MAX_PARAMS)
+            return sh_cli_bad("--set %s: more than %d --set options (fix: change at most %d "
+                              "parameters in one replay)", v, CS_MAX_PARAMS, CS_MAX_PARAMS);
+        return parse_set(v, &o->set[o->n_set++]);
+    }
+    return 0;
 }
 
 int cs_cli_replay(int argc, char **argv)
 {
     cs_replay_opts o = {0};
-    for (int i = 1; i < argc; i++) {
-        const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!v)
-            return bad(k, NULL, "needs a value");
-        i++;
-        if (strcmp(k, "--replay") == 0) o.log = v;
-        else if (strcmp(k, "--fmu") == 0) o.fmu = v;
-        else if (strcmp(k, "--experiment") == 0) o.experiment = v;
-        else if (strcmp(k, "--set") == 0) {
-            if (o.n_set == CS_MAX_PARAMS || parse_set(v, &o.set[o.n_set++]))
-                return bad(k, v, "expected NAME=NUMBER, e.g. alpha=0.2");
-        } else
-            return bad(k, v, "unknown option");
-    }
+    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &o, 0);
+    if (rc != SH_CLI_GO)
+        return rc;
     cs_replay_result r;
     sh_err err = {0};
     if (cs_replay(&o, &r, &err)) {
@@ -233,10 +231,18 @@ int cs_cli_replay(int argc, char **argv)
     return 0;
 }
 
+static const sh_cli_opt check_fmu_opts[] = {{"check-fmu", 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
+
 int cs_cli_check_fmu(int argc, char **argv)
 {
+    int rc = sh_cli_parse(argc, argv, check_fmu_opts, NULL, NULL, 1);
+    if (rc != SH_CLI_GO)
+        return rc;
+    if (optind == argc)
+        return sh_cli_bad("--check-fmu needs at least one FMU (fix: e.g. --check-fmu "
+                          EXAMPLE_FMU ")");
     int bad = 0;
-    for (int i = 2; i < argc; i++) {
+    for (int i = optind; i < argc; i++) {
         sh_err err = {0};
         fi_fmu *f = fi_fmu_inspect(argv[i], &err);
         if (!f) {
@@ -248,7 +254,5 @@ int cs_cli_check_fmu(int argc, char **argv)
                argv[i], fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
         fi_fmu_close(f);
     }
-    if (argc < 3)
-        cs_cli_usage();
-    return argc < 3 ? 2 : bad;
+    return bad;
 }

@@ -1,11 +1,12 @@
 /* cs_cli: the command line of the co-simulation modes of sim_host.
  *
  *   sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]
- *            [--iterations N | --duration S] [--out DIR] [--quiet]
+ *            [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]
  *   sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]
  *            [--set NAME=VALUE]...
  *   sim_host --check-fmu F.fmu...   (every archive check; nothing loaded)
  *
+ * Parsed by sh_cli (sim_host/sh_cli.h): --name=VALUE too, --help, --version.
  * Exit codes: 0 done (a replay: no divergence); 1 error or a replay that
  * diverged; 2 bad command line; 3 the trial ended early (the robot fell
  * over or the physics failed: the summary says which); 130 interrupted. */
@@ -15,6 +16,5 @@
 int cs_cli_run(int argc, char **argv);
 int cs_cli_replay(int argc, char **argv);
 int cs_cli_check_fmu(int argc, char **argv);
-void cs_cli_usage(void);
 
 #endif

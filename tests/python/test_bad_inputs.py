@@ -1,7 +1,7 @@
 """The bad-input corpus (tests/bad_inputs/manifest.toml): every malformed,
 truncated, out-of-range or tampered robot file, experiment, run log and FMU
-archive gets exactly its expected error from the real sim_host, a non-zero
-exit, and leaves no result file behind."""
+archive, and every bad command line, gets exactly its expected error from the
+real sim_host, a non-zero exit, and leaves no result file behind."""
 from __future__ import annotations
 
 import re
@@ -66,7 +66,7 @@ def test_the_corpus_is_complete():
 @pytest.mark.parametrize("case", MANIFEST["robot"], ids=ids("robot"))
 def test_bad_robot_file(tmp_path, case):
     msg = expected(case, file=case["file"])
-    assert_refused(run("--check", case["file"]), case, f"error: {msg}")
+    assert_refused(run("--check", case["file"]), case, f"sim_host: error: {msg}")
     r, out = cosim(tmp_path, case["file"], "build/fmus/atron_basic.fmu")
     assert_refused(r, case, f"sim_host: error: {msg}", out)
 
@@ -117,6 +117,21 @@ def test_tampered_fmu(tmp_path, case):
         assert check.returncode == 0 and check.stdout.startswith(f"ok: {fmu}: ")
     else:
         assert_refused(check, case, msg)
+
+
+@pytest.fixture(scope="module")
+def usage() -> str:
+    r = run("--help")
+    assert r.returncode == 0 and r.stdout.startswith("usage: sim_host ") and not r.stderr
+    return r.stdout
+
+
+@pytest.mark.parametrize("case", MANIFEST["command_line"], ids=lambda c: " ".join(c["args"]))
+def test_bad_command_line(usage, case):
+    """One message, then the usage, both on stderr; exit 2."""
+    r = run(*case["args"])
+    assert r.returncode == 2, r.stderr
+    assert r.stderr == f"sim_host: {case['error']}\n{usage}" and not r.stdout
 
 
 @pytest.mark.parametrize("log", sorted((ROOT / "tests/fuzz/regressions/fuzz_lcm_log").glob("*")),

@@ -125,7 +125,7 @@ def test_a_failing_fmu_instance_does_not_stop_the_run(tmp_path):
     (["--experiment", "EXP", "--seed", "-3"], "--seed -3: expected an integer"),
     (["--experiment", "EXP", "--iterations", "0"], "--iterations 0: expected an integer"),
     (["--experiment", "EXP", "--fmu", "/nonexistent.fmu"], "/nonexistent.fmu: cannot open the FMU archive"),
-    (["--experiment", "EXP", "--bogus", "1"], "--bogus 1: unknown option"),
+    (["--experiment", "EXP", "--bogus", "1"], "sim_host: unknown option --bogus (fix: "),
 ])
 def test_bad_command_lines_are_refused_clearly(tmp_path, args, message):
     exp = experiment(tmp_path)
@@ -134,6 +134,32 @@ def test_bad_command_lines_are_refused_clearly(tmp_path, args, message):
     assert r.returncode in (1, 2)
     assert message in r.stderr
     assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_options_take_their_value_after_an_equals_sign_too(tmp_path):
+    exp = experiment(tmp_path, iterations=2)
+    sim_host("--experiment", exp, "--seed", 5, "--out", tmp_path / "spaced", "--quiet")
+    sim_host(f"--experiment={exp}", "--seed=5", f"--out={tmp_path / 'equals'}", "--quiet")
+    for name in ("run.lcmlog", "summary.json"):
+        assert (tmp_path / "spaced" / name).read_bytes() == (tmp_path / "equals" / name).read_bytes(), name
+    assert '"seed": 5' in (tmp_path / "equals" / "summary.json").read_text()
+
+
+@pytest.mark.parametrize("mode", [[], ["--experiment", "EXP"], ["--replay", "x.lcmlog"], ["--check-fmu"],
+                                  ["--check"], ["--physics-only"], ["--dump-geometry", "R"],
+                                  ["--bench-step", "R", "--steps", "3"]], ids=lambda m: " ".join(m) or "none")
+def test_help_goes_to_stdout_in_every_mode(tmp_path, mode):
+    """Asked for, the usage is no error: stdout, exit 0, and nothing is run."""
+    args = [str(experiment(tmp_path)) if a == "EXP" else str(ROOT / "robots" / "atron-crawler.yaml")
+            if a == "R" else a for a in mode]
+    r = sim_host(*args, "--help")
+    assert r.stdout.startswith("usage: sim_host --experiment E.yaml ") and "--physics-only" in r.stdout
+    assert r.stderr == ""
+
+
+def test_version_goes_to_stdout():
+    r = sim_host("--version")
+    assert r.stderr == "" and r.stdout.startswith("sim_host ") and len(r.stdout.split()) == 2, r.stdout
 
 
 @pytest.mark.parametrize("line,message", [

@@ -1,0 +1,165 @@
+/* sh_cli: the usage, option parsing and messages of the command line. */
+#include "sh_cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The Makefile passes the build's `git describe`; a build without it (the
+ * fuzzers') has no version to tell. */
+#ifndef SH_VERSION
+#define SH_VERSION "unknown"
+#endif
+
+void sh_cli_usage(FILE *f)
+{
+    fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
+          "                [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]\n"
+          "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
+          "                [--set NAME=VALUE]...\n"
+          "       sim_host --check-fmu F.fmu...\n"
+          "       sim_host --check ROBOT.yaml...\n"
+          "       sim_host --physics-only --robot R.yaml --gait G.yaml --duration S\n"
+          "                [--profile P] [--seed N] [--trace OUT.csv]\n"
+          "       sim_host --dump-geometry R.yaml [--settled] [--profile P]\n"
+          "       sim_host --bench-step R.yaml [--steps N] [--profile P]\n"
+          "       sim_host --help | --version\n"
+          "A mode's option comes first; --name VALUE can also be written --name=VALUE.\n"
+          "In the last three modes --iterations N overrides the profile's quickstep iterations.\n",
+          f);
+}
+
+int sh_cli_bad(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("sim_host: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    sh_cli_usage(stderr);
+    return 2;
+}
+
+/* One mode's options; getopt_long's val of opts[i] is i + 1, then come
+ * --help (n + 1) and --version (n + 2). */
+typedef struct {
+    const sh_cli_opt *opts;
+    int n;
+    sh_cli_take *take;
+    void *ctx;
+} parser;
+
+/* The options that begin with the first n letters of name, into buf as
+ * "--a, --b"; returns how many. */
+static int matches(const struct option *lo, const char *name, size_t n, char *buf, size_t size)
+{
+    int count = 0;
+    buf[0] = 0;
+    for (const struct option *o = lo; o->name; o++)
+        if (strncmp(o->name, name, n) == 0) {
+            size_t used = strlen(buf);
+            snprintf(buf + used, size - used, "%s--%s", count++ ? ", " : "", o->name);
+        }
+    return count;
+}
+
+/* A word getopt_long refused: a flag given a value (optopt its val), an
+ * unknown or ambiguous (abbreviated) long option (optopt 0), a short option
+ * (sim_host has none). */
+static int refused(const parser *p, const struct option *lo, const char *word)
+{
+    if (optopt > 0 && optopt <= p->n + 2)
+        return sh_cli_bad("--%s takes no value (fix: write just --%s)", lo[optopt - 1].name,
+                          lo[optopt - 1].name);
+    if (optopt)
+        return sh_cli_bad("unknown option -%c (fix: sim_host's options are long, e.g. --help)",
+                          optopt);
+    int len = (int)strcspn(word, "=");
+    char names[256];
+    if (len > 2 && matches(lo, word + 2, (size_t)len - 2, names, sizeof names) > 1)
+        return sh_cli_bad("ambiguous option %.*s (fix: write out one of %s)", len, word, names);
+    return sh_cli_bad("unknown option %.*s (fix: see the usage below)", len, word);
+}
+
+/* One answer of getopt_long: SH_CLI_GO, or the exit code. */
+static int answer(const parser *p, const struct option *lo, int c, char **argv)
+{
+    if (c == '?')
+        return refused(p, lo, argv[optind - 1]);
+    if (c == ':') {
+        const sh_cli_opt *o = &p->opts[optopt - 1];
+        return sh_cli_bad("--%s needs %s (fix: e.g. --%s %s)", o->name, o->value, o->name,
+                          o->example);
+    }
+    if (c > p->n) {
+        if (c == p->n + 1)
+            sh_cli_usage(stdout);
+        else
+            puts("sim_host " SH_VERSION);
+        return 0;
+    }
+    const sh_cli_opt *o = &p->opts[c - 1];
+    int rc = p->take ? p->take(p->ctx, o->id, optarg) : 0;
+    if (rc < 0)
+        return sh_cli_bad("--%s %s: expected %s (fix: e.g. --%s %s)", o->name, optarg, o->value,
+                          o->name, o->example);
+    return rc ? rc : SH_CLI_GO;
+}
+
+static void long_options(const parser *p, struct option *lo)
+{
+    for (int i = 0; i < p->n; i++)
+        lo[i] = (struct option){p->opts[i].name, p->opts[i].value ? required_argument : no_argument,
+                                NULL, i + 1};
+    lo[p->n] = (struct option){"help", no_argument, NULL, p->n + 1};
+    lo[p->n + 1] = (struct option){"version", no_argument, NULL, p->n + 2};
+    lo[p->n + 2] = (struct option){NULL, 0, NULL, 0};
+}
+
+int sh_cli_parse(int argc, char **argv, const sh_cli_opt *opts, sh_cli_take *take, void *ctx,
+                 int operands)
+{
+    parser p = {opts, 0, take, ctx};
+    while (opts[p.n].name)
+        p.n++;
+    struct option lo[p.n + 3];
+    long_options(&p, lo);
+    /* optind 0 is glibc's full reset, so each parse starts afresh; with
+     * opterr 0 and the leading ':' getopt prints nothing: the messages are
+     * all ours. */
+    optind = 0;
+    opterr = 0;
+    int c, rc = SH_CLI_GO;
+    while (rc == SH_CLI_GO && (c = getopt_long(argc, argv, ":", lo, NULL)) != -1)
+        rc = answer(&p, lo, c, argv);
+    if (rc == SH_CLI_GO && !operands && optind < argc)
+        return sh_cli_bad("unexpected argument '%s' (fix: remove it, or put its option before it)",
+                          argv[optind]);
+    return rc;
+}
+
+int sh_cli_long(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int sh_cli_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
