@@ -63,9 +63,9 @@ static const sh_cli_opt sh_opts[] = {
     {"profile", 'p', "a physics profile", "ussr"},
     {"trace", 't', "a CSV file to write", "com.csv"},
     {"duration", 'd', "a non-negative number", "63"},
-    {"seed", 's', "a non-negative number", "1"},
-    {"steps", 'n', "a non-negative number", "3000"},
-    {"iterations", 'i', "a non-negative number", "20"},
+    {"seed", 's', "an integer in [0, 2147483647]", "1"},
+    {"steps", 'n', "an integer in [0, 1000000000]", "3000"},
+    {"iterations", 'i', "an integer in [0, 1000000]", "20"},
     {"settled", 'S', NULL, NULL},
     {NULL, 0, NULL, NULL},
 };
@@ -91,20 +91,16 @@ static int sh_profile(sh_args *a, const char *name)
     return 0;
 }
 
-/* --duration, --seed, --steps, --iterations: any finite number >= 0; the
- * counts drop the fraction (a seed 1.5 is 1). */
+/* --duration: a finite number >= 0; the counts: whole numbers, 0 for the
+ * default (checked here: a huge one must not overflow a long). */
 static int sh_number(sh_args *a, int id, const char *v)
 {
-    double x;
-    if (sh_cli_double(v, &x) || x < 0)
-        return -1;
     switch (id) {
-    case 'd': a->duration = x; break;
-    case 's': a->seed = (long)x; break;
-    case 'n': a->steps = (long)x; break;
-    default: a->iterations = (long)x;
+    case 'd': return sh_cli_double(v, &a->duration) || a->duration < 0 ? -1 : 0;
+    case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
+    case 'n': return sh_cli_long(v, 0, 1000000000L, &a->steps);
+    default: return sh_cli_long(v, 0, 1000000L, &a->iterations);
     }
-    return 0;
 }
 
 static int sh_take(void *ctx, int id, const char *v)
