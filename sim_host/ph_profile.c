@@ -26,8 +26,8 @@ static const ph_profile ph_table[] = {
      * 15 SOR iterations diverge from the constraints (a held joint yields
      * 10 deg, stops are passed); the exact solver is cheap at 8 modules.
      * The walker's ring is a closed loop of hinges whose set-points can
-     * disagree: with joint CFM 1e-4 its LCP degenerates until bodies
-     * explode (sim_host/README.md, "Closed loops"); 1e-3 regularises it. */
+     * disagree: joint CFM 1e-3 softens it, so its LCP degenerates less
+     * often (sim_host/README.md, "Closed loops"). */
     {.name = "ussr-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 15,
      .surface_layer = 0.001, .linear_damping = 0.5,

@@ -126,6 +126,7 @@ ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err)
     ph_guard_install();
     w->model = m;
     w->prof = *p;
+    w->fast_since = -1;
     ph_world_setup(w);
     for (int i = 0; i < m->n_mod; i++)
         ph_add_parts(w, i);
@@ -169,6 +170,42 @@ static void ph_damp(ph_world *w)
     }
 }
 
+static int ph_body_nan(dBodyID b)
+{
+    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b),
+                *a = dBodyGetAngularVel(b);
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(p[k]) || !isfinite(v[k]) || !isfinite(a[k]))
+            return 1;
+    return 0;
+}
+
+static int ph_body_fast(const ph_world *w, dBodyID b)
+{
+    const dReal *v = dBodyGetLinearVel(b), *a = dBodyGetAngularVel(b);
+    double vs = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    double as = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    double lim = w->prof.explode_speed;
+    return vs > lim * lim || as > 100.0 * lim * lim;
+}
+
+/* ODE's exact solver now and then throws one M-TRAN end block into a spin
+ * for a step or two (350 rad/s, then back to normal: sim_host/README.md,
+ * "Solver glitches"). Only a speed over the limit for PH_EXPLODE_HOLD s is
+ * an explosion; a shorter episode is a glitch, counted. */
+static void ph_track_speed(ph_world *w)
+{
+    int fast = 0;
+    for (int i = 0; i < w->n_body && !fast; i++)
+        fast = ph_body_fast(w, w->body[i]);
+    if (fast && w->fast_since < 0) {
+        w->fast_since = w->time;
+    } else if (!fast && w->fast_since >= 0) {
+        w->glitches++;
+        w->fast_since = -1;
+    }
+}
+
 int ph_world_step(ph_world *w, int n)
 {
     if (w->ode_error[0])
@@ -198,6 +235,7 @@ int ph_world_step(ph_world *w, int n)
         ph_damp(w);
         ph_motor_track(w);
         w->time += w->prof.dt;
+        ph_track_speed(w);
     }
     ph_guard_end();
     w->ode_seed = dRandGetSeed();
@@ -281,22 +319,6 @@ void ph_world_conn_world(const ph_world *w, int mod, int con, double pos[3],
     sh_m3_mulv(normal, R, c->normal);
 }
 
-static int ph_body_health(const ph_world *w, dBodyID b)
-{
-    const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b),
-                *a = dBodyGetAngularVel(b);
-    int h = 0;
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(p[k]) || !isfinite(v[k]) || !isfinite(a[k]))
-            h |= PH_HEALTH_NAN;
-    double vs = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    double as = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    double lim = w->prof.explode_speed;
-    if (vs > lim * lim || as > 100.0 * lim * lim)
-        h |= PH_HEALTH_EXPLODED;
-    return h;
-}
-
 /* Fallen: the robot's mass-weighted mean up axis (each part's initial up,
  * turned with the part since the build) tilted more than 60 deg. A reared
  * head, a lifted leg or a curled chain moves it little; a robot on its side
@@ -316,11 +338,19 @@ static int ph_fallen(const ph_world *w)
     return u[1] < 0.5 * sh_v3_norm(u);
 }
 
+int ph_world_glitches(const ph_world *w)
+{
+    return w->glitches;
+}
+
 int ph_world_health(const ph_world *w)
 {
     int h = w->ode_error[0] ? PH_HEALTH_ODE_ERROR : 0;
     for (int i = 0; i < w->n_body; i++)
-        h |= ph_body_health(w, w->body[i]);
+        if (ph_body_nan(w->body[i]))
+            h |= PH_HEALTH_NAN;
+    if (w->fast_since >= 0 && w->time - w->fast_since >= PH_EXPLODE_HOLD - 1e-9)
+        h |= PH_HEALTH_EXPLODED;
     if (ph_fallen(w))
         h |= PH_HEALTH_FALLEN;
     return h;

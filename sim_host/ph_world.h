@@ -28,6 +28,7 @@ typedef enum {
 /* Health bits (0 = healthy).  PH_HEALTH_FAILED: the trial cannot go on. */
 enum { PH_HEALTH_NAN = 1, PH_HEALTH_EXPLODED = 2, PH_HEALTH_FALLEN = 4, PH_HEALTH_ODE_ERROR = 8 };
 #define PH_HEALTH_FAILED (PH_HEALTH_NAN | PH_HEALTH_EXPLODED | PH_HEALTH_ODE_ERROR)
+#define PH_EXPLODE_HOLD 0.05 /* s */
 
 /* Builds the world; initial commands hold every joint at its pose angle. */
 ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err);
@@ -74,8 +75,11 @@ int ph_world_n_connections(const ph_world *w);
  * merged bodies. */
 double ph_world_max_latch_gap(const ph_world *w);
 
-/* PH_HEALTH_* bits for NaN, exploding velocities, robot fallen over, ODE
- * error. */
+/* PH_HEALTH_* bits for NaN, exploding velocities (a body faster than the
+ * profile's explode_speed, or 10x that in rad/s, for PH_EXPLODE_HOLD s),
+ * robot fallen over, ODE error. */
 int ph_world_health(const ph_world *w);
+/* Over-speed episodes that ended within the hold: solver glitches. */
+int ph_world_glitches(const ph_world *w);
 
 #endif

@@ -25,6 +25,7 @@ typedef struct {
     const ph_profile *profile;
     fi_fmu *fmu;
     ph_world *world;
+    int glitches_before;        /* of the worlds a reconfiguration replaced */
     cs_bus *bus;
     cs_controller *ctl;
     int n;
@@ -381,6 +382,7 @@ static int reconfigure(run *r, int k, int64_t now, sh_err *err)
         free(placed);
         return -1;
     }
+    r->glitches_before += ph_world_glitches(r->world);
     ph_world_destroy(r->world);
     r->world = w;
     rb_model_free(r->model);
@@ -496,8 +498,9 @@ static int write_summary(const run *r, const cs_opts *o, const cs_result *res, s
             r->exp->file, (unsigned long long)o->seed, r->profile->name);
     fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
             r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
-    fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"velocity_mps\": [",
-            res->iterations, res->failed_modules);
+    fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
+            res->iterations, res->failed_modules, res->physics_glitches);
+    fprintf(f, "  \"velocity_mps\": [");
     for (int i = 0; i < res->iterations; i++)
         fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
     fprintf(f, "]\n}\n");
@@ -618,6 +621,7 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
         res->sim_s = n * r.exp->period;
         for (int i = 0; i < r.n; i++)
             res->failed_modules += r.ctl[i].failed;
+        res->physics_glitches = r.glitches_before + ph_world_glitches(r.world);
         sh_err bus_err = {0};
         /* An interrupted or failed run keeps what it logged as
          * run.lcmlog.part and writes no summary: nothing of it looks

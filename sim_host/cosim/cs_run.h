@@ -51,6 +51,7 @@ typedef struct {
     double wall_s, sim_s;
     double physics_wall_s;      /* of wall_s, inside the ODE steps */
     int failed_modules;
+    int physics_glitches;       /* short over-speed episodes (ph_world.h) */
     char detail[300];           /* why the trial ended early, or "" */
 } cs_result;
 

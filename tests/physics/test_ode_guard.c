@@ -63,3 +63,44 @@ Test(ode_guard, many_broken_worlds_in_one_process)
     ph_world_destroy(w);
     rb_model_free(m);
 }
+
+/* Sets every body of the world flying sideways at v m/s (0: stops it). */
+static void fling(ph_world *w, double v)
+{
+    for (int i = 0; i < w->n_body; i++)
+        dBodySetLinearVel(w->body[i], v, 0, 0);
+}
+
+/* ODE's exact solver now and then spins one M-TRAN block for a step or two
+ * and the state recovers (sim_host/README.md, "Solver glitches"): such a
+ * short burst of speed is a glitch, counted; only one held for
+ * PH_EXPLODE_HOLD is an explosion. One module floats without gravity or
+ * damping, so its speed lasts exactly as long as the test sets it. */
+Test(ode_guard, short_burst_is_a_glitch_held_speed_an_explosion)
+{
+    sh_err err;
+    rb_model *m = tp_load_text("name: one\nmodules:\n"
+                               "  - {name: a, type: mtran, pos: [0, 3, 0]}\n",
+                               &err, NULL, 0);
+    cr_assert_not_null(m, "%s", err.msg);
+    ph_profile p = *ph_profile_find("ussr-mtran");
+    p.gravity = 0;
+    p.linear_damping = 1;
+    ph_world *w = tp_world(m, &p);
+    fling(w, 25); /* over the 20 m/s limit */
+    ph_world_step(w, 2);
+    fling(w, 0);
+    ph_world_step(w, 20);
+    cr_expect_eq(ph_world_health(w), 0, "two steps over the limit are no explosion");
+    cr_expect_eq(ph_world_glitches(w), 1);
+    fling(w, 25);
+    int steps = 0;
+    while (!(ph_world_health(w) & PH_HEALTH_EXPLODED) && steps < 100)
+        steps += ph_world_step(w, 1) == 0;
+    cr_log_info("a held speed is an explosion after %.3f s", steps * p.dt);
+    /* seen after the first step, then held for PH_EXPLODE_HOLD */
+    cr_expect_eq(steps, 1 + (int)lround(PH_EXPLODE_HOLD / p.dt));
+    cr_expect_eq(ph_world_glitches(w), 1, "an explosion is no glitch");
+    ph_world_destroy(w);
+    rb_model_free(m);
+}

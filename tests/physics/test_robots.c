@@ -173,35 +173,38 @@ Test(robots, caterpillar_rearing_its_head_has_not_fallen)
     rb_model_free(m);
 }
 
-/* Seconds of random set-points until the walker's physics fails, or
- * `seconds` if it holds (health checked every 0.1 s, after 3 s settling). */
-static double random_walker_fails_at(const rb_model *m, const gt_gait *g,
-                                     const ph_profile *p, uint64_t seed,
-                                     double seconds)
+/* Over-speed glitches in `seconds` of random set-points on the walker
+ * (after settling); *health gets the health bits seen on the way. */
+static int random_walker_glitches(const rb_model *m, const gt_gait *g,
+                                  const ph_profile *p, uint64_t seed,
+                                  double seconds, int *health)
 {
     ph_world *w = tp_world(m, p);
     tp_run(w, m->settle);
     gt_run run;
     gt_run_init(&run, g, seed);
     int check = (int)lround(0.1 / p->dt);
-    long i, n = lround(seconds / p->dt);
-    for (i = 0; i < n; i++) {
-        if (i % check == 0 && (ph_world_health(w) & PH_HEALTH_FAILED))
-            break;
+    long n = lround(seconds / p->dt);
+    *health = 0;
+    for (long i = 0; i < n; i++) {
+        if (i % check == 0)
+            *health |= ph_world_health(w);
         gt_apply(g, &run, w, (double)i * p->dt);
         ph_world_step(w, 1);
     }
+    int glitches = ph_world_glitches(w);
     ph_world_destroy(w);
-    return (double)i * p->dt;
+    return glitches;
 }
 
 /* The walker's ring is a closed loop of eight hinges, and random set-points
  * (the Fig. 6 baseline) make them disagree. With ODE's joint CFM at 1e-4
- * the exact solver's LCP degenerates until bodies explode (seed 5: in
- * 300 s; 1 of seeds 1-6, sim_host/README.md "Closed loops"); the
- * ussr-mtran profile's 1e-3 must hold the same run. The stiff run's LCP
- * warnings show in the test output. */
-Test(robots, walker_ring_survives_random_set_points, .timeout = 600)
+ * the exact solver's LCP degenerates and throws a block into a short spin
+ * (a glitch: seeds 2 and 5 of 1-6, 300 s each; sim_host/README.md, "Solver
+ * glitches"); the ussr-mtran profile's 1e-3 has none in the same runs, and
+ * neither may break the run. Seed 5 here; the stiff run's LCP warnings
+ * show in the test output. */
+Test(robots, walker_ring_glitches_less_with_joint_cfm, .timeout = 600)
 {
     rb_model *m = tp_load("robots/mtran-walker.yaml");
     sh_err err;
@@ -210,13 +213,15 @@ Test(robots, walker_ring_survives_random_set_points, .timeout = 600)
     const ph_profile *p = ph_profile_find("ussr-mtran");
     ph_profile stiff = *p;
     stiff.joint_cfm = 1e-4;
-    double t_stiff = random_walker_fails_at(m, g, &stiff, 5, 300);
-    double t = random_walker_fails_at(m, g, p, 5, 300);
-    cr_log_info("walker, random set-points, seed 5: joint CFM 1e-4 fails "
-                "after %.1f s, 1e-3 runs %.1f of 300 s", t_stiff, t);
-    cr_assert(t_stiff < 300, "setup: joint CFM 1e-4 no longer explodes "
-              "(fix: pick a seed that does)");
-    cr_expect(t >= 300, "the walker exploded after %.1f s", t);
+    int h_stiff, h;
+    int n_stiff = random_walker_glitches(m, g, &stiff, 5, 300, &h_stiff);
+    int n = random_walker_glitches(m, g, p, 5, 300, &h);
+    cr_log_info("walker, random set-points, seed 5, 300 s: glitches with "
+                "joint CFM 1e-4: %d, with 1e-3: %d", n_stiff, n);
+    cr_assert(n_stiff > 0, "setup: joint CFM 1e-4 no longer glitches "
+              "(fix: pick another seed of 1-6)");
+    cr_expect_eq(n, 0);
+    cr_expect_eq((h_stiff | h) & PH_HEALTH_FAILED, 0, "health %d, %d", h_stiff, h);
     gt_gait_free(g);
     rb_model_free(m);
 }

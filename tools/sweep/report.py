@@ -25,7 +25,8 @@ CHOICES = """\
 | Fig. 5/6 velocity after learning | mean over the last 10 % of iterations | the paper gives no window |
 | Fig. 6 trial length, falls | 4800 iterations (7200 s); a fall ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
 | Fig. 6 fall | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose | the paper gives no test; a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
-| M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | with 1e-4 the walker's closed ring exploded in every random trial (sim_host/README.md, "Closed loops") |
+| M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | softens the walkers' closed rings: fewer solver glitches (sim_host/README.md, "Closed loops") |
+| exploding | a body over 20 m/s or 200 rad/s for 0.05 s; shorter spikes are counted glitches | ODE's exact solver spins an M-TRAN block for a step or two and recovers (sim_host/README.md, "Solver glitches") |
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
 | seeds | sha256(experiment name / robot / trial) mod 2^31-1, + 1 | same on every machine; recorded per trial |
 """
