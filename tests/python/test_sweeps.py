@@ -16,7 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import analysis, figures, spec  # noqa: E402
+from sweep import analysis, figures, runner, spec  # noqa: E402
 
 TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
 
@@ -146,6 +146,27 @@ def test_interrupted_and_killed_sweep_resumes_to_the_same_results(quick, tmp_pat
     assert f"{len(second)} trials already done, {n - len(second)} to run" in out
     assert trial_files(folder) == trial_files(quick / tag)
     assert (folder / "results.json").read_bytes() == (quick / tag / "results.json").read_bytes()
+
+
+def test_until_completed_fills_a_missing_trial_first():
+    """Fig. 6 runs trials 0, 1, ... until 10 completed.  A trial that was
+    interrupted while later ones finished leaves a hole in that prefix: it
+    must run again, even when enough others have completed."""
+    sweep = spec.load("fig6", quick=False)
+    cond = sweep.conditions[0]
+    g = runner.Group(sweep, cond, cond.robots[0], Path("unused.yaml"), "")
+    done = {"outcome": "completed"}
+    g.records = {t: done for t in range(1, 11)}  # trial 0 missing
+    assert g.selected()[1] is False and g.next_trials() == [0]
+    g.running = {0}
+    assert g.next_trials() == []
+    g.running = set()
+    g.records = {0: {"outcome": "fell"}, **{t: done for t in range(1, 10)}}
+    assert g.selected()[1] is False and g.next_trials() == [10]
+    g.records = {0: done, 2: {"outcome": "fell"}}  # 1 missing, 2 fell
+    assert g.next_trials() == [1] + list(range(3, 11))
+    g.records = {t: done for t in range(10)}
+    assert g.selected()[1] is True and g.next_trials() == []
 
 
 def test_bad_sweep_file_is_refused_with_file_and_fix(tmp_path):

@@ -75,10 +75,18 @@ class Group:
             return [t for t in range(self.cond.trials) if t not in self.records and t not in self.running]
         if self.selected()[1]:
             return []
-        ok = sum(r["outcome"] == "completed" for r in self.records.values())
-        want = self.cond.until_completed - ok - len(self.running)
-        fresh = [t for t in range(self.cond.max_trials) if t not in self.records and t not in self.running]
-        return fresh[:max(0, want)]
+        # Along 0, 1, ...: a missing trial (one interrupted while later ones
+        # finished, say) runs before any fresh one, and a running or missing
+        # trial is counted as if it will complete.
+        expected, start = 0, []
+        for t in range(self.cond.max_trials):
+            if expected >= self.cond.until_completed:
+                break
+            rec = self.records.get(t)
+            if rec is None and t not in self.running:
+                start.append(t)
+            expected += rec is None or rec["outcome"] == "completed"
+        return start
 
 
 def module_names(robot: str) -> list[str]:
