@@ -65,7 +65,8 @@ struct ph_world {
     double up_ref[PH_MAX_PARTS][3]; /* initial world up in each part frame */
     double time;
     double fast_since;          /* when a body went over the speed limit, or -1 */
-    int glitches;               /* over-speed episodes shorter than the hold */
+    int exploded;               /* over it for PH_EXPLODE_HOLD, and still */
+    int glitches;               /* over-speed episodes that ended sooner */
     unsigned long ode_seed;     /* ODE's solver RNG, saved per world */
     dThreadingImplementationID threads; /* this world's own (ph_guard.h) */
     char ode_error[300];        /* set when ODE failed in a step: broken */

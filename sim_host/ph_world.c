@@ -198,11 +198,14 @@ static void ph_track_speed(ph_world *w)
     int fast = 0;
     for (int i = 0; i < w->n_body && !fast; i++)
         fast = ph_body_fast(w, w->body[i]);
-    if (fast && w->fast_since < 0) {
-        w->fast_since = w->time;
-    } else if (!fast && w->fast_since >= 0) {
-        w->glitches++;
+    if (fast) {
+        if (w->fast_since < 0)
+            w->fast_since = w->time;
+        w->exploded = w->time - w->fast_since >= PH_EXPLODE_HOLD - 1e-9;
+    } else if (w->fast_since >= 0) {
+        w->glitches += !w->exploded;
         w->fast_since = -1;
+        w->exploded = 0;
     }
 }
 
@@ -349,7 +352,7 @@ int ph_world_health(const ph_world *w)
     for (int i = 0; i < w->n_body; i++)
         if (ph_body_nan(w->body[i]))
             h |= PH_HEALTH_NAN;
-    if (w->fast_since >= 0 && w->time - w->fast_since >= PH_EXPLODE_HOLD - 1e-9)
+    if (w->exploded)
         h |= PH_HEALTH_EXPLODED;
     if (ph_fallen(w))
         h |= PH_HEALTH_FALLEN;

@@ -100,6 +100,8 @@ Test(ode_guard, short_burst_is_a_glitch_held_speed_an_explosion)
     cr_log_info("a held speed is an explosion after %.3f s", steps * p.dt);
     /* seen after the first step, then held for PH_EXPLODE_HOLD */
     cr_expect_eq(steps, 1 + (int)lround(PH_EXPLODE_HOLD / p.dt));
+    fling(w, 0);
+    ph_world_step(w, 1);
     cr_expect_eq(ph_world_glitches(w), 1, "an explosion is no glitch");
     ph_world_destroy(w);
     rb_model_free(m);
