@@ -27,16 +27,11 @@ typedef struct {
     int settled;
 } sh_args;
 
-static const sh_cli_opt check_opts[] = {{"check", 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
-
 static int sh_check(int argc, char **argv)
 {
-    int rc = sh_cli_parse(argc, argv, check_opts, NULL, NULL, 1);
+    int rc = sh_cli_files(argc, argv, "check", "robot file", EXAMPLE_ROBOT);
     if (rc != SH_CLI_GO)
         return rc;
-    if (optind == argc)
-        return sh_cli_bad("--check needs at least one robot file (fix: e.g. --check "
-                          EXAMPLE_ROBOT ")");
     int bad = 0;
     for (int i = optind; i < argc; i++) {
         rb_model *m;

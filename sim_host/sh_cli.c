@@ -163,3 +163,14 @@ int sh_cli_double(const char *s, double *out)
     *out = v;
     return 0;
 }
+
+int sh_cli_files(int argc, char **argv, const char *mode, const char *what,
+                 const char *example)
+{
+    const sh_cli_opt opts[] = {{mode, 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
+    int rc = sh_cli_parse(argc, argv, opts, NULL, NULL, 1);
+    if (rc == SH_CLI_GO && optind == argc)
+        return sh_cli_bad("--%s needs at least one %s (fix: e.g. --%s %s)", mode, what, mode,
+                          example);
+    return rc;
+}

@@ -33,6 +33,12 @@ typedef int sh_cli_take(void *ctx, int id, const char *value);
 int sh_cli_parse(int argc, char **argv, const sh_cli_opt *opts, sh_cli_take *take, void *ctx,
                  int operands);
 
+/* A mode that takes only files (--check, --check-fmu): parses it and
+ * returns SH_CLI_GO with the files at argv[optind..], or the exit code
+ * (also when no file is given: "--MODE needs at least one WHAT"). */
+int sh_cli_files(int argc, char **argv, const char *mode, const char *what,
+                 const char *example);
+
 /* Prints "sim_host: MESSAGE" and the usage to stderr; returns 2. */
 int sh_cli_bad(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

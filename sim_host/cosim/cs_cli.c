@@ -231,16 +231,11 @@ int cs_cli_replay(int argc, char **argv)
     return 0;
 }
 
-static const sh_cli_opt check_fmu_opts[] = {{"check-fmu", 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
-
 int cs_cli_check_fmu(int argc, char **argv)
 {
-    int rc = sh_cli_parse(argc, argv, check_fmu_opts, NULL, NULL, 1);
+    int rc = sh_cli_files(argc, argv, "check-fmu", "FMU", EXAMPLE_FMU);
     if (rc != SH_CLI_GO)
         return rc;
-    if (optind == argc)
-        return sh_cli_bad("--check-fmu needs at least one FMU (fix: e.g. --check-fmu "
-                          EXAMPLE_FMU ")");
     int bad = 0;
     for (int i = optind; i < argc; i++) {
         sh_err err = {0};
