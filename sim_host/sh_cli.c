@@ -85,24 +85,39 @@ static int refused(const parser *p, const struct option *lo, const char *word)
     return sh_cli_bad("unknown option %.*s (fix: see the usage below)", len, word);
 }
 
-/* One answer of getopt_long: SH_CLI_GO, or the exit code. */
+static int missing(const sh_cli_opt *o)
+{
+    return sh_cli_bad("--%s needs %s (fix: e.g. --%s %s)", o->name, o->value, o->name,
+                      o->example);
+}
+
+static int help_or_version(int help)
+{
+    if (help)
+        sh_cli_usage(stdout);
+    else
+        puts("sim_host " SH_VERSION);
+    return 0;
+}
+
+/* One answer of getopt_long: SH_CLI_GO, or the exit code.  getopt_long
+ * takes the next word as an option's value even when it is an option: a
+ * value spelled like one is a missing value, except --help and --version,
+ * which are honoured ("sim_host --dump-geometry --help" asks for help). */
 static int answer(const parser *p, const struct option *lo, int c, char **argv)
 {
     if (c == '?')
         return refused(p, lo, argv[optind - 1]);
-    if (c == ':') {
-        const sh_cli_opt *o = &p->opts[optopt - 1];
-        return sh_cli_bad("--%s needs %s (fix: e.g. --%s %s)", o->name, o->value, o->name,
-                          o->example);
-    }
-    if (c > p->n) {
-        if (c == p->n + 1)
-            sh_cli_usage(stdout);
-        else
-            puts("sim_host " SH_VERSION);
-        return 0;
-    }
+    if (c == ':')
+        return missing(&p->opts[optopt - 1]);
+    if (c > p->n)
+        return help_or_version(c == p->n + 1);
     const sh_cli_opt *o = &p->opts[c - 1];
+    if (optarg && strncmp(optarg, "--", 2) == 0 && optarg == argv[optind - 1]) {
+        if (!strcmp(optarg, "--help") || !strcmp(optarg, "--version"))
+            return help_or_version(optarg[2] == 'h');
+        return missing(o);
+    }
     int rc = p->take ? p->take(p->ctx, o->id, optarg) : 0;
     if (rc < 0)
         return sh_cli_bad("--%s %s: expected %s (fix: e.g. --%s %s)", o->name, optarg, o->value,

@@ -147,9 +147,11 @@ def test_options_take_their_value_after_an_equals_sign_too(tmp_path):
 
 @pytest.mark.parametrize("mode", [[], ["--experiment", "EXP"], ["--replay", "x.lcmlog"], ["--check-fmu"],
                                   ["--check"], ["--physics-only"], ["--dump-geometry", "R"],
-                                  ["--bench-step", "R", "--steps", "3"]], ids=lambda m: " ".join(m) or "none")
+                                  ["--bench-step", "R", "--steps", "3"], ["--dump-geometry"], ["--experiment"],
+                                  ["--physics-only", "--robot"]], ids=lambda m: " ".join(m) or "none")
 def test_help_goes_to_stdout_in_every_mode(tmp_path, mode):
-    """Asked for, the usage is no error: stdout, exit 0, and nothing is run."""
+    """Asked for, the usage is no error: stdout, exit 0, and nothing is run;
+    also where a value was due (--help is not taken for a file)."""
     args = [str(experiment(tmp_path)) if a == "EXP" else str(ROOT / "robots" / "atron-crawler.yaml")
             if a == "R" else a for a in mode]
     r = sim_host(*args, "--help")
