@@ -180,6 +180,27 @@ def test_bad_sweep_file_is_refused_with_file_and_fix(tmp_path):
     assert not any(tmp_path.glob("bad/trials/**/trial.json"))
 
 
+@pytest.mark.parametrize("args,message", [
+    (["run", "fig3", "--quick", "--workers", "0"], "argument --workers: '0' is not a whole number >= 1 (fix: e.g. 2)"),
+    (["bench", "--trials", "two"], "argument --trials: 'two' is not a whole number >= 1 (fix: e.g. 2)"),
+])
+def test_bad_counts_are_refused(tmp_path, args, message):
+    p = sweep_cmd(args, tmp_path)
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 2 and message in out, out
+    assert not any(tmp_path.iterdir())
+
+
+def test_bad_scheduler_address_is_refused_with_the_fix(tmp_path, monkeypatch):
+    monkeypatch.setenv("SCHEDULER", "nonsense")
+    p = sweep_cmd(["run", "fig3", "--quick"], tmp_path)
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 1, out
+    assert "sweep: SCHEDULER=nonsense: cannot reach a Dask scheduler there:" in out
+    assert "(fix: set SCHEDULER=tcp://HOST:PORT of a running `dask scheduler`" in out and "Traceback" not in out
+    assert not any(tmp_path.glob("**/trial.json")) and not any(tmp_path.glob("**/results.json"))
+
+
 def test_contributing_legs_definition_matches_the_physics(tmp_path):
     """The Fig. 4 analysis counts xleg LeftRotate (+) with yleg RightRotate
     (-) as one walking direction and the mirror as the other: both walk,

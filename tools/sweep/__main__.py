@@ -69,18 +69,29 @@ def cmd_report(args) -> int:
     return 0
 
 
+def whole_number(text: str) -> int:
+    """argparse type of --workers and --trials: a whole number >= 1."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number >= 1 (fix: e.g. 2)")
+    return n
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="sweep", description="the paper's experiments as resumable Dask sweeps")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run what is missing of the named sweeps")
     r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6 or a sweep file")
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
-    r.add_argument("--workers", type=int, help="LocalCluster workers (default: all cores)")
+    r.add_argument("--workers", type=whole_number, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
     p = sub.add_parser("report", help="results, figures and report from the trials on disk")
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
-    b.add_argument("--trials", type=int, default=8)
+    b.add_argument("--trials", type=whole_number, default=8)
     args = ap.parse_args(argv)
     try:
         if args.cmd == "bench":

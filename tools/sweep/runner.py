@@ -135,7 +135,12 @@ def client_for(workers: int | None):
     from dask.distributed import Client
     address = os.environ.get("SCHEDULER")
     if address:
-        return Client(address), None
+        try:
+            return Client(address, timeout="20s"), None
+        except (OSError, ValueError, TypeError) as exc:  # unreachable, or not an address
+            raise sp.SpecError(f"SCHEDULER={address}: cannot reach a Dask scheduler there: {exc} (fix: set "
+                               "SCHEDULER=tcp://HOST:PORT of a running `dask scheduler` whose `dask worker`s see "
+                               "this repository at the same path, or unset it to run on this machine)") from None
     cluster = local_cluster(workers or os.cpu_count() or 1)
     return Client(cluster), cluster
 
