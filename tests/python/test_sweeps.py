@@ -67,6 +67,14 @@ def test_quick_run_of_all_four_writes_results_figures_and_report(quick):
     assert "| millipede-3, learning, cm/s | 13.3 |" in report and "| mtran-walker | 47 % |" in report
 
 
+def test_each_trial_records_the_code_that_made_it(quick):
+    version = subprocess.run([str(ROOT / "build" / "bin" / "sim_host"), "--version"], capture_output=True,
+                             text=True, check=True).stdout.split()[1]
+    timings = [json.loads(p.read_text()) for p in (quick / "fig3-quick").glob("trials/*/*/*/timing.json")]
+    assert len(timings) == 4 and all(t["sim_host"] == version for t in timings), timings
+    assert f"Code of the trials (`sim_host --version`): {version} (4)." in (quick / "REPORT-quick.md").read_text()
+
+
 def test_seeds_are_derived_and_recorded(quick):
     for p in (quick / "fig5-quick").glob("trials/*/*/*/trial.json"):
         rec = json.loads(p.read_text())

@@ -61,13 +61,22 @@ def machine() -> str:
 
 
 def timings(folder: Path) -> dict:
-    walls = [json.loads(p.read_text())["wall_s"] for p in folder.glob("trials/*/*/*/timing.json")
-             if (p.parent / "trial.json").is_file()]
+    runs = [json.loads(p.read_text()) for p in sorted(folder.glob("trials/*/*/*/timing.json"))
+            if (p.parent / "trial.json").is_file()]
+    versions: dict[str, int] = {}
+    for r in runs:
+        v = r.get("sim_host", "not recorded")
+        versions[v] = versions.get(v, 0) + 1
     sessions = []
     if (folder / "sessions.json").is_file():
         sessions = json.loads((folder / "sessions.json").read_text())
-    return {"trial_s": sum(walls), "trials": len(walls),
+    return {"trial_s": sum(r["wall_s"] for r in runs), "trials": len(runs), "versions": versions,
             "elapsed_s": sum(s["elapsed_s"] for s in sessions), "sessions": sessions}
+
+
+def _versions(versions: dict[str, int]) -> str:
+    """Which sim_host builds made the trials, most trials first."""
+    return ", ".join(f"{v} ({n})" for v, n in sorted(versions.items(), key=lambda kv: (-kv[1], kv[0])))
 
 
 def _status(res: dict) -> str:
@@ -247,7 +256,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += [f"## {res['title']}", "", f"Status: {_status(res)}. Command: `{cmd}` (niced, on a local Dask cluster). "
                 f"Trial time {t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); "
                 f"wall time of the {len(t['sessions'])} session(s) that ran it: {t['elapsed_s']:.0f} s "
-                f"(a session that ran several sweeps together counts for each).", ""]
+                f"(a session that ran several sweeps together counts for each). Code of the trials "
+                f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]

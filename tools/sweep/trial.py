@@ -8,6 +8,7 @@ trial count.  Nothing here depends on which worker runs it.
 from __future__ import annotations
 
 import ctypes
+import functools
 import json
 import os
 import signal
@@ -59,6 +60,14 @@ def read_record(folder: Path, want_hash: str) -> dict | None:
     return rec if rec.get("spec_hash") == want_hash else None
 
 
+@functools.cache
+def sim_host_version() -> str:
+    """What built the sim_host that runs the trials (`git describe`), for
+    the record: trial records are matched by their inputs, not the code."""
+    out = subprocess.run([str(SIM_HOST), "--version"], capture_output=True, text=True).stdout.split()
+    return out[1] if len(out) == 2 else "unknown"
+
+
 def run_trial(task: dict) -> dict:
     folder = Path(task["folder"])
     folder.mkdir(parents=True, exist_ok=True)
@@ -79,7 +88,8 @@ def run_trial(task: dict) -> dict:
     rec = _record(task, summary)
     if task.get("legs"):
         rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
-    write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname()})
+    write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname(),
+                                               "sim_host": sim_host_version()})
     write_json_atomic(folder / "trial.json", rec)
     if not task.get("keep_logs", True):
         (folder / "run.lcmlog").unlink(missing_ok=True)
