@@ -33,6 +33,13 @@ static const ph_profile ph_table[] = {
      .surface_layer = 0.001, .linear_damping = 0.5,
      .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
      .explode_speed = 20.0},
+    /* ussr-mtran without USSR's velocity-halving damping, to measure what
+     * the hack does to the M-TRAN robots (results/DISCUSSION.md, falls). */
+    {.name = "ussr-mtran-undamped", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
+     .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 15,
+     .surface_layer = 0.001, .linear_damping = 1.0,
+     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
+     .explode_speed = 20.0},
     {.name = "realistic", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 30,
      .surface_layer = 0.001, .linear_damping = 1.0,
@@ -55,8 +62,8 @@ const ph_profile *ph_profile_find(const char *name)
 
 const char *ph_profile_names(void)
 {
-    return "ussr, ussr-fixed, ussr-trimesh, ussr-mtran, realistic, "
-           "realistic-mtran";
+    return "ussr, ussr-fixed, ussr-trimesh, ussr-mtran, ussr-mtran-undamped, "
+           "realistic, realistic-mtran";
 }
 
 const ph_profile *ph_profile_default(mt_id type)

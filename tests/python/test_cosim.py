@@ -2,6 +2,7 @@
 LCM logs, through the sim_host command line."""
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -134,6 +135,27 @@ def test_bad_command_lines_are_refused_clearly(tmp_path, args, message):
     assert r.returncode in (1, 2)
     assert message in r.stderr
     assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_a_walker_that_falls_ends_its_trial_as_fell(tmp_path):
+    """stop_on_fall in a real run: the Fig. 6 learning walker (seed 3)
+    without USSR's velocity damping falls in iteration 39 and the trial ends
+    there (exit 3, outcome fell, log and summary kept); with the damping of
+    the fig6 profile it is still standing after 45 iterations."""
+    fig6 = dict(robot=ROOT / "robots" / "mtran-walker.yaml", fmu=fmu_path("mtran_gait_table"), period=1.5,
+                comm_step=0.01, iterations=45, poses_every=0, stop_on_fall="true",
+                controller="{alpha: 0.0333, epsilon: 0.04}")
+    runs = {}
+    for profile in ("ussr-mtran-undamped", "ussr-mtran"):
+        exp = experiment(tmp_path, profile, profile=profile, **fig6)
+        r = sim_host("--experiment", exp, "--seed", 3, "--out", tmp_path / profile, "--quiet", check=False)
+        runs[profile] = (r.returncode, json.loads((tmp_path / profile / "summary.json").read_text()), r.stderr)
+    code, summary, stderr = runs["ussr-mtran-undamped"]
+    assert code == 3 and summary["outcome"] == "fell" and summary["iterations"] == 39, (code, stderr)
+    assert "ended early after 39 iterations: fell (the robot fell over)" in stderr
+    assert (tmp_path / "ussr-mtran-undamped" / "run.lcmlog").stat().st_size > 0
+    code, summary, stderr = runs["ussr-mtran"]
+    assert code == 0 and summary["outcome"] == "completed" and summary["iterations"] == 45, (code, stderr)
 
 
 def test_options_take_their_value_after_an_equals_sign_too(tmp_path):
