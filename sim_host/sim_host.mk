@@ -2,13 +2,19 @@
 # Included by the top Makefile, which provides BUILD, CC, ALL_CFLAGS, PY,
 # C_TESTS. Targets: sim_host, test-physics, robot-images, bench-physics.
 
+# One folder per part: common/ (errors, YAML, RNG, maths), robot/ (module
+# tables, robot model and checks), physics/ (the ODE world), gait/ (scripted
+# gaits), and at the top the program's modes (command line, physics-only run,
+# geometry dump). Sources include each other by file name.
+SH_DIRS    := sim_host sim_host/common sim_host/robot sim_host/physics sim_host/gait
+SH_INC     := $(addprefix -I,$(SH_DIRS))
+SH_LIB_SRC := $(filter-out sim_host/main.c,$(foreach d,$(SH_DIRS),$(wildcard $(d)/*.c)))
+SH_HDRS    := $(foreach d,$(SH_DIRS),$(wildcard $(d)/*.h))
 SH_PKGS    := ode ccd yaml-0.1
-SH_CFLAGS  := $(shell pkg-config --cflags $(SH_PKGS))
+SH_CFLAGS  := $(SH_INC) $(shell pkg-config --cflags $(SH_PKGS))
 SH_LIBS    := $(shell pkg-config --libs $(SH_PKGS)) -lm
 SH_OBJDIR  := $(BUILD)/obj/sim_host
-SH_LIB_SRC := $(filter-out sim_host/main.c,$(wildcard sim_host/*.c))
 SH_LIB_OBJ := $(patsubst sim_host/%.c,$(SH_OBJDIR)/%.o,$(SH_LIB_SRC))
-SH_HDRS    := $(wildcard sim_host/*.h)
 SH_BIN     := $(BUILD)/bin/sim_host
 SH_LIBA    := $(BUILD)/lib/libsimhost.a
 SH_TEST    := $(BUILD)/tests/test_physics
@@ -49,7 +55,7 @@ $(SH_BIN): $(SH_OBJDIR)/main.o $(CO_LIBA) $(SH_LIBA)
 
 $(SH_TEST): $(SH_TEST_SRC) $(SH_LIBA) $(SH_HDRS) tests/physics/*.h
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) -Isim_host $(SH_TEST_SRC) $(SH_LIBA) \
+	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) $(SH_TEST_SRC) $(SH_LIBA) \
 	    $(SH_LIBS) $(shell pkg-config --libs criterion) -o $@
 
 # Robot files are generated; fail if they differ from the generator.

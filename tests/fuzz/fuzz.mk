@@ -17,7 +17,7 @@ FUZZ_TARGETS := fuzz_robot fuzz_experiment fuzz_model_description fuzz_fmu_archi
 FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/bin/%)
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_PKGS    := libzip expat yaml-0.1 ode ccd
-FUZZ_CFLAGS   = $(CSTD) $(WARN) -O1 -g $(FUZZ_SAN) -Isim_host -I$(CO_DIR) -I$(LCM_C) \
+FUZZ_CFLAGS   = $(CSTD) $(WARN) -O1 -g $(FUZZ_SAN) $(SH_INC) -I$(CO_DIR) -I$(LCM_C) \
                 -I$(FMI_HEADERS) -Itests/fuzz $(shell pkg-config --cflags $(FUZZ_PKGS))
 FUZZ_LIBS    := $(shell pkg-config --libs $(FUZZ_PKGS)) -llcm -ldl -lm
 FUZZ_SRC      = $(SH_LIB_SRC) $(CO_SRC) $(LCM_C_SRC) tests/fuzz/fz_file.c
