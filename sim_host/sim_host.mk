@@ -6,7 +6,7 @@
 # tables, robot model and checks), physics/ (the ODE world), gait/ (scripted
 # gaits), and at the top the program's modes (command line, physics-only run,
 # geometry dump). Sources include each other by file name.
-SH_DIRS    := sim_host sim_host/common sim_host/robot sim_host/physics sim_host/gait
+SH_DIRS    := sim_host sim_host/common sim_host/robot sim_host/physics sim_host/gait sim_host/reconf
 SH_INC     := $(addprefix -I,$(SH_DIRS))
 SH_LIB_SRC := $(filter-out sim_host/main.c,$(foreach d,$(SH_DIRS),$(wildcard $(d)/*.c)))
 SH_HDRS    := $(foreach d,$(SH_DIRS),$(wildcard $(d)/*.h))

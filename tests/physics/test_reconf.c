@@ -1,0 +1,85 @@
+/* Self-reconfiguration as motion: the planned sequence
+ * (robots/sequences/crawler-to-quadruped.yaml, tools/reconf/plan.py),
+ * executed from rest on the crawler in the Fig. 3 physics (profile ussr),
+ * ends in the target connection graph with the four feet on the ground; a
+ * wrong sequence is reported with the step that failed and why. */
+#include <criterion/criterion.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "rc_exec.h"
+#include "tp_util.h"
+
+/* The whole sequence takes about 9 s (turn 3 s, latch 3 s, settle 3 s);
+ * it must be over well within this. */
+#define RECONF_LIMIT_S 20.0
+#define CRAWLER_SEQ "robots/sequences/crawler-to-quadruped.yaml"
+
+/* Runs the sequence in 0.05 s communication steps after the robot has
+ * settled; returns the final status, *t the seconds it took, and the
+ * executor's last message in msg. */
+static rc_status run_sequence(const char *seq_file, double *t, char *msg, size_t len)
+{
+    rb_model *m = tp_load("robots/atron-crawler.yaml");
+    rc_sequence *s = malloc(sizeof *s);
+    sh_err err;
+    cr_assert_eq(rc_sequence_load(seq_file, m, s, &err), 0, "%s", err.msg);
+    ph_world *w = tp_world(m, ph_profile_find("ussr"));
+    tp_run(w, m->settle);
+    rc_exec *x = malloc(sizeof *x);
+    rc_exec_start(x, s, w);
+    rc_status st = RC_RUNNING;
+    while (rc_exec_active(x) && rc_exec_elapsed(x, w) < RECONF_LIMIT_S) {
+        tp_run(w, 0.05);
+        st = rc_exec_tick(x, w);
+        if (st != RC_RUNNING)
+            cr_log_info("%5.2f s  %s", rc_exec_elapsed(x, w), x->msg);
+        cr_assert_eq(ph_world_health(w) & PH_HEALTH_FAILED, 0, "physics failed");
+    }
+    *t = rc_exec_elapsed(x, w);
+    snprintf(msg, len, "%s", x->msg);
+    ph_world_destroy(w);
+    free(x);
+    free(s);
+    rb_model_free(m);
+    return st;
+}
+
+Test(reconf, crawler_becomes_the_quadruped)
+{
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence(CRAWLER_SEQ, &t, msg, sizeof msg);
+    cr_assert_eq(st, RC_DONE, "sequence did not reach the target: %s", msg);
+    cr_expect_lt(t, RECONF_LIMIT_S);
+}
+
+/* The same sequence with x4 turning the wrong way: y4 swings to the other
+ * side of the body and its latch to y3 cannot be made. */
+Test(reconf, a_wrong_sense_is_reported_with_its_step)
+{
+    FILE *in = fopen(CRAWLER_SEQ, "r");
+    cr_assert(in);
+    char text[8192];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    fclose(in);
+    text[n] = 0;
+    char *p = strstr(text, "x4: -90");
+    cr_assert(p, "the planned sequence no longer turns x4 by -90");
+    memcpy(p, "x4: +90", 7);
+    char path[] = "/tmp/reconf-wrong-XXXXXX";
+    int fd = mkstemp(path);
+    cr_assert(fd >= 0);
+    FILE *out = fdopen(fd, "w");
+    fputs(text, out);
+    fclose(out);
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence(path, &t, msg, sizeof msg);
+    unlink(path);
+    cr_assert_eq(st, RC_FAILED, "a wrong sequence passed: %s", msg);
+    cr_expect(strstr(msg, "step 2 (") && strstr(msg, "did not latch y4.2 - y3.1"),
+              "the report does not name step 2 and its latch: %s", msg);
+}
