@@ -47,6 +47,7 @@ struct cs_bus {
     pending *queue;
     int n_queue, cap_queue;
     int8_t *received;    /* scratch for a broadcast */
+    bool *withheld;      /* modules that get no reward now */
     uint8_t *buf;
     int failed;          /* a handler could not decode or log */
 };
@@ -114,9 +115,11 @@ cs_bus *cs_bus_create(int n_modules, const cs_links *links, uint64_t seed,
         b->rewards = calloc((size_t)n_modules, sizeof *b->rewards);
         b->queue = calloc((size_t)b->cap_queue, sizeof *b->queue);
         b->received = calloc((size_t)n_modules, 1);
+        b->withheld = calloc((size_t)n_modules, sizeof *b->withheld);
         b->buf = malloc(BUF_BYTES);
     }
-    if (!b || !b->busy_until || !b->inbox || !b->rewards || !b->queue || !b->received || !b->buf) {
+    if (!b || !b->busy_until || !b->inbox || !b->rewards || !b->queue || !b->received ||
+        !b->withheld || !b->buf) {
         cs_bus_finish(b, CS_LOG_DISCARD, NULL);
         sh_err_set(err, "sim_host", 0, "out of memory for the bus of %d modules", n_modules);
         return NULL;
@@ -173,6 +176,7 @@ int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err)
     free(b->rewards);
     free(b->queue);
     free(b->received);
+    free(b->withheld);
     free(b->buf);
     free(b);
     return rc;
@@ -224,12 +228,18 @@ void cs_bus_reward(cs_bus *b, int64_t now, int32_t iteration, double reward, dou
 {
     b->now = now;
     for (int i = 0; i < b->n; i++)
-        b->received[i] = !(b->links.reward_loss > 0 && uniform(b) < b->links.reward_loss);
+        b->received[i] = !(b->links.reward_loss > 0 && uniform(b) < b->links.reward_loss) &&
+                         !b->withheld[i];
     gaitlearn_reward_t m = {
         .sim_utime = now, .iteration = iteration, .reward = reward, .window_s = window,
         .com = {com[0], com[1], com[2]}, .n_modules = b->n, .received = b->received,
     };
     PUBLISH(b, "REWARD", gaitlearn_reward_t, &m);
+}
+
+void cs_bus_withhold_reward(cs_bus *b, int module, bool withhold)
+{
+    b->withheld[module] = withhold;
 }
 
 void cs_bus_event(cs_bus *b, int64_t now, int kind, int module, const char *detail)

@@ -44,6 +44,10 @@ typedef enum {
 /* Closes the log as `fate` says and frees b. */
 int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err);
 void cs_bus_set_links(cs_bus *b, const cs_links *links);
+/* While withheld, a module misses every reward broadcast (logged as not
+ * received): it does not learn.  A reconfiguration withholds the rewards of
+ * the modules carrying it out. */
+void cs_bus_withhold_reward(cs_bus *b, int module, bool withhold);
 
 /* Publishing.  Times are simulated microseconds. */
 void cs_bus_send(cs_bus *b, int64_t now, int64_t step, int sender, int con, int receiver,

@@ -125,7 +125,8 @@ static int read_params(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *e
 static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *err)
 {
     static const char *const keys[] = {"iteration", "fault", "angle_deg", "reactivate", "links",
-                                       "connect", "disconnect", "reconfigure", NULL};
+                                       "connect", "disconnect", "reconfigure", "sequence",
+                                       NULL};
     if (sh_yaml_expect(y, map, YAML_MAPPING_NODE, "event", err) ||
         sh_yaml_keys(y, map, keys, "event", err))
         return -1;
@@ -143,12 +144,16 @@ static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *er
     yaml_node_t *fault = sh_yaml_get(y, map, "fault"), *react = sh_yaml_get(y, map, "reactivate");
     yaml_node_t *links = sh_yaml_get(y, map, "links");
     yaml_node_t *conn = sh_yaml_get(y, map, "connect"), *disc = sh_yaml_get(y, map, "disconnect");
-    yaml_node_t *reconf = sh_yaml_get(y, map, "reconfigure");
-    if (!!fault + !!react + !!links + !!conn + !!disc + !!reconf != 1)
+    yaml_node_t *reconf = sh_yaml_get(y, map, "reconfigure"), *seq = sh_yaml_get(y, map, "sequence");
+    if (!!fault + !!react + !!links + !!conn + !!disc + !!reconf + !!seq != 1)
         return sh_err_set(err, y->file, ev->line, "an event needs exactly one of fault, reactivate, "
-                          "links, connect, disconnect, reconfigure (fix: one event per action, "
-                          "both at the same iteration if need be)");
-    if (reconf) {
+                          "links, connect, disconnect, reconfigure, sequence (fix: one event per "
+                          "action, both at the same iteration if need be)");
+    if (seq) {
+        ev->kind = CS_EV_SEQUENCE;
+        if (str_field(y, map, "sequence", ev->sequence, sizeof ev->sequence, err))
+            return -1;
+    } else if (reconf) {
         ev->kind = CS_EV_RECONFIGURE;
         if (str_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, err))
             return -1;

@@ -19,7 +19,8 @@ typedef struct {
 } cs_param;
 
 typedef enum {
-    CS_EV_FAULT, CS_EV_REACTIVATE, CS_EV_LINKS, CS_EV_CONNECT, CS_EV_DISCONNECT, CS_EV_RECONFIGURE
+    CS_EV_FAULT, CS_EV_REACTIVATE, CS_EV_LINKS, CS_EV_CONNECT, CS_EV_DISCONNECT, CS_EV_RECONFIGURE,
+    CS_EV_SEQUENCE
 } cs_event_kind;
 
 typedef struct {
@@ -30,6 +31,7 @@ typedef struct {
     double angle;               /* fault: rad the module is stopped at */
     cs_links links;             /* links */
     char robot[512];            /* reconfigure: the robot file it becomes */
+    char sequence[512];         /* sequence: the reconfiguration it carries out */
     int line;
 } cs_event;
 

@@ -16,6 +16,7 @@
 #include "ph_profile.h"
 #include "ph_world.h"
 #include "rb_model.h"
+#include "rc_exec.h"
 
 /* Mutable data of a run; the model, profile, FMU and experiment are the
  * immutable inputs it is built from. */
@@ -36,6 +37,8 @@ typedef struct {
     double (*pose_pos)[3], (*pose_quat)[4], *pose_joint; /* POSES buffers */
     int8_t *n_parts, *n_joints;
     rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */
+    rc_sequence *seqs[CS_MAX_EVENTS];  /* sequence events: the motion each carries out */
+    rc_exec reconf;                    /* the sequence running, if any */
     double com_prev[3];
     int64_t h_us;
     int substeps;
@@ -122,6 +125,16 @@ static int load_target(run *r, int k, sh_err *err)
     return 0;
 }
 
+/* A sequence is read against the robot it starts from, so a wrong module
+ * or connector fails before the run with the sequence file's line. */
+static int load_sequence(run *r, int k, sh_err *err)
+{
+    const cs_event *ev = &r->exp->events[k];
+    if (!(r->seqs[k] = malloc(sizeof *r->seqs[k])))
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    return rc_sequence_load(ev->sequence, r->model, r->seqs[k], err);
+}
+
 /* Events name modules and connectors of the robot: check them before the
  * run, so a typo fails at once with its line, not hours later. */
 static int check_events(run *r, sh_err *err)
@@ -129,8 +142,8 @@ static int check_events(run *r, sh_err *err)
     const cs_experiment *e = r->exp;
     for (int k = 0; k < e->n_events; k++) {
         const cs_event *ev = &e->events[k];
-        if (ev->kind == CS_EV_RECONFIGURE) {
-            if (load_target(r, k, err))
+        if (ev->kind == CS_EV_RECONFIGURE || ev->kind == CS_EV_SEQUENCE) {
+            if (ev->kind == CS_EV_RECONFIGURE ? load_target(r, k, err) : load_sequence(r, k, err))
                 return -1;
             continue;
         }
@@ -227,8 +240,10 @@ static void teardown(run *r)
         ph_world_destroy(r->world);
     fi_fmu_close(r->fmu);
     rb_model_free(r->model);
-    for (int k = 0; k < CS_MAX_EVENTS; k++)
+    for (int k = 0; k < CS_MAX_EVENTS; k++) {
         rb_model_free(r->targets[k]);
+        free(r->seqs[k]);
+    }
     free(r->faulted);
     free(r->fault_angle);
     free(r->velocity);
@@ -293,7 +308,7 @@ static void take_outputs(run *r, int i, int64_t now)
     for (int k = 0; k < c->n_act; k++) {
         if (!isfinite(cmd[k]))
             return fail_module(r, i, now, "non-finite actuator command", false);
-        if (!r->faulted[i])
+        if (!r->faulted[i] && !rc_exec_drives(&r->reconf, i))
             ph_world_set_command(r->world, i, k, mode[k] ? PH_MODE_POSITION : PH_MODE_VELOCITY,
                                  cmd[k]);
     }
@@ -395,6 +410,55 @@ static int reconfigure(run *r, int k, int64_t now, sh_err *err)
     return 0;
 }
 
+/* ---- self-reconfiguration as motion -------------------------------------- */
+
+/* The modules the sequence drives do not learn while it runs: their rewards
+ * are withheld (their learners keep their estimates, controller_fmu/README.md). */
+static void withhold_driven(run *r)
+{
+    for (int i = 0; i < r->n; i++)
+        cs_bus_withhold_reward(r->bus, i, rc_exec_drives(&r->reconf, i));
+}
+
+static void start_sequence(run *r, int k, int64_t now)
+{
+    if (rc_exec_active(&r->reconf)) {
+        cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_FAILED, -1, "a sequence is still "
+                     "running; this one is skipped");
+        return;
+    }
+    rc_exec_start(&r->reconf, r->seqs[k], r->world);
+    withhold_driven(r);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].sequence);
+}
+
+/* After each communication step: the sequence's progress goes to the log;
+ * when it ends (done or failed) its modules return to their controllers. A
+ * failed sequence is logged and the run goes on: only the physics can fail
+ * a run. */
+static void tick_sequence(run *r, int64_t now)
+{
+    if (!rc_exec_active(&r->reconf))
+        return;
+    rc_status st = rc_exec_tick(&r->reconf, r->world);
+    static const int kinds[] = {0, GAITLEARN_EVENT_T_RECONF_STEP, GAITLEARN_EVENT_T_RECONF_DONE,
+                                GAITLEARN_EVENT_T_RECONF_FAILED};
+    if (st != RC_RUNNING)
+        cs_bus_event(r->bus, now, kinds[st], -1, r->reconf.msg);
+    if (st == RC_DONE || st == RC_FAILED)
+        withhold_driven(r);
+}
+
+/* A reward taken while a sequence runs is marked in the log. */
+static void mark_reward(run *r, int64_t now, int iteration)
+{
+    if (!rc_exec_active(&r->reconf))
+        return;
+    char detail[64];
+    snprintf(detail, sizeof detail, "iteration %d", iteration);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_REWARD, -1, detail);
+}
+
 static int apply_events(run *r, int iteration, int64_t now, sh_err *err)
 {
     for (int k = 0; k < r->exp->n_events; k++) {
@@ -404,6 +468,10 @@ static int apply_events(run *r, int iteration, int64_t now, sh_err *err)
         if (ev->kind == CS_EV_RECONFIGURE) {
             if (reconfigure(r, k, now, err))
                 return -1;
+            continue;
+        }
+        if (ev->kind == CS_EV_SEQUENCE) {
+            start_sequence(r, k, now);
             continue;
         }
         int m = ev->kind == CS_EV_LINKS ? -1 : rb_model_find(r->model, ev->module);
@@ -573,6 +641,7 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
             return physics_failure(r, next, res);
         /* Only robots that can fall over (M-TRAN walkers) watch for it: an
          * ATRON crawler's body module rolls in its normal gait. */
+        tick_sequence(r, next);
         if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
             cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
             snprintf(res->detail, sizeof res->detail, "the robot fell over");
@@ -582,6 +651,7 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
             double com[3];
             ph_world_com(r->world, com);
             r->velocity[it] = reward_of(r, com);
+            mark_reward(r, next, it);
             cs_bus_reward(r->bus, next, it, r->velocity[it], e->period, com);
             memcpy(r->com_prev, com, sizeof com);
             res->iterations = ++it;
