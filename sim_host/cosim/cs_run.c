@@ -130,6 +130,9 @@ static int load_target(run *r, int k, sh_err *err)
 static int load_sequence(run *r, int k, sh_err *err)
 {
     const cs_event *ev = &r->exp->events[k];
+    if (access(ev->sequence, R_OK) != 0)
+        return sh_err_set(err, r->exp->file, ev->line, "cannot read the sequence file %s (fix: "
+                          "check the path; sequences are in robots/sequences/)", ev->sequence);
     if (!(r->seqs[k] = malloc(sizeof *r->seqs[k])))
         return sh_err_set(err, "sim_host", 0, "out of memory");
     return rc_sequence_load(ev->sequence, r->model, r->seqs[k], err);

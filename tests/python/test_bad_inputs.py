@@ -57,7 +57,7 @@ def ids(kind):
 
 def test_the_corpus_is_complete():
     committed = {str(p.relative_to(ROOT)) for p in CORPUS.glob("*/*") if p.suffix == ".yaml"}
-    listed = {c["file"] for kind in ("robot", "experiment") for c in MANIFEST[kind]}
+    listed = {c["file"] for kind in ("robot", "experiment", "sequence") for c in MANIFEST[kind]}
     assert committed == listed, "every committed bad input has exactly one manifest entry"
     assert set(ids("log")) == set(recipes.LOG_RECIPES) and set(ids("fmu")) == set(recipes.FMU_RECIPES)
     assert sum(len(MANIFEST[k]) for k in ("robot", "experiment", "log", "fmu")) >= 40
@@ -69,6 +69,16 @@ def test_bad_robot_file(tmp_path, case):
     assert_refused(run("--check", case["file"]), case, f"sim_host: error: {msg}")
     r, out = cosim(tmp_path, case["file"], "build/fmus/atron_basic.fmu")
     assert_refused(r, case, f"sim_host: error: {msg}", out)
+
+
+@pytest.mark.parametrize("case", MANIFEST["sequence"], ids=ids("sequence"))
+def test_bad_sequence_file(tmp_path, case):
+    exp = tmp_path / "exp.yaml"
+    exp.write_text("robot: robots/atron-crawler.yaml\nfmu: build/fmus/atron_basic.fmu\n"
+                   f"iterations: 2\nevents:\n  - {{iteration: 1, sequence: {case['file']}}}\n")
+    out = tmp_path / "out"
+    r = run("--experiment", exp, "--out", out, "--quiet")
+    assert_refused(r, case, f"sim_host: error: {expected(case, file=case['file'])}", out)
 
 
 @pytest.mark.parametrize("case", MANIFEST["experiment"], ids=ids("experiment"))

@@ -1,0 +1,4 @@
+robot: robots/atron-crawler.yaml
+fmu: build/fmus/atron_basic.fmu
+events:
+  - {iteration: 3, sequence: robots/sequences/no-such-sequence.yaml}

@@ -1,0 +1,3 @@
+robot: robots/atron-crawler.yaml
+steps:
+  - {wait: 1}

@@ -1,0 +1,7 @@
+robot: robots/atron-crawler.yaml
+steps:
+  - {wait: 1}
+target:
+  connections:
+    - [x1.2, y1.7]
+  feet: [y1, q]
