@@ -31,6 +31,7 @@ help:
 	@echo "make synthetic the standalone FMU sweep on the synthetic millipede, with plot"
 	@echo "make bench     physics and co-simulation timings"
 	@echo "make robot-images  a PNG of every robot in build/robot-images"
+	@echo "make sequences  plan the self-reconfiguration sequences (robots/sequences); check-sequences: fail if stale"
 	@echo "make lcm-java  Java classes of the LCM types, for lcm-spy"
 	@echo "make embedded-size  flash and RAM of the learner core on a Cortex-M4"
 	@echo "make clean     remove $(BUILD)"
@@ -49,6 +50,7 @@ include viewer/viewer.mk
 include tests/fuzz/fuzz.mk
 include tests/leak/leak.mk
 include tools/experiments.mk
+include tools/reconf/reconf.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c

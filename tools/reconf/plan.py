@@ -107,7 +107,7 @@ def moves(r):
 
 def key(r):
     return (tuple(r.centre), tuple(sorted(r.links.items())),
-            tuple(tuple(L._ivec(L.mat_vec(h, (1, 0, 0))) for h in hs) for hs in r.rot))
+            tuple(tuple(r.conn_dir(m, c) for c in (0, 1, 4, 5)) for m in range(len(r.names))))
 
 
 def bfs(r0, body, depth):
