@@ -6,12 +6,12 @@
 SWEEP      := env PYTHONPATH=tools $(PY) -m sweep
 SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
 
-.PHONY: fig3 fig4 fig5 fig6 reproduce report sweep-ready bench-sweep
+.PHONY: fig3 fig3-rebuild fig4 fig5 fig6 reproduce report sweep-ready bench-sweep
 
 sweep-ready: deps
 	@$(MAKE) --no-print-directory fmus sim_host lcm-types
 
-fig3 fig4 fig5 fig6: sweep-ready
+fig3 fig3-rebuild fig4 fig5 fig6: sweep-ready
 	nice $(SWEEP) run $@ $(SWEEP_ARGS)
 
 # All four at the paper's trial counts and durations (hours on 2 cores;

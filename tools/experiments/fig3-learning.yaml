@@ -7,9 +7,13 @@
 #   SRFAULT code (ussr-models.md section 4: "Module ID 2 fails").
 # - its non-home position: 90 deg, a quarter turn, the farthest a swinging hip
 #   can be from home without being home again after half a turn.
-# - reconfiguration: the world is rebuilt as robots/atron-quadruped.yaml with
-#   every controller kept (sim_host/cosim/README.md; the motion is not
-#   simulated).
+# - reconfiguration: carried out as motion in the physics, the sequence
+#   robots/sequences/crawler-to-quadruped.yaml planned by tools/reconf/plan.py
+#   (the authors' script with its roles assigned to the crawler's modules:
+#   y1, y2 turn 180 deg, x3, x4, y3, y4 turn 90 deg, y4 latches to y3; the
+#   robot tips onto the four legs y1..y4).  Its modules are driven by it and
+#   do not learn while it runs (about 9.4 s, within iteration 250).  The
+#   rebuild-the-world path is fig3-learning-rebuild.yaml.
 # - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
 #   hold everything the analysis reads.
 name: fig3-learning
@@ -26,6 +30,6 @@ controller:
   epsilon: 0.2
   strategy: 0
 events:
-  - {iteration: 250, reconfigure: robots/atron-quadruped.yaml}
+  - {iteration: 250, sequence: robots/sequences/crawler-to-quadruped.yaml}
   - {iteration: 500, fault: x3, angle_deg: 90}
   - {iteration: 750, reactivate: x3}

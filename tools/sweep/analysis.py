@@ -158,7 +158,7 @@ def _fig3(groups, objs, sweep) -> dict:
     marks = [0] + [ev["iteration"] for ev in cond.experiment_doc.get("events", [])] + [n]
     names = ["crawler", "quadruped", "fault", "reactivated"]
     out = {"events": [{"iteration": ev["iteration"], "t_min": _r(ev["iteration"] * cond.experiment_doc["period"] / 60, 3),
-                       "what": next(k for k in ("reconfigure", "fault", "reactivate") if k in ev)}
+                       "what": next(k for k in ("reconfigure", "sequence", "fault", "reactivate") if k in ev)}
 
                       for ev in cond.experiment_doc.get("events", [])], "phases": []}
     raw = {g.cond.label: [r["velocity_mps"] for r in g.selected()[0]] for g in objs}

@@ -1,0 +1,31 @@
+# Paper V-A, Fig. 3, bottom line: the same robot and events as
+# fig3-learning.yaml, every module moving randomly (strategy 2: a uniformly
+# random action each iteration, the paper's 1 - epsilon = 0).
+# Choices as in fig3-learning.yaml:
+# - faulty module: x3 (module ID 2, the hip of leg y3), as in the authors'
+#   SRFAULT code (ussr-models.md section 4: "Module ID 2 fails").
+# - its non-home position: 90 deg, a quarter turn, the farthest a swinging hip
+#   can be from home without being home again after half a turn.
+# - reconfiguration: THE REBUILD OPTION: the world is rebuilt as
+#   robots/atron-quadruped.yaml with every controller kept
+#   (sim_host/cosim/README.md; the motion is not simulated).  The default,
+#   fig3-random.yaml, carries out the motion instead.
+# - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
+#   hold everything the analysis reads.
+name: fig3-random-rebuild
+robot: robots/atron-crawler.yaml
+fmu: build/fmus/atron_basic.fmu
+profile: ussr
+period: 7.0
+comm_step: 0.05
+iterations: 1000
+reward_distance: horizontal
+poses_every: 0
+controller:
+  alpha: 0.1
+  epsilon: 0.2
+  strategy: 2          # random movement: the paper's 1 - epsilon = 0
+events:
+  - {iteration: 250, reconfigure: robots/atron-quadruped.yaml}
+  - {iteration: 500, fault: x3, angle_deg: 90}
+  - {iteration: 750, reactivate: x3}
