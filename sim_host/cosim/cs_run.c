@@ -39,6 +39,8 @@ typedef struct {
     rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */
     rc_sequence *seqs[CS_MAX_EVENTS];  /* sequence events: the motion each carries out */
     rc_exec reconf;                    /* the sequence running, if any */
+    int n_reconf;                      /* sequences started, and how each ended */
+    struct { int iteration; rc_status end; double duration_s; } reconfs[CS_MAX_EVENTS];
     double com_prev[3];
     int64_t h_us;
     int substeps;
@@ -431,6 +433,8 @@ static void start_sequence(run *r, int k, int64_t now)
         return;
     }
     rc_exec_start(&r->reconf, r->seqs[k], r->world);
+    r->reconfs[r->n_reconf].iteration = r->exp->events[k].iteration;
+    r->reconfs[r->n_reconf++].end = RC_RUNNING;
     withhold_driven(r);
     cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].sequence);
 }
@@ -448,8 +452,11 @@ static void tick_sequence(run *r, int64_t now)
                                 GAITLEARN_EVENT_T_RECONF_FAILED};
     if (st != RC_RUNNING)
         cs_bus_event(r->bus, now, kinds[st], -1, r->reconf.msg);
-    if (st == RC_DONE || st == RC_FAILED)
+    if (st == RC_DONE || st == RC_FAILED) {
         withhold_driven(r);
+        r->reconfs[r->n_reconf - 1].end = st;
+        r->reconfs[r->n_reconf - 1].duration_s = rc_exec_elapsed(&r->reconf, r->world);
+    }
 }
 
 /* A reward taken while a sequence runs is marked in the log. */
@@ -556,6 +563,18 @@ static double mean(const double *v, int from, int to)
     return to > from ? s / (to - from) : 0;
 }
 
+/* How each reconfiguration sequence ended: done, failed, or still running
+ * when the run ended. */
+static void write_reconfs(FILE *f, const run *r)
+{
+    static const char *const ends[] = {"running", "running", "done", "failed"};
+    fprintf(f, "  \"reconfigurations\": [");
+    for (int i = 0; i < r->n_reconf; i++)
+        fprintf(f, "%s{\"iteration\": %d, \"outcome\": \"%s\", \"duration_s\": %.3f}", i ? ", " : "",
+                r->reconfs[i].iteration, ends[r->reconfs[i].end], r->reconfs[i].duration_s);
+    fprintf(f, "],\n");
+}
+
 static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
 {
     char part[620];
@@ -571,6 +590,7 @@ static int write_summary(const run *r, const cs_opts *o, const cs_result *res, s
             r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
     fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
             res->iterations, res->failed_modules, res->physics_glitches);
+    write_reconfs(f, r);
     fprintf(f, "  \"velocity_mps\": [");
     for (int i = 0; i < res->iterations; i++)
         fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);

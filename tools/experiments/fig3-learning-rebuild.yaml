@@ -13,7 +13,9 @@
 #   fig3-learning.yaml, carries out the motion instead.
 # - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
 #   hold everything the analysis reads.
-name: fig3-learning-rebuild
+# - name: the default's, so the sweep gives both paths the same seeds (its
+#   seeds hash the experiment name): the comparison is paired.
+name: fig3-learning
 robot: robots/atron-crawler.yaml
 fmu: build/fmus/atron_basic.fmu
 profile: ussr

@@ -170,6 +170,27 @@ def _fig3(groups, objs, sweep) -> dict:
             row[label] = {"late_cms": _ms([np.mean(x[late:b]) * 100 for x in v if len(x) >= b]),
                           "early_cms": _ms([np.mean(x[a:early]) * 100 for x in v if len(x) >= b])}
         out["phases"].append(row)
+    out["reconfiguration"] = _reconfiguration(objs, cond.experiment_doc.get("events", []))
+    return out
+
+
+def _reconfiguration(objs, events) -> dict:
+    """The reconfiguration as motion (a `sequence` event): how the trials'
+    sequences ended, how long they took, and the velocity in the iteration
+    before, during (its reward is marked in the log) and after it."""
+    k = next((ev["iteration"] for ev in events if "sequence" in ev), None)
+    if k is None:
+        return {}
+    out = {"iteration": k}
+    for g in objs:
+        recs = g.selected()[0]
+        rc = [x for r in recs for x in r.get("reconfigurations", []) if x["iteration"] == k]
+        v = [r["velocity_mps"] for r in recs if len(r["velocity_mps"]) > k + 1]
+        out[g.cond.label] = {
+            "done": sum(x["outcome"] == "done" for x in rc), "trials": len(recs),
+            "duration_s": _ms([x["duration_s"] for x in rc if x["outcome"] == "done"]),
+            "before_cms": _ms([x[k - 1] * 100 for x in v]), "during_cms": _ms([x[k] * 100 for x in v]),
+            "after_cms": _ms([x[k + 1] * 100 for x in v])}
     return out
 
 

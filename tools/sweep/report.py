@@ -130,7 +130,45 @@ def _fig3(res):
         claim("velocity rises again after reactivation", late("fault"), late("reactivated"))
     for name in ph:
         claim(f"learning beats random movement, end of {name}", late(name, "random"), late(name))
+    return rows + _fig3_reconf(res["metrics"].get("reconfiguration") or {})
+
+
+def _fig3_reconf(rc: dict) -> list[str]:
+    """The reconfiguration as motion: its outcome, duration and the velocity
+    around it (iteration k is the one it runs in)."""
+    if not rc:
+        return []
+    k = rc["iteration"]
+    rows = ["", f"Self-reconfiguration as motion (robots/sequences/, iteration {k}):", "",
+            "| condition | target reached | duration, s | velocity it. {0}, cm/s | during it. {1} | after it. {2} |"
+            .format(k - 1, k, k + 1), "|---|---|---|---|---|---|"]
+    for label, c in rc.items():
+        if label == "iteration":
+            continue
+        rows.append(f"| {label} | {c['done']} / {c['trials']} | {_ms(c['duration_s'], 2)} | {_ms(c['before_cms'], 2)} | "
+                    f"{_ms(c['during_cms'], 2)} | {_ms(c['after_cms'], 2)} |")
     return rows
+
+
+def _fig3_compare(root: Path, quick: bool) -> list[str]:
+    """Fig. 3 with the motion (fig3) against the world rebuilt (fig3-rebuild),
+    phase by phase, learning trials."""
+    tag = "-quick" if quick else ""
+    paths = [root / f"fig3{tag}" / "results.json", root / f"fig3-rebuild{tag}" / "results.json"]
+    if not all(p.is_file() for p in paths):
+        return [f"## Fig. 3: reconfiguration as motion against the world rebuilt", "",
+                f"Not both run (`make fig3 fig3-rebuild{' QUICK=1' if quick else ''}`).", ""]
+    motion, rebuild = [{p["phase"]: p for p in json.loads(x.read_text())["metrics"]["phases"]} for x in paths]
+    rows = ["## Fig. 3: reconfiguration as motion against the world rebuilt", "",
+            "Learning trials, cm/s (mean +- sd); the motion is the default (`make fig3`), the rebuilt world "
+            f"the option (`make fig3-rebuild`).", "",
+            "| phase | motion, first 10 % | rebuilt, first 10 % | motion, last 20 % | rebuilt, last 20 % |",
+            "|---|---|---|---|---|"]
+    for name in motion:
+        a, b = motion[name].get("learning", {}), rebuild.get(name, {}).get("learning", {})
+        rows.append(f"| {name} | {_ms(a.get('early_cms', {}), 2)} | {_ms(b.get('early_cms', {}), 2)} | "
+                    f"{_ms(a.get('late_cms', {}), 2)} | {_ms(b.get('late_cms', {}), 2)} |")
+    return rows + [""]
 
 
 def _fig4(res):
@@ -261,6 +299,7 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    out += _fig3_compare(root, quick)
     if not quick:
         out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
     out += ["## Choices where the paper is silent", "", CHOICES]

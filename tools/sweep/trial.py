@@ -106,6 +106,7 @@ def _record(task: dict, summary: dict) -> dict:
         "outcome": summary["outcome"], "iterations": summary["iterations"],
         "period_s": summary["period_s"], "failed_modules": summary["failed_modules"],
         "velocity_mps": summary["velocity_mps"],
+        "reconfigurations": summary.get("reconfigurations", []),
     }
 
 
