@@ -39,6 +39,7 @@ typedef struct {
     rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */
     rc_sequence *seqs[CS_MAX_EVENTS];  /* sequence events: the motion each carries out */
     rc_exec reconf;                    /* the sequence running, if any */
+    int (*latch)[CS_MAX_CONNECTORS];   /* peer module*8+connector of each male end, or -1 */
     int n_reconf;                      /* sequences started, and how each ended */
     struct { int iteration; rc_status end; double duration_s; } reconfs[CS_MAX_EVENTS];
     double com_prev[3];
@@ -212,9 +213,10 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     r->pose_pos = calloc((size_t)r->n * MT_MAX_PARTS, sizeof *r->pose_pos);
     r->pose_quat = calloc((size_t)r->n * MT_MAX_PARTS, sizeof *r->pose_quat);
     r->pose_joint = calloc((size_t)r->n * MT_MAX_JOINTS, sizeof *r->pose_joint);
+    r->latch = calloc((size_t)r->n, sizeof *r->latch);
     r->n_parts = calloc((size_t)r->n, 1);
     r->n_joints = calloc((size_t)r->n, 1);
-    if (!r->faulted || !r->fault_angle || !r->velocity || !r->angles || !r->pose_pos ||
+    if (!r->faulted || !r->fault_angle || !r->velocity || !r->angles || !r->pose_pos || !r->latch ||
         !r->pose_quat || !r->pose_joint || !r->n_parts || !r->n_joints)
         return sh_err_set(err, "sim_host", 0, "out of memory");
     if (make_dirs(o->out_dir) != 0)
@@ -256,6 +258,7 @@ static void teardown(run *r)
     free(r->pose_pos);
     free(r->pose_quat);
     free(r->pose_joint);
+    free(r->latch);
     free(r->n_parts);
     free(r->n_joints);
 }
@@ -425,6 +428,32 @@ static void withhold_driven(run *r)
         cs_bus_withhold_reward(r->bus, i, rc_exec_drives(&r->reconf, i));
 }
 
+/* The latches that closed or opened since the last call go to the log
+ * (log = false: only take the snapshot). */
+static void log_latches(run *r, int64_t now, bool log)
+{
+    for (int i = 0; i < r->n; i++) {
+        const mt_type *t = mt_get(r->model->mod[i].type);
+        for (int c = 0; c < t->n_conn && c < CS_MAX_CONNECTORS; c++) {
+            int pm = -1, pc = 0;
+            if (!t->conn[c].male)
+                continue;
+            int now_peer = ph_world_attached(r->world, i, c, &pm, &pc)
+                               ? pm * CS_MAX_CONNECTORS + pc : -1;
+            int was = r->latch[i][c];
+            r->latch[i][c] = now_peer;
+            if (!log || was == now_peer)
+                continue;
+            int peer = now_peer >= 0 ? now_peer : was;
+            char detail[160];
+            snprintf(detail, sizeof detail, "%s.%d %s %s.%d", r->model->mod[i].name, c,
+                     now_peer >= 0 ? "latched to" : "released from",
+                     r->model->mod[peer / CS_MAX_CONNECTORS].name, peer % CS_MAX_CONNECTORS);
+            cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_LATCH, i, detail);
+        }
+    }
+}
+
 static void start_sequence(run *r, int k, int64_t now)
 {
     if (rc_exec_active(&r->reconf)) {
@@ -433,10 +462,11 @@ static void start_sequence(run *r, int k, int64_t now)
         return;
     }
     rc_exec_start(&r->reconf, r->seqs[k], r->world);
+    log_latches(r, now, false);
     r->reconfs[r->n_reconf].iteration = r->exp->events[k].iteration;
     r->reconfs[r->n_reconf++].end = RC_RUNNING;
     withhold_driven(r);
-    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].sequence);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_START, -1, r->exp->events[k].sequence);
 }
 
 /* After each communication step: the sequence's progress goes to the log;
@@ -448,6 +478,7 @@ static void tick_sequence(run *r, int64_t now)
     if (!rc_exec_active(&r->reconf))
         return;
     rc_status st = rc_exec_tick(&r->reconf, r->world);
+    log_latches(r, now, true);
     static const int kinds[] = {0, GAITLEARN_EVENT_T_RECONF_STEP, GAITLEARN_EVENT_T_RECONF_DONE,
                                 GAITLEARN_EVENT_T_RECONF_FAILED};
     if (st != RC_RUNNING)

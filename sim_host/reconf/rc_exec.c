@@ -274,9 +274,10 @@ rc_status rc_exec_tick(rc_exec *x, ph_world *w)
     if (!x->started)
         start_step(x, w);
     const rc_step *st = &x->seq->step[x->step];
-    rc_status r = st->kind == RC_TURN ? end_turn(x, w, st)
-                : st->kind == RC_WAIT ? (ph_world_time(w) + 1e-9 < x->deadline ? RC_RUNNING : RC_STEP_DONE)
-                                      : end_latch(x, w, st);
+    bool waiting = ph_world_time(w) + 1e-9 < x->deadline;
+    rc_status r = st->kind == RC_TURN   ? end_turn(x, w, st)
+                : st->kind == RC_WAIT   ? (waiting ? RC_RUNNING : RC_STEP_DONE)
+                                        : end_latch(x, w, st);
     if (r == RC_STEP_DONE && st->kind == RC_WAIT)
         say(x, w, "step %d (%s:%d): %s %.2f s", "waited");
     if (r == RC_FAILED)
