@@ -41,6 +41,28 @@ def resolve_robot(name: str, log: Path) -> Path:
                    "(fix: pass --robot FILE with the robot file of the run)")
 
 
+def latches(robot: Path, names: list[str], events: list[dict]) -> dict:
+    """The latched connector pairs at the start (the robot file's
+    connections) and every LATCH event after it, so the page can show which
+    latches hold at any time: [male module, connector, female module,
+    connector] each, the changes with their time and whether they close."""
+    import yaml
+    index = {n: i for i, n in enumerate(names)}
+
+    def end(s: str) -> tuple[int, int]:
+        m, c = s.rsplit(".", 1)
+        return index[m], int(c)
+    doc = yaml.safe_load(robot.read_text())
+    initial = [[*end(a), *end(b)] for a, b in doc.get("connections", [])]
+    changes = []
+    for e in events:
+        if e["kind"] != "LATCH":
+            continue
+        a, verb, b = e["detail"].split(" ", 1)[0], e["detail"].split(" ")[1], e["detail"].rsplit(" ", 1)[1]
+        changes.append({"t": e["t"], "ends": [*end(a), *end(b)], "on": verb == "latched"})
+    return {"initial": initial, "changes": changes}
+
+
 def controller_layout(fmu: str, learner: dict, n_joints: list[int]) -> dict:
     """How to read LEARNER: one action per module, or a gait table per module."""
     if _has_variable(Path(fmu), "action") or (not Path(fmu).is_file() and Path(fmu).stem == "atron_basic"):
@@ -138,6 +160,7 @@ def convert(log: Path, out: Path, rate: float | None, robot: Path | None, host: 
         "duration_s": frames["t0"] + (frames["frames"] - 1) / frames["rate"],
         "shapes": shapes, "events": events, "status_changes": status_changes(events),
         "controller": controller_layout(info.fmu, run.learner, run.poses.n_joints),
+        "latches": latches(robot, names, events),
         "learner_index": learner_index, "sections": sections, "data_bytes": len(blob),
     }
     out.mkdir(parents=True, exist_ok=True)

@@ -9,7 +9,7 @@ VIEW_DIR    ?= $(dir $(LOG))view
 VIDEO_OUT   ?= $(dir $(LOG))run.mp4
 VIDEO_ARGS  ?=
 
-.PHONY: viewer-page view video bench-viewer viewer-log-given
+.PHONY: viewer-page view video video-reconf bench-viewer viewer-log-given
 
 $(VIEWER_NODE): viewer/package.json viewer/package-lock.json
 	@echo "NPM  viewer (npm ci)"
@@ -44,6 +44,20 @@ video: deps
 	@$(MAKE) --no-print-directory viewer-log-given sim_host lcm-types viewer-page
 	$(PY) viewer/convert_log.py "$(LOG)" --out "$(VIEW_DIR)"
 	$(PY) viewer/make_video.py "$(VIEW_DIR)" --page $(VIEWER_PAGE) --out "$(VIDEO_OUT)" $(VIDEO_ARGS)
+
+# The self-reconfiguration as a video in one command: a short run of the
+# crawler that carries out robots/sequences/crawler-to-quadruped.yaml from
+# t = 7 s, then t = 5..19 s of it at 2x (turns, the latch closing in green,
+# the robot tipping onto its four legs). RECONF_VIDEO=... for another file.
+RECONF_RUN   ?= runs/reconf
+RECONF_VIDEO ?= $(RECONF_RUN)/reconfiguration.mp4
+video-reconf: deps
+	@$(MAKE) --no-print-directory fmus sim_host lcm-types viewer-page
+	$(SH_BIN) --experiment viewer/experiments/crawler-reconfiguration.yaml --out $(RECONF_RUN) \
+	  --overwrite --quiet
+	$(PY) viewer/convert_log.py $(RECONF_RUN)/run.lcmlog --out $(RECONF_RUN)/view
+	$(PY) viewer/make_video.py $(RECONF_RUN)/view --page $(VIEWER_PAGE) --out $(RECONF_VIDEO) \
+	  --start 5 --duration 14 --speed 2 --size 960x540
 
 # Open and play timings on the large log: a two-hour M-TRAN walker trial
 # (made first if missing; seed 1 of this experiment ends early in a physics

@@ -48,6 +48,7 @@ export class ViewerApp {
     const { run, scene } = this;
     const states = run.modules.map((_, m) => moduleState(run, m, t));
     scene.setPose(t);
+    scene.setLatches(t);
     scene.setColours(states);
     this.timeline.setTime(t);
     hud(run, t, states, this.player.speed);

@@ -11,6 +11,8 @@ export const LINK = '#3a3a3a';
 export const EVENT_COLOURS = {
   FAULT: '#e0119d', REACTIVATION: '#2ca02c', RECONFIGURATION: '#1f77b4', FALL: '#d62728',
   PHYSICS_FAILURE: '#d62728', FMU_FAILURE: '#202020', END: '#555555',
+  RECONF_START: '#1f77b4', RECONF_STEP: '#7fb2de', RECONF_DONE: '#1f77b4', RECONF_FAILED: '#d62728',
+  LATCH: '#16a34a',
 };
 export const EVENT_DEFAULT = '#8c564b';
 

@@ -25,15 +25,36 @@ function polygonGeometry(shapes) {
   return g;
 }
 
+const LATCHED = new THREE.MeshBasicMaterial({ color: 0x16a34a }); // a closed latch
+const LATCHED_SCALE = 1.8;
+
+// Connector dots (black male, white female), by "module.connector".
 function connectorMeshes(run, parts) {
   const geo = new THREE.SphereGeometry(0.004, 8, 6);
   const male = new THREE.MeshBasicMaterial({ color: 0x111111 });
   const female = new THREE.MeshBasicMaterial({ color: 0xffffff });
+  const dots = new Map();
   for (const c of run.meta.shapes.connectors) {
     const dot = new THREE.Mesh(geo, c.male ? male : female);
     dot.position.fromArray(c.pos);
+    dot.userData.plain = dot.material;
     parts[run.partBase[c.module] + c.part].add(dot);
+    dots.set(`${c.module}.${c.index}`, dot);
   }
+  return dots;
+}
+
+// The latched connector ends at time t: the robot file's connections, then
+// the logged LATCH events up to t (older logs have neither: no change).
+function latchedAt(latches, t) {
+  const on = new Set();
+  const key = (e, i) => `${e[i]}.${e[i + 1]}`;
+  for (const e of latches.initial) { on.add(key(e, 0)); on.add(key(e, 2)); }
+  for (const c of latches.changes) {
+    if (c.t > t) break;
+    for (const k of [key(c.ends, 0), key(c.ends, 2)]) { if (c.on) on.add(k); else on.delete(k); }
+  }
+  return on;
 }
 
 export class RobotScene {
@@ -100,7 +121,8 @@ export class RobotScene {
       this.scene.add(mesh);
       parts.push(mesh);
     }));
-    connectorMeshes(this.run, parts);
+    this.dots = connectorMeshes(this.run, parts);
+    this.latchesShown = -1;
     return parts;
   }
 
@@ -148,6 +170,22 @@ export class RobotScene {
     }
     this.grid.position.set(Math.round(this.com.x / GROUND_CELL) * GROUND_CELL, 0,
       Math.round(this.com.z / GROUND_CELL) * GROUND_CELL);
+  }
+
+  // Closed latches in green, enlarged; redrawn only when the number of
+  // latch changes up to t differs from what is shown.
+  setLatches(t) {
+    const latches = this.run.meta.latches || { initial: [], changes: [] };
+    let n = 0;
+    while (n < latches.changes.length && latches.changes[n].t <= t) n++;
+    if (n === this.latchesShown) return;
+    this.latchesShown = n;
+    const on = latchedAt(latches, t);
+    for (const [k, dot] of this.dots) {
+      const latched = on.has(k);
+      dot.material = latched ? LATCHED : dot.userData.plain;
+      dot.scale.setScalar(latched ? LATCHED_SCALE : 1);
+    }
   }
 
   // Colours from module states (moduleState()).
