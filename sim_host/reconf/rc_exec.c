@@ -97,7 +97,7 @@ static void start_step(rc_exec *x, ph_world *w)
     }
     case RC_RELEASE:
         /* A refused release (not latched) is reported when the step ends. */
-        ph_world_disconnect(w, st->mod, st->con, &ignored);
+        x->refused = ph_world_disconnect(w, st->mod, st->con, &ignored) != 0;
         x->deadline = x->t_step + MT_DISCONNECT_TIME + RC_LATCH_SLACK;
         break;
     case RC_WAIT:
@@ -108,16 +108,17 @@ static void start_step(rc_exec *x, ph_world *w)
 
 /* ---- finishing a step ----------------------------------------------------- */
 
-static int say(rc_exec *x, const ph_world *w, const char *fmt, const char *what)
+/* fmt takes the step number, the file, the line, `what` and the seconds
+ * the step took. */
+static void say(rc_exec *x, const ph_world *w, const char *fmt, const char *what)
 {
     const rc_step *st = &x->seq->step[x->step];
     snprintf(x->msg, sizeof x->msg, fmt, x->step + 1, x->seq->file, st->line, what,
              ph_world_time(w) - x->t_step);
-    return 0;
 }
 
-/* 1 when every turning module is at its target; on the deadline a failure
- * message naming the module that did not get there. */
+/* Done when every turning module is at its target; failed at the deadline,
+ * naming the module furthest from it. */
 static rc_status end_turn(rc_exec *x, const ph_world *w, const rc_step *st)
 {
     int worst = -1;
@@ -176,8 +177,12 @@ static rc_status end_latch(rc_exec *x, const ph_world *w, const rc_step *st)
         return RC_RUNNING;
     char what[600];
     if (st->kind == RC_RELEASE) {
-        if (ph_world_conn_state(w, st->mod, st->con) != PH_CONN_FREE ||
-            !ph_world_attached(w, st->mod, st->con, NULL, NULL)) {
+        if (x->refused) {
+            snprintf(what, sizeof what, "%s.%d was not latched", mname(w, st->mod), st->con);
+            say(x, w, "step %d (%s:%d) failed: %s (%.2f s)", what);
+            return RC_FAILED;
+        }
+        if (!ph_world_attached(w, st->mod, st->con, NULL, NULL)) {
             snprintf(what, sizeof what, "released %s.%d", mname(w, st->mod), st->con);
             say(x, w, "step %d (%s:%d): %s in %.2f s", what);
             return RC_STEP_DONE;

@@ -34,6 +34,7 @@ typedef struct {
     int step;                   /* current step */
     bool started;               /* the current step's commands are out */
     bool over;                  /* done or failed: nothing is driven */
+    bool refused;               /* the current release found no latch */
     double t0, t_step;          /* world time at the start / of this step */
     double deadline;            /* world time the current step must end by */
     bool driven[RB_MAX_MODULES];

@@ -83,3 +83,45 @@ Test(reconf, a_wrong_sense_is_reported_with_its_step)
     cr_expect(strstr(msg, "step 2 (") && strstr(msg, "did not latch y4.2 - y3.1"),
               "the report does not name step 2 and its latch: %s", msg);
 }
+
+/* A sequence written to a temp file. */
+static void write_seq(char *path, const char *text)
+{
+    int fd = mkstemp(path);
+    cr_assert(fd >= 0);
+    FILE *out = fdopen(fd, "w");
+    fputs(text, out);
+    fclose(out);
+}
+
+#define CRAWLER_BUT_Y4                                                         \
+    "    - [x1.7, x2.4]\n    - [x1.5, x3.6]\n    - [x1.2, y1.7]\n"               \
+    "    - [x2.6, x4.5]\n    - [x2.1, y2.6]\n    - [x3.4, x4.7]\n"               \
+    "    - [x3.1, y3.4]\n"
+
+/* Releasing x4.2 lets leg y4 go: the latch opens after 2 s and the graph
+ * loses that one connection. */
+Test(reconf, a_release_opens_the_latch)
+{
+    char path[] = "/tmp/reconf-release-XXXXXX";
+    write_seq(path, "steps:\n  - {release: x4.2}\ntarget:\n  connections:\n" CRAWLER_BUT_Y4);
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence(path, &t, msg, sizeof msg);
+    unlink(path);
+    cr_assert_eq(st, RC_DONE, "%s", msg);
+    cr_expect(t > MT_DISCONNECT_TIME && t < MT_DISCONNECT_TIME + 0.5, "took %.2f s", t);
+}
+
+/* A release of a connector that holds nothing is reported as such. */
+Test(reconf, releasing_a_free_connector_is_reported)
+{
+    char path[] = "/tmp/reconf-free-XXXXXX";
+    write_seq(path, "steps:\n  - {release: y4.4}\ntarget:\n  connections:\n" CRAWLER_BUT_Y4);
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence(path, &t, msg, sizeof msg);
+    unlink(path);
+    cr_assert_eq(st, RC_FAILED, "%s", msg);
+    cr_expect(strstr(msg, "step 1 (") && strstr(msg, "y4.4 was not latched"), "%s", msg);
+}
