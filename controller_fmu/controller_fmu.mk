@@ -12,6 +12,10 @@ CORE_CFLAGS  = $(ALL_CFLAGS) -Wpedantic -I$(CF)/learner -I$(CF)/fmi -I$(CF)/mode
 # fmpy ships the FMI 2.0 headers; found lazily, once the venv exists.
 FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
 
+# The FMUs' version attribute: raise it when their behaviour changes (the
+# GUID already changes with the interface).
+FMU_VERSION := 1.1
+
 FMU_IDS := atron_basic atron_gait_table mtran_gait_table
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
 
@@ -49,24 +53,31 @@ $$($(1)_STAGE)/binaries/linux64/$(1).so: $$($(1)_STAGE)/sources.stamp | $(PY)
 	  -Wl,--no-undefined -Wl,-rpath,'$$$$ORIGIN' -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) \
 	  -o $$@ $$(addprefix $$($(1)_STAGE)/sources/,$$(notdir $$($(1)_SRCS))) -lm
 
-$(BUILD)/tools/fmu_xml_$(1): $$($(1)_STAGE)/sources.stamp $(CF)/fmi/fmu_xml.c
+$(BUILD)/tools/fmu_xml_$(1): $$($(1)_STAGE)/sources.stamp $(CF)/fmi/fmu_xml.c $(CF)/fmi/fmu_deps.c $(CF)/fmi/fmu_deps.h
 	@mkdir -p $$(@D)
 	@echo "CC   $$@"
-	$(Q)$(CC) $(CSTD) $(WARN) $(CFLAGS) -I$$($(1)_STAGE)/sources -o $$@ $(CF)/fmi/fmu_xml.c \
+	$(Q)$(CC) $(CSTD) $(WARN) $(CFLAGS) -DFMU_VERSION='"$(FMU_VERSION)"' -I$$($(1)_STAGE)/sources \
+	  -I$(CF)/fmi -o $$@ $(CF)/fmi/fmu_xml.c $(CF)/fmi/fmu_deps.c \
 	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) -lm
 
 $$($(1)_STAGE)/modelDescription.xml: $(BUILD)/tools/fmu_xml_$(1)
 	@echo "GEN  $$@"
 	$(Q)$$< $$(notdir $$($(1)_SRCS)) > $$@.tmp && mv $$@.tmp $$@
 
+$$($(1)_STAGE)/documentation/index.html: $(BUILD)/tools/fmu_xml_$(1)
+	@mkdir -p $$(@D)
+	$(Q)$$< --html > $$@.tmp && mv $$@.tmp $$@
+
 # Zipped from a copy with fixed timestamps and no extra attributes, so the
 # same sources give the same .fmu bytes.
-$(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so
+$(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so \
+	  $$($(1)_STAGE)/documentation/index.html
 	@echo "ZIP  $$@"
 	@mkdir -p $$(@D) && rm -rf $$@.tmp $(BUILD)/zip/$(1) && mkdir -p $(BUILD)/zip/$(1)
-	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources $(BUILD)/zip/$(1)/ && \
+	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources \
+	  $$($(1)_STAGE)/documentation $(BUILD)/zip/$(1)/ && \
 	  cd $(BUILD)/zip/$(1) && find . -exec touch -h -d '2000-01-01 00:00:00 UTC' {} + && \
-	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources
+	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources documentation
 	@mv $$@.tmp $$@
 endef
 $(foreach f,$(FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/fmus)))

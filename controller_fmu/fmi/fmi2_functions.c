@@ -36,8 +36,16 @@ enum { CAT_EVENTS, CAT_WARNING, CAT_DISCARD, CAT_ERROR, CAT_FATAL, CAT_ALL, N_CA
 static const char *const category_names[N_CATS] = {
     "logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logAll"};
 
+/* The two callbacks used, copied: the caller's struct is only valid during
+ * fmi2Instantiate (and has const members in the FMI 2.0.0 headers, so it
+ * cannot be assigned as a whole). */
 typedef struct {
-    fmi2CallbackFunctions cb;
+    fmi2CallbackLogger logger;
+    fmi2ComponentEnvironment componentEnvironment;
+} callbacks;
+
+typedef struct {
+    callbacks cb;
     char *name;
     fsm_state state;
     bool log_on[N_CATS];
@@ -164,22 +172,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t n,
 
 static void set_start_values(instance *in)
 {
-    size_t n = fmu_var_count(M);
-    memset(in->data, 0, M->data_size);
-    for (uint32_t vr = 0; vr < n; vr++) {
-        fmu_var v;
-        fmu_var_lookup(M, vr, &v);
-        if (v.group->causality != FMU_PARAMETER && v.group->causality != FMU_INPUT)
-            continue;
-        char *p = (char *)in->data + v.offset;
-        double s = fmu_var_start(&v);
-        if (v.group->type == FMU_REAL)
-            memcpy(p, &s, sizeof s);
-        else {
-            int32_t i = (int32_t)s;
-            memcpy(p, &i, sizeof i);
-        }
-    }
+    fmu_set_start_values(M, in->data);
     in->dirty = true;
 }
 
@@ -231,7 +224,8 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
     in->vars = vars;
     in->n_vars = n_vars;
     strcpy(nm, name);
-    in->cb = *cb; /* the caller's struct is only valid during this call */
+    in->cb.logger = cb->logger;
+    in->cb.componentEnvironment = cb->componentEnvironment;
     in->name = nm;
     in->data = data;
     in->state = S_INSTANTIATED;
@@ -359,19 +353,38 @@ static bool settable(instance *in, const char *fn, const fmu_var *v)
     return false;
 }
 
+/* The shortest text that reads back as x, so messages show 1e-06, not
+ * 9.9999999999999995e-07. */
+static void shortest(double x, char *buf, size_t len)
+{
+    for (int digits = 6; digits <= 17; digits++) {
+        snprintf(buf, len, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x)
+            return;
+    }
+}
+
+static void print_range(const fmu_var_group *g, char *buf, size_t len)
+{
+    char lo[32], hi[32];
+    shortest(g->min, lo, sizeof lo);
+    shortest(g->max, hi, sizeof hi);
+    snprintf(buf, len, "%s in [%s, %s]", g->type == FMU_INTEGER ? "whole numbers" : "finite numbers",
+             lo, hi);
+}
+
 static bool in_range(instance *in, const char *fn, const fmu_var *v, double x)
 {
-    const fmu_var_group *g = v->group;
-    bool ok = g->min_open ? x > g->min : x >= g->min;
-    if (ok && x <= g->max && isfinite(x))
+    if (fmu_var_check(v, x) == 0)
         return true;
-    char name[96];
+    char name[96], range[96], value[32];
     fmu_var_name(v, name, sizeof name);
+    print_range(v->group, range, sizeof range);
+    shortest(x, value, sizeof value);
     if (!isfinite(x))
-        fail(in, fn, "%s = %g is not a finite number", name, x);
+        fail(in, fn, "%s = %s is not a finite number", name, value);
     else
-        fail(in, fn, "%s = %g is out of range; allowed: %s%g, %g]", name, x,
-             g->min_open ? "(" : "[", g->min, g->max);
+        fail(in, fn, "%s = %s is out of range; allowed: %s", name, value, range);
     return false;
 }
 
@@ -420,7 +433,9 @@ static fmi2Status set_values(fmi2Component c, const char *fn, const fmi2ValueRef
             int32_t k = ((const fmi2Integer *)values)[i];
             memcpy(p, &k, sizeof k);
         }
-        if (v.group->causality == FMU_PARAMETER)
+        /* Before initialisation ends, inputs count like parameters: the
+         * initial outputs are computed from both (InitialUnknowns). */
+        if (v.group->causality == FMU_PARAMETER || (in->state & (S_INSTANTIATED | S_INIT)))
             in->dirty = true;
     }
     return fmi2OK;
@@ -509,22 +524,72 @@ static void write_state(const instance *in, unsigned char *buf)
     memcpy(buf + sizeof h, in->data, M->data_size);
 }
 
-/* Checks a state blob before anything is changed; NULL if it is fine. */
-static const char *bad_state(const unsigned char *buf, size_t size)
+/* Every variable of the table in its declared range. */
+static bool variables_in_range(const void *data, char *why, size_t len)
+{
+    size_t n = fmu_var_count(M);
+    for (uint32_t vr = 0; vr < n; vr++) {
+        fmu_var v;
+        fmu_var_lookup(M, vr, &v);
+        double x = fmu_var_get(&v, data);
+        if (fmu_var_check(&v, x) != 0) {
+            char name[96], range[96], value[32];
+            fmu_var_name(&v, name, sizeof name);
+            print_range(v.group, range, sizeof range);
+            shortest(x, value, sizeof value);
+            snprintf(why, len, "state holds %s = %s; allowed: %s", name, value, range);
+            return false;
+        }
+    }
+    return true;
+}
+
+/* Checks a state blob before anything is changed: the header, every
+ * variable against its range, the parameters against each other and the
+ * model's internal state, so that no restored state can make a later call
+ * misbehave.  Returns false with the reason in why. */
+static bool good_state(const unsigned char *buf, size_t size, char *why, size_t len)
 {
     state_header h;
     char guid[40];
-    if (size != state_size())
-        return "state has the wrong size for this FMU";
+    const unsigned live = S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_TERMINATED;
+    if (size != state_size()) {
+        snprintf(why, len, "state has %zu bytes; an FMU state of %s has %zu", size, M->identifier,
+                 state_size());
+        return false;
+    }
     memcpy(&h, buf, sizeof h);
     fmu_guid(M, guid);
+    const char *bad = NULL;
     if (h.magic != STATE_MAGIC || h.data_size != M->data_size)
-        return "not an FMU state of this project";
-    if (strncmp(h.guid, guid, sizeof guid) != 0)
-        return "state belongs to another FMU (GUID differs)";
-    if (!(h.state & (S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_TERMINATED)))
-        return "state records an invalid instance state";
-    return NULL;
+        bad = "not an FMU state of this project";
+    else if (memchr(h.guid, 0, sizeof h.guid) == NULL || strcmp(h.guid, guid) != 0)
+        bad = "state belongs to another FMU (GUID differs)";
+    else if (h.state == 0 || ((unsigned)h.state & ~live) || ((unsigned)h.state & ((unsigned)h.state - 1)))
+        bad = "state records an invalid instance state";
+    else if ((h.dirty != 0 && h.dirty != 1) || (h.stop_defined != 0 && h.stop_defined != 1))
+        bad = "state records a flag that is not 0 or 1";
+    else if (!isfinite(h.time) || !isfinite(h.start_time) || !(h.time >= h.start_time))
+        bad = "state records a time that is not finite or before the start time";
+    else if (h.stop_defined && !(isfinite(h.stop_time) && h.stop_time >= h.start_time))
+        bad = "state records a stop time that is not finite or before the start time";
+    else if (h.dirty && !((unsigned)h.state & (S_INSTANTIATED | S_INIT)))
+        bad = "state records unapplied parameters after initialisation";
+    if (bad) {
+        snprintf(why, len, "%s", bad);
+        return false;
+    }
+    const unsigned char *data = buf + sizeof h;
+    if (!variables_in_range(data, why, len))
+        return false;
+    if (h.dirty)
+        return true; /* the internal state is recomputed when initialisation ends */
+    char msg[300] = "";
+    if (M->check(data, msg, sizeof msg) != 0 || M->validate(data, msg, sizeof msg) != 0) {
+        snprintf(why, len, "state is inconsistent: %s", msg);
+        return false;
+    }
+    return true;
 }
 
 static void read_state(instance *in, const unsigned char *buf)
@@ -568,8 +633,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
     if (null_arg(in, "fmi2SetFMUstate", state, "FMUstate", 1))
         return fmi2Error;
     const state_blob *b = state;
-    const char *why = bad_state(b->bytes, b->size);
-    if (why)
+    char why[300];
+    if (!good_state(b->bytes, b->size, why, sizeof why))
         return fail(in, "fmi2SetFMUstate", "%s", why);
     read_state(in, b->bytes);
     return fmi2OK;
@@ -616,8 +681,8 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
     if (null_arg(in, "fmi2DeSerializeFMUstate", bytes, "serializedState", 1) ||
         null_arg(in, "fmi2DeSerializeFMUstate", state, "FMUstate", 1))
         return fmi2Error;
-    const char *why = bad_state((const unsigned char *)bytes, size);
-    if (why)
+    char why[300];
+    if (!good_state((const unsigned char *)bytes, size, why, sizeof why))
         return fail(in, "fmi2DeSerializeFMUstate", "%s", why);
     state_blob *b = malloc(sizeof *b + size);
     if (!b)

@@ -15,6 +15,14 @@
 typedef enum { FMU_REAL, FMU_INTEGER } fmu_type;
 typedef enum { FMU_PARAMETER, FMU_INPUT, FMU_OUTPUT, FMU_LOCAL } fmu_causality;
 
+/* An FMI Enumeration type: items 0..n_items-1 (values are the indices). */
+typedef struct {
+    const char *name;        /* SimpleType name in modelDescription.xml */
+    const char *const *items;
+    const char *const *item_descriptions;
+    uint8_t n_items;
+} fmu_enum;
+
 typedef struct {
     const char *name;        /* arrays get structured names: q[2,1,3] */
     uint8_t dim[3];          /* extents; {0} for a scalar */
@@ -23,10 +31,11 @@ typedef struct {
     size_t offset;           /* offsetof(model data, first element) */
     double start;            /* parameters and inputs */
     const double *starts;    /* optional per-element start values */
-    double min, max;         /* inclusive; checked on every set */
-    uint8_t min_open;        /* min itself is not allowed */
+    double min, max;         /* inclusive, as in FMI: exactly what a set accepts,
+                              * and what a restored FMU state must hold */
     const char *unit;        /* NULL, or a unit declared in fmu_xml.c */
     const char *description;
+    const fmu_enum *enumeration; /* NULL, or the Integer is this Enumeration */
 } fmu_var_group;
 
 #define FMU_STEP_DISCARD 1
@@ -39,6 +48,12 @@ typedef struct {
     size_t n_groups;
     size_t data_size;
     double default_step;     /* preferred communication step, s */
+    double default_stop;     /* DefaultExperiment stopTime, s */
+    /* What the FMU drives, for hosts that check it against the robot: the
+     * module types (space-separated names as in robot files) and the
+     * number of joints it commands on each module. */
+    const char *module_types;
+    int actuators;
     /* Checks across variables once parameters are final; returns 0 or -1
      * with a message "variable = value: reason; allowed: ..." in msg. */
     int (*check)(const void *data, char *msg, size_t len);
@@ -49,6 +64,11 @@ typedef struct {
      * FMU_STEP_DISCARD with the reason (fmi2Discard: the step was not
      * completed; the instance is then in state StepFailed). */
     int (*step)(void *data, double time, double h, char *msg, size_t len);
+    /* Checks the internal state (everything outside the variable table) of
+     * data that was set up, e.g. restored from a serialised FMU state;
+     * returns 0, or -1 with the reason in msg.  Every variable of the
+     * table has been checked against its range before. */
+    int (*validate)(const void *data, char *msg, size_t len);
 } fmu_model;
 
 /* Each FMU defines exactly one model (a constant, not mutable state). */
@@ -68,6 +88,14 @@ int    fmu_var_lookup(const fmu_model *m, uint32_t vr, fmu_var *v);
 /* Structured name of a variable, e.g. "entry[3,1]" (1-based indices). */
 void   fmu_var_name(const fmu_var *v, char *buf, size_t len);
 double fmu_var_start(const fmu_var *v);
+/* The value of a variable in model data, as a double (Integers exactly). */
+double fmu_var_get(const fmu_var *v, const void *data);
+void   fmu_var_put(const fmu_var *v, void *data, double x);
+/* Zeroes data and writes every parameter's and input's start value. */
+void   fmu_set_start_values(const fmu_model *m, void *data);
+/* 0 if x is a finite value in the variable's [min, max] (and whole for an
+ * Integer), -1 otherwise. */
+int    fmu_var_check(const fmu_var *v, double x);
 /* "{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}", a hash of the whole interface,
  * so any change of variables changes the GUID. buf needs 39 bytes. */
 void   fmu_guid(const fmu_model *m, char *buf);

@@ -1,5 +1,6 @@
 #include "fmu_model.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -65,6 +66,53 @@ double fmu_var_start(const fmu_var *v)
     if (!g->starts)
         return g->start;
     return g->starts[(v->offset - g->offset) / element_size(g->type)];
+}
+
+double fmu_var_get(const fmu_var *v, const void *data)
+{
+    const char *p = (const char *)data + v->offset;
+    if (v->group->type == FMU_REAL) {
+        double x;
+        memcpy(&x, p, sizeof x);
+        return x;
+    }
+    int32_t k;
+    memcpy(&k, p, sizeof k);
+    return (double)k;
+}
+
+void fmu_var_put(const fmu_var *v, void *data, double x)
+{
+    char *p = (char *)data + v->offset;
+    if (v->group->type == FMU_REAL)
+        memcpy(p, &x, sizeof x);
+    else {
+        int32_t k = (int32_t)x;
+        memcpy(p, &k, sizeof k);
+    }
+}
+
+void fmu_set_start_values(const fmu_model *m, void *data)
+{
+    size_t n = fmu_var_count(m);
+    memset(data, 0, m->data_size);
+    for (uint32_t vr = 0; vr < n; vr++) {
+        fmu_var v;
+        fmu_var_lookup(m, vr, &v);
+        if (v.group->causality == FMU_PARAMETER || v.group->causality == FMU_INPUT)
+            fmu_var_put(&v, data, fmu_var_start(&v));
+    }
+}
+
+int fmu_var_check(const fmu_var *v, double x)
+{
+    const fmu_var_group *g = v->group;
+    /* NaN fails every comparison, so it is refused here too. */
+    if (!(x >= g->min && x <= g->max) || !isfinite(x))
+        return -1;
+    if (g->type == FMU_INTEGER && x != floor(x))
+        return -1;
+    return 0;
 }
 
 static uint64_t fnv1a(uint64_t h, const void *p, size_t n)

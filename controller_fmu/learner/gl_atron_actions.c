@@ -19,6 +19,22 @@ static gl_real nearest_turn(gl_real a)
     return (gl_real)n * GL_TWO_PI;
 }
 
+static bool tracked(gl_real a)
+{
+    return gl_finite(a) && a <= GL_ATRON_MAX_ANGLE && a >= -GL_ATRON_MAX_ANGLE;
+}
+
+int gl_atron_rhythm_check(const gl_atron_rhythm *r, const char **what)
+{
+    if (!tracked(r->last_angle) || !tracked(r->unwrapped) || !tracked(r->origin))
+        *what = "rhythm: a joint angle is not finite or beyond the tracked range";
+    else if (r->given_up > 1)
+        *what = "rhythm: given-up flag is not 0 or 1";
+    else
+        return 0;
+    return -1;
+}
+
 void gl_atron_rhythm_init(gl_atron_rhythm *r, gl_real angle)
 {
     *r = (gl_atron_rhythm){0};

@@ -32,6 +32,13 @@ typedef struct {
     uint8_t given_up;     /* 1 once the module fell too far behind */
 } gl_atron_rhythm;
 
+/* Largest joint angle magnitude the rhythm tracks, rad (about 160 million
+ * turns): beyond it, turn counting would overflow. */
+#define GL_ATRON_MAX_ANGLE ((gl_real)1e9)
+
+/* Checks a rhythm's state (e.g. restored from a saved copy); 0, or -1 with
+ * the fault in *what. */
+int gl_atron_rhythm_check(const gl_atron_rhythm *r, const char **what);
 void gl_atron_rhythm_init(gl_atron_rhythm *r, gl_real angle);
 /* Call at every iteration boundary, before the first command of it. */
 void gl_atron_rhythm_begin(gl_atron_rhythm *r);

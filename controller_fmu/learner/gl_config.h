@@ -24,6 +24,9 @@ typedef GL_REAL gl_real;
 #define GL_MAX_ENTRIES   (GL_MAX_ACTUATORS * GL_MAX_ROWS)
 #define GL_MAX_CONNECTORS 8 /* ATRON has 8, M-TRAN III 6 */
 
+/* Finite (neither NaN nor infinite), without libm: x - x is NaN otherwise. */
+static inline bool gl_finite(gl_real x) { return x - x == 0; }
+
 #define GL_PI     ((gl_real)3.14159265358979323846)
 #define GL_TWO_PI ((gl_real)6.28318530717958647692)
 

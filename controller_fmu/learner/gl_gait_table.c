@@ -25,6 +25,41 @@ static bool blind_search(const gl_table_config *cfg)
     return cfg->learner.strategy == GL_STRATEGY_BLIND_SEARCH;
 }
 
+bool gl_table_config_equal(const gl_table_config *a, const gl_table_config *b)
+{
+    if (!gl_learner_config_equal(&a->learner, &b->learner) || a->actuators != b->actuators ||
+        a->rows != b->rows || a->team_seed != b->team_seed)
+        return false;
+    for (int s = 0; s < GL_MAX_ACTIONS; s++)
+        if (a->setpoint[s] != b->setpoint[s])
+            return false;
+    for (int k = 0; k < GL_MAX_ACTUATORS; k++)
+        if (a->pose[k] != b->pose[k])
+            return false;
+    return true;
+}
+
+int gl_table_state_check(const gl_gait_table *t, const gl_table_config *cfg, const char **what)
+{
+    for (unsigned e = 0; e < n_entries(cfg); e++) {
+        if (gl_learner_state_check(&t->entry[e], &cfg->learner, what) != 0)
+            return -1;
+        if (t->best[e] >= cfg->learner.n_actions) {
+            *what = "gait table: best table's choice out of range";
+            return -1;
+        }
+    }
+    if (t->has_best > 1 || t->exploring > 1) {
+        *what = "gait table: a flag is not 0 or 1";
+        return -1;
+    }
+    if (!gl_finite(t->best_reward)) {
+        *what = "gait table: best reward is not a finite number";
+        return -1;
+    }
+    return 0;
+}
+
 static void play_random_table(gl_gait_table *t, const gl_table_config *cfg)
 {
     for (unsigned e = 0; e < n_entries(cfg); e++)

@@ -42,6 +42,11 @@ typedef struct {
 } gl_gait_table;
 
 int  gl_table_config_check(const gl_table_config *cfg, const char **field);
+bool gl_table_config_equal(const gl_table_config *a, const gl_table_config *b);
+/* Checks a table's state (e.g. restored from a saved copy) under cfg:
+ * every used entry's learner, the best table's choices and the flags.
+ * 0, or -1 with the fault in *what. */
+int  gl_table_state_check(const gl_gait_table *t, const gl_table_config *cfg, const char **what);
 void gl_table_init(gl_gait_table *t, const gl_table_config *cfg,
                    uint32_t seed, uint32_t module_id);
 /* Reward for the iteration just played; `next_iteration` numbers the one

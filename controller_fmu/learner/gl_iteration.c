@@ -5,6 +5,26 @@ void gl_iteration_init(gl_iteration *it, gl_real start_time)
     *it = (gl_iteration){.iteration = 0, .last_reward = -1, .start = start_time};
 }
 
+bool gl_iteration_config_equal(const gl_iteration_config *a, const gl_iteration_config *b)
+{
+    return a->period == b->period && a->timeout == b->timeout;
+}
+
+int gl_iteration_state_check(const gl_iteration *it, const char **what)
+{
+    if (it->iteration < 0)
+        *what = "clock: negative iteration";
+    else if (it->last_reward < -1)
+        *what = "clock: reward number below -1";
+    else if (!gl_finite(it->start))
+        *what = "clock: iteration start is not a finite time";
+    else if (it->announce > 1)
+        *what = "clock: announce flag is not 0 or 1";
+    else
+        return 0;
+    return -1;
+}
+
 static void begin(gl_iteration *it, int32_t iteration, gl_real start)
 {
     it->iteration = iteration;
@@ -38,11 +58,14 @@ gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
         begin(it, sync, now);
         return GL_BOUNDARY_NO_REWARD;
     }
-    if (now - it->start >= cfg->period * (1 + cfg->timeout)) {
+    /* Each lost boundary is placed where it should have been (start += T),
+     * so several can pass within one long step. */
+    gl_boundary b = GL_BOUNDARY_NONE;
+    while (now - it->start >= cfg->period * (1 + cfg->timeout) && it->iteration < INT32_MAX) {
         begin(it, it->iteration + 1, it->start + cfg->period);
-        return GL_BOUNDARY_NO_REWARD;
+        b = GL_BOUNDARY_NO_REWARD;
     }
-    return GL_BOUNDARY_NONE;
+    return b;
 }
 
 gl_real gl_iteration_phase(const gl_iteration *it, const gl_iteration_config *cfg,

@@ -45,8 +45,16 @@ typedef struct {
     uint8_t announce;        /* 1 if SYNC(iteration) must go out this step */
 } gl_iteration;
 
+bool gl_iteration_config_equal(const gl_iteration_config *a, const gl_iteration_config *b);
+/* Checks a clock's state (e.g. restored from a saved copy); 0, or -1 with
+ * the fault in *what. */
+int gl_iteration_state_check(const gl_iteration *it, const char **what);
+
 void gl_iteration_init(gl_iteration *it, gl_real start_time);
-/* Inspect inputs at the start of a step at time `now`. */
+/* Inspect inputs at the start of a step at time `now`.  After a reward or
+ * SYNC boundary, every timeout boundary that has passed by `now` is taken
+ * too, so a step longer than an iteration advances the count by as many
+ * iterations as it covers (a step of 4.3 T with no reward or SYNC: 4). */
 gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
                               gl_real now, int32_t reward_iteration,
                               const int32_t *msg_in, unsigned n_connectors);

@@ -26,6 +26,49 @@ static bool uses_init_phase(const gl_learner_config *cfg)
     return cfg->strategy == GL_STRATEGY_PAPER || cfg->strategy == GL_STRATEGY_ASE;
 }
 
+bool gl_learner_config_equal(const gl_learner_config *a, const gl_learner_config *b)
+{
+    return a->strategy == b->strategy && a->alpha == b->alpha && a->epsilon == b->epsilon &&
+           a->n_actions == b->n_actions;
+}
+
+static int fault(const char **what, const char *text)
+{
+    *what = text;
+    return -1;
+}
+
+int gl_learner_state_check(const gl_learner *l, const gl_learner_config *cfg, const char **what)
+{
+    uint8_t n = cfg->n_actions, seen = 0, all = (uint8_t)((1u << n) - 1u);
+    if (l->action >= n)
+        return fault(what, "learner: action out of range");
+    if (l->n_tried > n)
+        return fault(what, "learner: more initial actions tried than exist");
+    for (uint8_t i = 0; i < n; i++) {
+        if (l->init_order[i] >= n || (seen & (1u << l->init_order[i])))
+            return fault(what, "learner: initial order is not a permutation of the actions");
+        seen |= (uint8_t)(1u << l->init_order[i]);
+    }
+    if (l->visited_mask & ~all)
+        return fault(what, "learner: estimate marked for an action that does not exist");
+    /* The greedy choice needs every action sampled once initialisation is
+     * over, and initialisation samples them in init_order. */
+    if (uses_init_phase(cfg)) {
+        for (uint8_t i = 0; i < l->n_tried; i++)
+            if (!(l->visited_mask & (1u << l->init_order[i])))
+                return fault(what, "learner: an action tried during initialisation has no estimate");
+    }
+    if (l->repeated > 1)
+        return fault(what, "learner: repeated flag is not 0 or 1");
+    for (uint8_t a = 0; a < GL_MAX_ACTIONS; a++)
+        if (!gl_finite(l->q[a]))
+            return fault(what, "learner: an estimate is not a finite number");
+    if (!(l->rng.s[0] | l->rng.s[1] | l->rng.s[2] | l->rng.s[3]))
+        return fault(what, "learner: random generator state is all zero");
+    return 0;
+}
+
 void gl_learner_init(gl_learner *l, const gl_learner_config *cfg,
                      uint32_t seed, uint32_t stream)
 {

@@ -49,6 +49,14 @@ typedef struct {
  * strategy) so the caller can report it. */
 int gl_learner_config_check(const gl_learner_config *cfg, const char **field);
 
+/* 1 if both configurations hold the same settings. */
+bool gl_learner_config_equal(const gl_learner_config *a, const gl_learner_config *b);
+/* Checks that a learner's state (e.g. restored from a saved copy) is one
+ * the process can continue from under cfg: every index in range, a
+ * permutation as the initial order, finite estimates, a live generator.
+ * Returns 0, or -1 with a description of the first fault in *what. */
+int gl_learner_state_check(const gl_learner *l, const gl_learner_config *cfg, const char **what);
+
 void gl_learner_init(gl_learner *l, const gl_learner_config *cfg,
                      uint32_t seed, uint32_t stream);
 static inline uint8_t gl_learner_action(const gl_learner *l) { return l->action; }

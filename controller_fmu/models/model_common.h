@@ -5,32 +5,60 @@
 #include "fmu_model.h"
 #include "gl_config.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 
+/* Ranges are inclusive, as in FMI, and are exactly what a set accepts. */
 #define PARAM_INT(n, off, start, lo, hi, desc) \
-    {n, {0}, FMU_INTEGER, FMU_PARAMETER, off, start, NULL, lo, hi, 0, NULL, desc}
+    {n, {0}, FMU_INTEGER, FMU_PARAMETER, off, start, NULL, lo, hi, NULL, desc, NULL}
+#define PARAM_ENUM(n, off, start, type, desc)                                       \
+    {n, {0}, FMU_INTEGER, FMU_PARAMETER, off, start, NULL, 0, (type)->n_items - 1, NULL, desc, \
+     type}
 #define PARAM_REAL(n, off, start, lo, hi, unit, desc) \
-    {n, {0}, FMU_REAL, FMU_PARAMETER, off, start, NULL, lo, hi, 0, unit, desc}
-#define PARAM_REAL_OPEN(n, off, start, lo, hi, unit, desc) \
-    {n, {0}, FMU_REAL, FMU_PARAMETER, off, start, NULL, lo, hi, 1, unit, desc}
+    {n, {0}, FMU_REAL, FMU_PARAMETER, off, start, NULL, lo, hi, unit, desc, NULL}
 #define PARAM_REALS(n, off, starts, lo, hi, unit, desc, ...) \
-    {n, {__VA_ARGS__}, FMU_REAL, FMU_PARAMETER, off, 0, starts, lo, hi, 0, unit, desc}
+    {n, {__VA_ARGS__}, FMU_REAL, FMU_PARAMETER, off, 0, starts, lo, hi, unit, desc, NULL}
 #define INPUT_REAL(n, off, unit, desc) \
-    {n, {0}, FMU_REAL, FMU_INPUT, off, 0, NULL, -INFINITY, INFINITY, 0, unit, desc}
-#define INPUT_INT(n, off, start, lo, desc) \
-    {n, {0}, FMU_INTEGER, FMU_INPUT, off, start, NULL, lo, INT32_MAX, 0, NULL, desc}
-#define INPUT_MSG(n, off)                                                         \
-    {n, {GL_MAX_CONNECTORS}, FMU_INTEGER, FMU_INPUT, off, 0, NULL, INT32_MIN, INT32_MAX, 0, \
-     NULL, "message word arriving on each connector this step; 0 = none"}
-#define OUTPUT_INT(n, off, desc, ...) \
-    {n, {__VA_ARGS__}, FMU_INTEGER, FMU_OUTPUT, off, 0, NULL, -INFINITY, INFINITY, 0, NULL, desc}
+    {n, {0}, FMU_REAL, FMU_INPUT, off, 0, NULL, -DBL_MAX, DBL_MAX, unit, desc, NULL}
+#define INPUT_INT(n, off, start, lo, hi, desc) \
+    {n, {0}, FMU_INTEGER, FMU_INPUT, off, start, NULL, lo, hi, NULL, desc, NULL}
+#define INPUT_MSG(n, off)                                                              \
+    {n, {GL_MAX_CONNECTORS}, FMU_INTEGER, FMU_INPUT, off, 0, NULL, INT32_MIN, INT32_MAX, NULL, \
+     "message word arriving on connector [c] this step (c = connector number + 1); 0 = none", NULL}
+#define OUTPUT_INT(n, off, lo, hi, desc, ...) \
+    {n, {__VA_ARGS__}, FMU_INTEGER, FMU_OUTPUT, off, 0, NULL, lo, hi, NULL, desc, NULL}
+#define OUTPUT_ENUM(n, off, type, desc, ...)                                                   \
+    {n, {__VA_ARGS__}, FMU_INTEGER, FMU_OUTPUT, off, 0, NULL, 0, (type)->n_items - 1, NULL, desc, \
+     type}
 #define OUTPUT_REAL(n, off, unit, desc, ...) \
-    {n, {__VA_ARGS__}, FMU_REAL, FMU_OUTPUT, off, 0, NULL, -INFINITY, INFINITY, 0, unit, desc}
-#define OUTPUT_MSG(n, off) \
-    OUTPUT_INT(n, off, "message word to send on each connector; 0 = none", GL_MAX_CONNECTORS)
+    {n, {__VA_ARGS__}, FMU_REAL, FMU_OUTPUT, off, 0, NULL, -DBL_MAX, DBL_MAX, unit, desc, NULL}
+#define OUTPUT_MSG(n, off)                                                               \
+    OUTPUT_INT(n, off, INT32_MIN, INT32_MAX,                                             \
+               "message word to send on connector [c] (c = connector number + 1); 0 = none", \
+               GL_MAX_CONNECTORS)
 #define LOCAL_REAL(n, off, unit, desc, ...) \
-    {n, {__VA_ARGS__}, FMU_REAL, FMU_LOCAL, off, 0, NULL, -INFINITY, INFINITY, 0, unit, desc}
+    {n, {__VA_ARGS__}, FMU_REAL, FMU_LOCAL, off, 0, NULL, -DBL_MAX, DBL_MAX, unit, desc, NULL}
+
+/* Smallest accepted values of parameters that must be positive: FMI ranges
+ * are closed, so the declared minimum is the smallest value that works. */
+#define MIN_ALPHA  1e-6  /* below this a trial of any length learns nothing */
+#define MIN_PERIOD 0.01  /* s; one M-TRAN communication step */
+#define MIN_SPEED  1e-3  /* rad/s */
+
+/* A reward numbered k starts iteration k + 1, which must still be an int32. */
+#define MAX_REWARD_ITERATION (INT32_MAX - 1)
+
+static const char *const strategy_items[] = {"paper", "ase", "random", "blind_search"};
+static const char *const strategy_item_descriptions[] = {
+    "the paper's Algorithm 1: repeat when max(Q) < R",
+    "the authors' C code: repeat when R > Q[A]",
+    "a uniformly random action every iteration (paper's baseline)",
+    "blind random search over whole gait tables (paper's second baseline)"};
+static const char *const mode_items[] = {"velocity", "position"};
+static const char *const mode_item_descriptions[] = {
+    "command is a joint speed in rad/s", "command is a joint angle in rad"};
+static const fmu_enum mode_enum = {"ActuatorMode", mode_items, mode_item_descriptions, 2};
 
 #include "gl_learner.h"
 

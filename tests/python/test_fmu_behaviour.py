@@ -44,17 +44,17 @@ def raw_slave(fmu: ControllerFmu, guid: str | None = None) -> FMU2Slave:
 
 
 @pytest.mark.parametrize("fmu_name,var,value,message", [
-    ("basic", "alpha", 0.0, "alpha = 0 is out of range; allowed: (0, 1]"),
-    ("basic", "alpha", 1.2, "alpha = 1.2 is out of range; allowed: (0, 1]"),
-    ("basic", "epsilon", -0.1, "epsilon = -0.1 is out of range; allowed: [0, 1]"),
-    ("basic", "epsilon", 1.5, "epsilon = 1.5 is out of range; allowed: [0, 1]"),
-    ("basic", "period", 0.0, "period = 0 is out of range; allowed: (0, 1e+06]"),
+    ("basic", "alpha", 0.0, "alpha = 0 is out of range; allowed: finite numbers in [1e-06, 1]"),
+    ("basic", "alpha", 1.2, "alpha = 1.2 is out of range; allowed: finite numbers in [1e-06, 1]"),
+    ("basic", "epsilon", -0.1, "epsilon = -0.1 is out of range; allowed: finite numbers in [0, 1]"),
+    ("basic", "epsilon", 1.5, "epsilon = 1.5 is out of range; allowed: finite numbers in [0, 1]"),
+    ("basic", "period", 0.0, "period = 0 is out of range; allowed: finite numbers in [0.01, 1e+06]"),
     ("basic", "alpha", math.nan, "alpha = nan is not a finite number"),
-    ("basic", "strategy", 3, "strategy = 3 is out of range; allowed: [0, 2]"),
-    ("atron_table", "setpoints", 0, "setpoints = 0 is out of range; allowed: [1, 8]"),
-    ("atron_table", "rows", 9, "rows = 9 is out of range; allowed: [1, 8]"),
-    ("mtran_table", "actuators", 0, "actuators = 0 is out of range; allowed: [1, 4]"),
-    ("mtran_table", "setpoint[2]", 4.0, "setpoint[2] = 4 is out of range; allowed: [-3.14159, 3.14159]"),
+    ("basic", "strategy", 3, "strategy = 3 is out of range; allowed: whole numbers in [0, 2]"),
+    ("atron_table", "setpoints", 0, "setpoints = 0 is out of range; allowed: whole numbers in [1, 8]"),
+    ("atron_table", "rows", 9, "rows = 9 is out of range; allowed: whole numbers in [1, 8]"),
+    ("mtran_table", "actuators", 0, "actuators = 0 is out of range; allowed: whole numbers in [1, 4]"),
+    ("mtran_table", "setpoint[2]", 4.0, "setpoint[2] = 4 is out of range; allowed: finite numbers in [-3.141592653589793, 3.141592653589793]"),
 ])
 def test_out_of_range_parameter_is_an_error_naming_it(request, capsys, fmu_name, var, value, message):
     fmu = request.getfixturevalue(fmu_name)

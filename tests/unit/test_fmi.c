@@ -157,10 +157,10 @@ Test(fmi, out_of_range_parameters_are_errors_naming_the_range)
 {
     fmu f = load("atron_basic");
     struct { fmi2ValueReference vr; fmi2Real v; const char *text; } bad[] = {
-        {VR_ALPHA, 0.0, "alpha = 0 is out of range; allowed: (0, 1]"},
-        {VR_ALPHA, 1.5, "alpha = 1.5 is out of range; allowed: (0, 1]"},
-        {VR_EPSILON, -0.5, "epsilon = -0.5 is out of range; allowed: [0, 1]"},
-        {VR_EPSILON, 2.0, "epsilon = 2 is out of range; allowed: [0, 1]"},
+        {VR_ALPHA, 0.0, "alpha = 0 is out of range; allowed: finite numbers in [1e-06, 1]"},
+        {VR_ALPHA, 1.5, "alpha = 1.5 is out of range; allowed: finite numbers in [1e-06, 1]"},
+        {VR_EPSILON, -0.5, "epsilon = -0.5 is out of range; allowed: finite numbers in [0, 1]"},
+        {VR_EPSILON, 2.0, "epsilon = 2 is out of range; allowed: finite numbers in [0, 1]"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         fmi2Component c = f.instantiate("m", fmi2CoSimulation, f.guid, "", &callbacks, fmi2False, fmi2False);

@@ -36,29 +36,42 @@ typedef struct {
 
 #define OFF(f) offsetof(atron_data, f)
 
+static const fmu_enum strategy_enum = {"Strategy", strategy_items, strategy_item_descriptions, 3};
+static const char *const action_items[] = {"HomeStop", "RightRotate", "LeftRotate"};
+static const char *const action_item_descriptions[] = {
+    "drive the centre joint to its home angle 0 and hold it",
+    "one revolution clockwise (the joint angle decreases), phase-locked to the iteration",
+    "one revolution counter-clockwise, phase-locked to the iteration"};
+static const fmu_enum action_enum = {"AtronAction", action_items, action_item_descriptions, 3};
+
 static const fmu_var_group groups[] = {
     PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number; selects this module's random stream"),
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "seed of the trial"),
-    PARAM_INT("strategy", OFF(strategy), GL_STRATEGY_PAPER, 0, 2,
-              "0 = paper (repeat when max(Q) < R), 1 = ASE (repeat when R > Q[A]), 2 = random"),
-    PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "connectors used for messages"),
-    PARAM_REAL_OPEN("alpha", OFF(alpha), 0.1, 0, 1, NULL, "EMA smoothing factor, (0, 1]"),
+    PARAM_ENUM("strategy", OFF(strategy), GL_STRATEGY_PAPER, &strategy_enum, "learning strategy"),
+    PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS,
+              "connectors used for messages (msg_in[1..connectors], msg_out[1..connectors])"),
+    PARAM_REAL("alpha", OFF(alpha), 0.1, MIN_ALPHA, 1, NULL, "EMA smoothing factor"),
     PARAM_REAL("epsilon", OFF(epsilon), 0.2, 0, 1, NULL, "exploration probability (paper: 1 - epsilon = 0.8)"),
-    PARAM_REAL_OPEN("period", OFF(period), 7.0, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("period", OFF(period), 7.0, MIN_PERIOD, 1e6, "s", "learning iteration T"),
     PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10,
                NULL, "start the next iteration alone after T * (1 + this) without reward or SYNC"),
-    PARAM_REAL_OPEN("speed", OFF(speed), 1.047, 0, 100, "rad/s", "commanded rotation speed"),
+    PARAM_REAL("speed", OFF(speed), 1.047, MIN_SPEED, 100, "rad/s", "commanded rotation speed"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
-    INPUT_REAL("angle", OFF(angle), "rad", "measured centre-joint angle (any wrapping)"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration the reward belongs to; -1 = none yet"),
+    {"angle", {0}, FMU_REAL, FMU_INPUT, OFF(angle), 0, NULL, -1e6, 1e6, "rad",
+     "measured centre-joint angle (any wrapping within +-1e6 rad)", NULL},
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
+              "iteration the reward belongs to; -1 = none yet"),
     INPUT_MSG("msg_in", OFF(msg_in)),
-    OUTPUT_INT("iteration", OFF(iteration), "current learning iteration", 0),
-    OUTPUT_INT("action", OFF(action), "0 = HomeStop, 1 = RightRotate, 2 = LeftRotate", 0),
-    OUTPUT_INT("repeated", OFF(repeated), "1 if the action repeats by the heuristic", 0),
-    OUTPUT_INT("mode", OFF(mode), "actuator mode: 0 = velocity, 1 = position", 0),
-    OUTPUT_REAL("command", OFF(command), NULL, "rad/s in velocity mode, rad in position mode", 0),
+    OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
+    OUTPUT_ENUM("action", OFF(action), &action_enum, "action of the current iteration", 0),
+    OUTPUT_INT("repeated", OFF(repeated), 0, 1, "1 if the action repeats by the heuristic", 0),
+    OUTPUT_ENUM("mode", OFF(mode), &mode_enum, "actuator mode of the centre joint", 0),
+    OUTPUT_REAL("command", OFF(command), NULL,
+                "centre-joint command; its unit depends on mode: rad/s when mode = velocity (0), "
+                "rad when mode = position (1), so no single unit is declared", 0),
     OUTPUT_MSG("msg_out", OFF(msg_out)),
-    LOCAL_REAL("q", OFF(q), "m/s", "action value estimate Q[A]", GL_ATRON_N_ACTIONS),
+    LOCAL_REAL("q", OFF(q), "m/s", "value estimate Q[A] of action A = index - 1 (AtronAction)",
+               GL_ATRON_N_ACTIONS),
 };
 
 static int check(const void *p, char *msg, size_t len)
@@ -98,6 +111,27 @@ static void setup(void *p, double start_time)
     publish(d, start_time);
 }
 
+/* Everything outside the variable table must be what setup and the steps
+ * can produce from these parameters. */
+static int validate(const void *p, char *msg, size_t len)
+{
+    const atron_data *d = p;
+    gl_learner_config cfg = {(gl_strategy)d->strategy, (gl_real)d->alpha, (gl_real)d->epsilon,
+                             GL_ATRON_N_ACTIONS};
+    gl_iteration_config icfg = {(gl_real)d->period, (gl_real)d->timeout};
+    const char *what = NULL;
+    if (!gl_learner_config_equal(&d->cfg, &cfg) || !gl_iteration_config_equal(&d->icfg, &icfg))
+        what = "the learner settings differ from the parameters";
+    else if (gl_learner_state_check(&d->learner, &cfg, &what) == 0 &&
+             gl_iteration_state_check(&d->clock, &what) == 0 &&
+             gl_atron_rhythm_check(&d->rhythm, &what) == 0)
+        return 0;
+    snprintf(msg, len, "%s", what);
+    return -1;
+}
+
+/* Any step size: every iteration boundary that falls inside a long step is
+ * taken (gl_iteration_tick). */
 static int step(void *p, double time, double h, char *msg, size_t len)
 {
     (void)msg, (void)len;
@@ -120,7 +154,11 @@ const fmu_model fmu_the_model = {
     .n_groups = sizeof groups / sizeof groups[0],
     .data_size = sizeof(atron_data),
     .default_step = 0.05,
+    .default_stop = 20 * 7.0, /* 20 iterations of the default T */
+    .module_types = "atron",
+    .actuators = 1,
     .check = check,
     .setup = setup,
     .step = step,
+    .validate = validate,
 };

@@ -7,6 +7,8 @@
 #define MODEL_IDENTIFIER "atron_gait_table"
 #define MODEL_NAME "AtronGaitTable"
 #define MODEL_DESCRIPTION "joint-limited ATRON module controller: the paper's gait-table learning strategy"
+/* Module types it drives (names as in robot files), DEFAULT_ACTUATORS joints each. */
+#define MODULE_TYPES "atron-limited atron"
 #define DEG(x) ((x) * 0.017453292519943295)
 #define DEFAULT_SETPOINTS {DEG(-60), DEG(-30), 0, DEG(30), DEG(60), 0, 0, 0}
 #define DEFAULT_N_SETPOINTS 5

@@ -12,6 +12,8 @@
 #include "gl_iteration.h"
 #include "model_common.h"
 
+#include <stdio.h>
+
 typedef struct {
     /* parameters */
     int32_t module_id, seed, team_seed, strategy, connectors, actuators, rows, n_setpoints;
@@ -42,40 +44,50 @@ typedef struct {
 static const double default_setpoints[GL_MAX_ACTIONS] = DEFAULT_SETPOINTS;
 static const double default_pose[GL_MAX_ACTUATORS] = {0};
 
+static const fmu_enum strategy_enum = {"Strategy", strategy_items, strategy_item_descriptions, 4};
+
 static const fmu_var_group groups[] = {
     PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number; selects this module's random streams"),
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "seed of the trial"),
     PARAM_INT("team_seed", OFF(team_seed), 1, 0, 2147483647,
               "seed shared by all modules of the robot (blind random search only)"),
-    PARAM_INT("strategy", OFF(strategy), GL_STRATEGY_PAPER, 0, 3,
-              "0 = paper, 1 = ASE repeat rule, 2 = random, 3 = blind random search"),
+    PARAM_ENUM("strategy", OFF(strategy), GL_STRATEGY_PAPER, &strategy_enum, "learning strategy"),
     PARAM_INT("connectors", OFF(connectors), DEFAULT_CONNECTORS, 0, GL_MAX_CONNECTORS,
-              "connectors used for messages"),
+              "connectors used for messages (msg_in[1..connectors], msg_out[1..connectors])"),
     PARAM_INT("actuators", OFF(actuators), DEFAULT_ACTUATORS, 1, GL_MAX_ACTUATORS,
               "gait-table columns owned by this module"),
     PARAM_INT("rows", OFF(rows), DEFAULT_ROWS, 1, GL_MAX_ROWS, "gait-table rows per iteration"),
     PARAM_INT("setpoints", OFF(n_setpoints), DEFAULT_N_SETPOINTS, 1, GL_MAX_ACTIONS,
               "number of set-points an entry chooses from"),
-    PARAM_REAL_OPEN("alpha", OFF(alpha), DEFAULT_ALPHA, 0, 1, NULL, "EMA smoothing factor, (0, 1]"),
+    PARAM_REAL("alpha", OFF(alpha), DEFAULT_ALPHA, MIN_ALPHA, 1, NULL, "EMA smoothing factor"),
     PARAM_REAL("epsilon", OFF(epsilon), DEFAULT_EPSILON, 0, 1, NULL,
                "exploration probability per entry; blind search: probability of a new random table"),
-    PARAM_REAL_OPEN("period", OFF(period), DEFAULT_PERIOD, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("period", OFF(period), DEFAULT_PERIOD, MIN_PERIOD, 1e6, "s",
+               "learning iteration T; a communication step may be at most one row, T / rows"),
     PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10, NULL,
                "start the next iteration alone after T * (1 + this) without reward or SYNC"),
     PARAM_REALS("setpoint", OFF(setpoint), default_setpoints, -GL_PI, GL_PI, "rad",
-                "set-point values (only the first `setpoints` are used)", GL_MAX_ACTIONS),
+                "set-point [s] (index s - 1 in entry); only the first `setpoints` are used",
+                GL_MAX_ACTIONS),
     PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
-                "initial pose of each actuator; set-points are relative to it", GL_MAX_ACTUATORS),
+                "initial pose of actuator [k]; set-points are relative to it", GL_MAX_ACTUATORS),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration the reward belongs to; -1 = none yet"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
+              "iteration the reward belongs to; -1 = none yet"),
     INPUT_MSG("msg_in", OFF(msg_in)),
-    OUTPUT_INT("iteration", OFF(iteration), "current learning iteration", 0),
-    OUTPUT_INT("mode", OFF(mode), "actuator mode: 1 = position (unused actuators 0)", GL_MAX_ACTUATORS),
-    OUTPUT_REAL("command", OFF(command), "rad", "target angle of each actuator", GL_MAX_ACTUATORS),
-    OUTPUT_INT("entry", OFF(entry), "chosen set-point index of gait-table entry [row, actuator]",
+    OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
+    OUTPUT_ENUM("mode", OFF(mode), &mode_enum,
+                "mode of actuator [k]: position for used actuators, velocity (with command 0) "
+                "for unused ones", GL_MAX_ACTUATORS),
+    OUTPUT_REAL("command", OFF(command), "rad", "target angle of actuator [k] (0 if unused)",
+                GL_MAX_ACTUATORS),
+    OUTPUT_INT("entry", OFF(entry), -1, GL_MAX_ACTIONS - 1,
+               "set-point chosen by gait-table entry [row, actuator], as a 0-based index "
+               "(0 = setpoint[1]) under these 1-based names; -1 for an unused entry",
                GL_MAX_ROWS, GL_MAX_ACTUATORS),
     OUTPUT_MSG("msg_out", OFF(msg_out)),
-    LOCAL_REAL("q", OFF(q), "m/s", "value estimate of entry [row, actuator] for set-point [s]",
+    LOCAL_REAL("q", OFF(q), "m/s",
+               "value estimate of entry [row, actuator] for set-point [s] (0 where unused)",
                GL_MAX_ROWS, GL_MAX_ACTUATORS, GL_MAX_ACTIONS),
 };
 
@@ -109,6 +121,9 @@ static void publish(table_data *d, double now)
         d->mode[k] = used ? GL_MODE_POSITION : 0;
         d->command[k] = used ? gl_table_target(&d->table, &d->cfg, (uint8_t)k, phase) : 0;
     }
+    for (int r = 0; r < GL_MAX_ROWS; r++)
+        for (int k = 0; k < GL_MAX_ACTUATORS; k++)
+            d->entry[r][k] = -1; /* not a valid index: the entry is unused */
     for (int r = 0; r < d->rows; r++)
         for (int k = 0; k < d->actuators; k++) {
             const gl_learner *l = &d->table.entry[r * d->actuators + k];
@@ -132,10 +147,35 @@ static void setup(void *p, double start_time)
     publish(d, start_time);
 }
 
+static int validate(const void *p, char *msg, size_t len)
+{
+    const table_data *d = p;
+    gl_table_config cfg = table_config(d);
+    gl_iteration_config icfg = {(gl_real)d->period, (gl_real)d->timeout};
+    const char *what = NULL;
+    if (!gl_table_config_equal(&d->cfg, &cfg) || !gl_iteration_config_equal(&d->icfg, &icfg))
+        what = "the gait-table settings differ from the parameters";
+    else if (gl_table_state_check(&d->table, &cfg, &what) == 0 &&
+             gl_iteration_state_check(&d->clock, &what) == 0)
+        return 0;
+    snprintf(msg, len, "%s", what);
+    return -1;
+}
+
+/* A step may cover several iteration boundaries (gl_iteration_tick), but
+ * not more than one gait-table row: the commands are sampled once per
+ * step, so a longer step would skip rows.  Such a step is refused before
+ * anything changes. */
 static int step(void *p, double time, double h, char *msg, size_t len)
 {
-    (void)msg, (void)len;
     table_data *d = p;
+    double row = d->period / d->rows;
+    if (h > row * (1 + 1e-9)) {
+        snprintf(msg, len, "communication step %g s is longer than one gait-table row "
+                 "(period / rows = %g s): rows would be skipped; use steps of at most %g s",
+                 h, row, row);
+        return FMU_STEP_DISCARD;
+    }
     gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
                                       d->msg_in, (unsigned)d->connectors);
     if (b == GL_BOUNDARY_REWARD)
@@ -152,7 +192,11 @@ const fmu_model fmu_the_model = {
     .n_groups = sizeof groups / sizeof groups[0],
     .data_size = sizeof(table_data),
     .default_step = DEFAULT_STEP,
+    .default_stop = 20 * DEFAULT_PERIOD, /* 20 iterations of the default T */
+    .module_types = MODULE_TYPES,
+    .actuators = DEFAULT_ACTUATORS,
     .check = check,
     .setup = setup,
     .step = step,
+    .validate = validate,
 };

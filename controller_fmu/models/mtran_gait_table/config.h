@@ -8,6 +8,8 @@
 #define MODEL_IDENTIFIER "mtran_gait_table"
 #define MODEL_NAME "MtranGaitTable"
 #define MODEL_DESCRIPTION "M-TRAN III module controller: the paper's gait-table learning strategy"
+/* Module types it drives (names as in robot files), DEFAULT_ACTUATORS joints each. */
+#define MODULE_TYPES "mtran"
 #define DEG(x) ((x) * 0.017453292519943295)
 #define DEFAULT_SETPOINTS {DEG(-30), 0, DEG(30), 0, 0, 0, 0, 0}
 #define DEFAULT_N_SETPOINTS 3

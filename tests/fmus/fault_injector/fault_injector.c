@@ -33,15 +33,15 @@ static const fmu_var_group groups[] = {
     PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "unused"),
     PARAM_INT("fail_module", OFF(fail_module), -1, -1, 65535, "module that fails; -1 = none"),
     PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 3, "0 error, 1 discard, 2 NaN command, 3 NaN q"),
-    PARAM_REAL_OPEN("period", OFF(period), 7.0, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("period", OFF(period), 7.0, MIN_PERIOD, 1e6, "s", "learning iteration T"),
     PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
     INPUT_REAL("angle", OFF(angle), "rad", "joint angle"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration of the reward"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION, "iteration of the reward"),
     INPUT_MSG("msg_in", OFF(msg_in)),
-    OUTPUT_INT("iteration", OFF(iteration), "rewards seen", 0),
-    OUTPUT_INT("action", OFF(action), "always 0 (HomeStop)", 0),
-    OUTPUT_INT("mode", OFF(mode), "always 1 (position)", 0),
+    OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "rewards seen", 0),
+    OUTPUT_INT("action", OFF(action), 0, 2, "always 0 (HomeStop)", 0),
+    OUTPUT_INT("mode", OFF(mode), 0, 1, "always 1 (position)", 0),
     OUTPUT_REAL("command", OFF(command), NULL, "always 0 (home)", 0),
     OUTPUT_MSG("msg_out", OFF(msg_out)),
     LOCAL_REAL("q", OFF(q), "m/s", "always 0", 3),
@@ -58,6 +58,13 @@ static void setup(void *p, double start_time)
     fault_data *d = p;
     (void)start_time;
     d->mode = 1;
+}
+
+/* No state outside the variable table. */
+static int validate(const void *p, char *msg, size_t len)
+{
+    (void)p, (void)msg, (void)len;
+    return 0;
 }
 
 static int step(void *p, double time, double h, char *msg, size_t len)
@@ -89,7 +96,11 @@ const fmu_model fmu_the_model = {
     .n_groups = sizeof groups / sizeof groups[0],
     .data_size = sizeof(fault_data),
     .default_step = 0.05,
+    .default_stop = 140,
+    .module_types = "atron",
+    .actuators = 1,
     .check = check,
     .setup = setup,
     .step = step,
+    .validate = validate,
 };
