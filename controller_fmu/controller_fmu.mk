@@ -92,6 +92,22 @@ $(BUILD)/tests/test_fmi: tests/unit/test_fmi.c $(FMUS) $(LEARNER_HDR)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< -ldl -lcriterion
 
+# The tampered-state corpus, once per shipped FMU: linked with the FMU's
+# variable table (to know where each variable sits in a state), it loads
+# the FMU's own binary.
+define STATE_CORPUS_RULE
+C_TESTS += $(BUILD)/tests/test_state_corpus_$(1)
+$(BUILD)/tests/test_state_corpus_$(1): tests/unit/fmu_state_corpus.c $$($(1)_STAGE)/sources.stamp \
+	  $$($(1)_STAGE)/binaries/linux64/$(1).so
+	@mkdir -p $$(@D)
+	@echo "CC   $$@"
+	$(Q)$(CC) $(CORE_CFLAGS) -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) -DFMU_ID='"$(1)"' \
+	  -DBUILD_DIR='"$(abspath $(BUILD))"' -o $$@ $$< \
+	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) \
+	  -ldl -lcriterion -lm
+endef
+$(foreach f,$(FMU_IDS),$(eval $(call STATE_CORPUS_RULE,$(f))))
+
 $(BUILD)/tests/test_%: tests/unit/test_%.c $(LEARNER_SRC) $(LEARNER_HDR)
 	@mkdir -p $(@D)
 	@echo "CC   $@"

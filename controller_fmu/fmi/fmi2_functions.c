@@ -54,6 +54,7 @@ typedef struct {
     bool stop_defined;
     void *data;
     fmu_var *vars;            /* every variable by value reference, looked up once */
+    char guid[40];            /* computed once: it hashes every variable name */
     size_t n_vars;
 } instance;
 
@@ -223,6 +224,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
         fmu_var_lookup(M, vr, &vars[vr]);
     in->vars = vars;
     in->n_vars = n_vars;
+    memcpy(in->guid, own_guid, sizeof in->guid);
     strcpy(nm, name);
     in->cb.logger = cb->logger;
     in->cb.componentEnvironment = cb->componentEnvironment;
@@ -513,7 +515,7 @@ static void write_state(const instance *in, unsigned char *buf)
     state_header h = {0};
     h.magic = STATE_MAGIC;
     h.data_size = (uint32_t)M->data_size;
-    fmu_guid(M, h.guid);
+    memcpy(h.guid, in->guid, sizeof h.guid);
     h.state = (int32_t)in->state;
     h.dirty = in->dirty;
     h.time = in->time;
@@ -525,12 +527,10 @@ static void write_state(const instance *in, unsigned char *buf)
 }
 
 /* Every variable of the table in its declared range. */
-static bool variables_in_range(const void *data, char *why, size_t len)
+static bool variables_in_range(const instance *in, const void *data, char *why, size_t len)
 {
-    size_t n = fmu_var_count(M);
-    for (uint32_t vr = 0; vr < n; vr++) {
-        fmu_var v;
-        fmu_var_lookup(M, vr, &v);
+    for (uint32_t vr = 0; vr < in->n_vars; vr++) {
+        fmu_var v = in->vars[vr];
         double x = fmu_var_get(&v, data);
         if (fmu_var_check(&v, x) != 0) {
             char name[96], range[96], value[32];
@@ -548,10 +548,11 @@ static bool variables_in_range(const void *data, char *why, size_t len)
  * variable against its range, the parameters against each other and the
  * model's internal state, so that no restored state can make a later call
  * misbehave.  Returns false with the reason in why. */
-static bool good_state(const unsigned char *buf, size_t size, char *why, size_t len)
+static bool good_state(const instance *in, const unsigned char *buf, size_t size, char *why,
+                       size_t len)
 {
     state_header h;
-    char guid[40];
+    const char *guid = in->guid;
     const unsigned live = S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_TERMINATED;
     if (size != state_size()) {
         snprintf(why, len, "state has %zu bytes; an FMU state of %s has %zu", size, M->identifier,
@@ -559,7 +560,6 @@ static bool good_state(const unsigned char *buf, size_t size, char *why, size_t 
         return false;
     }
     memcpy(&h, buf, sizeof h);
-    fmu_guid(M, guid);
     const char *bad = NULL;
     if (h.magic != STATE_MAGIC || h.data_size != M->data_size)
         bad = "not an FMU state of this project";
@@ -580,7 +580,7 @@ static bool good_state(const unsigned char *buf, size_t size, char *why, size_t 
         return false;
     }
     const unsigned char *data = buf + sizeof h;
-    if (!variables_in_range(data, why, len))
+    if (!variables_in_range(in, data, why, len))
         return false;
     if (h.dirty)
         return true; /* the internal state is recomputed when initialisation ends */
@@ -634,7 +634,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
         return fmi2Error;
     const state_blob *b = state;
     char why[300];
-    if (!good_state(b->bytes, b->size, why, sizeof why))
+    if (!good_state(in, b->bytes, b->size, why, sizeof why))
         return fail(in, "fmi2SetFMUstate", "%s", why);
     read_state(in, b->bytes);
     return fmi2OK;
@@ -682,7 +682,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size
         null_arg(in, "fmi2DeSerializeFMUstate", state, "FMUstate", 1))
         return fmi2Error;
     char why[300];
-    if (!good_state((const unsigned char *)bytes, size, why, sizeof why))
+    if (!good_state(in, (const unsigned char *)bytes, size, why, sizeof why))
         return fail(in, "fmi2DeSerializeFMUstate", "%s", why);
     state_blob *b = malloc(sizeof *b + size);
     if (!b)

@@ -59,13 +59,19 @@ gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
         return GL_BOUNDARY_NO_REWARD;
     }
     /* Each lost boundary is placed where it should have been (start += T),
-     * so several can pass within one long step. */
-    gl_boundary b = GL_BOUNDARY_NONE;
-    while (now - it->start >= cfg->period * (1 + cfg->timeout) && it->iteration < INT32_MAX) {
-        begin(it, it->iteration + 1, it->start + cfg->period);
-        b = GL_BOUNDARY_NO_REWARD;
-    }
-    return b;
+     * so several can pass within one long step: boundary j (from 0) has
+     * passed when now - (start + j T) >= T (1 + timeout).  Counted, not
+     * looped, so the work per step is bounded whatever the times. */
+    gl_real late = now - it->start - cfg->period * (1 + cfg->timeout);
+    if (!(late >= 0))
+        return GL_BOUNDARY_NONE;
+    gl_real beyond = late / cfg->period;
+    int32_t room = INT32_MAX - it->iteration;
+    int32_t n = beyond >= (gl_real)room - 1 ? room : (int32_t)beyond + 1;
+    if (n <= 0)
+        return GL_BOUNDARY_NONE;
+    begin(it, it->iteration + n, it->start + (gl_real)n * cfg->period);
+    return GL_BOUNDARY_NO_REWARD;
 }
 
 gl_real gl_iteration_phase(const gl_iteration *it, const gl_iteration_config *cfg,
