@@ -1,0 +1,321 @@
+"""A robot's controller network as an SSP 1.0 package.
+
+    python tools/ssp/make_ssp.py --robot robots/atron-crawler.yaml --out build/ssp/atron-crawler.ssp
+    python tools/ssp/make_ssp.py --ring 8 --fmu build/fmus/atron_basic.fmu --out ring8.ssp
+
+The package holds `SystemStructure.ssd` and the controller FMU under
+`resources/`.  It has one component per module, named after the module,
+with its parameters (module_id = the module's place in the robot file, as
+sim_host numbers them; seed and team_seed; the connector count of its
+type; for gait tables, the actuator count and the module's initial pose)
+as an inline parameter set `initialValues` on the component; every
+connection `[a.i, b.j]` of the robot wires `a.msg_out[i+1]` to
+`b.msg_in[j+1]` and back; and the system has the reward (`reward`,
+`reward_iteration`) as top-level inputs wired to every component
+(--no-top-level-inputs leaves them out, for importers such as ecos 0.7.2
+that refuse connections from system connectors: the importer then sets
+each component's reward itself).
+
+The robot file is checked by `sim_host --check` first, and the number of
+connectors of each module comes from `sim_host --dump-geometry`, so the
+package uses sim_host's own reading of the robot.  The FMU must declare the
+robot's module type (its vendor annotation, controller_fmu/README.md).
+With --ring N the modules m1..mN are instead wired in a ring (connector 0
+of each to connector 1 of the next), for importer tests.
+
+Errors go to stderr as `make_ssp: error: ...` with exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+TOOL = "gait-learning"
+# Which shipped FMU drives a module type by default.
+DEFAULT_FMU = {"atron": "atron_basic", "atron-limited": "atron_gait_table",
+               "mtran": "mtran_gait_table"}
+PARAMETER_SET = "initialValues"
+
+
+class SspError(Exception):
+    """A bad input: the message names the file and the fix."""
+
+
+@dataclass
+class Module:
+    name: str
+    type: str
+    connectors: int
+    pose_deg: list[float] = field(default_factory=list)
+
+
+@dataclass
+class Network:
+    name: str
+    modules: list[Module]
+    # (module a, connector i, module b, connector j), connectors 0-based
+    links: list[tuple[str, int, str, int]]
+
+
+@dataclass
+class FmuInfo:
+    path: Path
+    identifier: str
+    types: list[str]
+    actuators: int
+    variables: dict[str, ET.Element]
+    default_step: float
+
+
+def read_fmu(path: Path) -> FmuInfo:
+    if not path.is_file():
+        raise SspError(f"{path}: no such FMU (fix: run `make fmus`, or give --fmu)")
+    with zipfile.ZipFile(path) as z:
+        md = ET.fromstring(z.read("modelDescription.xml"))
+    module = md.find(f"VendorAnnotations/Tool[@name='{TOOL}']/Module")
+    if module is None:
+        raise SspError(f"{path}: the FMU does not declare the module type it drives (no "
+                       f"<VendorAnnotations><Tool name=\"{TOOL}\"><Module>) (fix: use a "
+                       f"controller FMU of this project)")
+    variables = {sv.get("name"): sv for sv in md.iter("ScalarVariable")}
+    de = md.find("DefaultExperiment")
+    return FmuInfo(path, md.find("CoSimulation").get("modelIdentifier"),
+                   module.get("types").split(), int(module.get("actuators")), variables,
+                   float(de.get("stepSize")) if de is not None else 0.05)
+
+
+def _sim_host(sim_host: Path, *args: str) -> str:
+    run = subprocess.run([str(sim_host), *args], capture_output=True, text=True)
+    if run.returncode != 0:
+        raise SspError(run.stderr.strip() or f"{sim_host} {' '.join(args)} failed")
+    return run.stdout
+
+
+def robot_network(robot: Path, sim_host: Path) -> Network:
+    """The modules and connections of a robot file, as sim_host reads it."""
+    if not sim_host.is_file():
+        raise SspError(f"{sim_host}: no sim_host binary (fix: run `make sim_host`)")
+    _sim_host(sim_host, "--check", str(robot))
+    geometry = json.loads(_sim_host(sim_host, "--dump-geometry", str(robot)))
+    n_conn: dict[str, int] = {}
+    for c in geometry["connectors"]:
+        n_conn[c["module"]] = n_conn.get(c["module"], 0) + 1
+    doc = yaml.safe_load(robot.read_text())
+    modules = [Module(m["name"], m["type"], n_conn[m["name"]], list(m.get("pose", [])))
+               for m in doc["modules"]]
+    links = []
+    for a, b in doc.get("connections", []):
+        (ma, ca), (mb, cb) = (str(a).rsplit(".", 1), str(b).rsplit(".", 1))
+        links.append((ma, int(ca), mb, int(cb)))
+    return Network(doc["name"], modules, links)
+
+
+def ring_network(n: int, fmu: FmuInfo) -> Network:
+    if n < 2:
+        raise SspError(f"--ring {n}: a ring needs at least 2 modules")
+    kind = fmu.types[0]
+    modules = [Module(f"m{i + 1}", kind, 2) for i in range(n)]
+    links = [(f"m{i + 1}", 0, f"m{(i + 1) % n + 1}", 1) for i in range(n)]
+    return Network(f"ring{n}", modules, links)
+
+
+def _connector(name: str, kind: str, var: ET.Element) -> str:
+    typ = "Real" if var.find("Real") is not None else "Integer"
+    return f'        <ssd:Connector name={quoteattr(name)} kind="{kind}"><ssc:{typ}/></ssd:Connector>\n'
+
+
+def _parameter(name: str, value: float | int, var: ET.Element) -> str:
+    if var.find("Real") is not None:
+        return (f'                <ssv:Parameter name={quoteattr(name)}>'
+                f'<ssv:Real value="{float(value)!r}"/></ssv:Parameter>\n')
+    return (f'                <ssv:Parameter name={quoteattr(name)}>'
+            f'<ssv:Integer value="{int(value)}"/></ssv:Parameter>\n')
+
+
+def component_parameters(net: Network, index: int, fmu: FmuInfo, seed: int,
+                         extra: dict[str, float]) -> dict[str, float | int]:
+    m = net.modules[index]
+    params: dict[str, float | int] = {"module_id": index, "seed": seed,
+                                      "connectors": m.connectors}
+    if "team_seed" in fmu.variables:
+        params["team_seed"] = seed
+    if "actuators" in fmu.variables:
+        params["actuators"] = fmu.actuators
+        for k in range(fmu.actuators):
+            deg = m.pose_deg[k] if k < len(m.pose_deg) else 0.0
+            params[f"pose[{k + 1}]"] = deg * 3.141592653589793 / 180.0
+    params.update(extra)
+    for name in params:
+        var = fmu.variables.get(name)
+        if var is None or var.get("causality") != "parameter":
+            raise SspError(f"{name} is not a parameter of {fmu.path} (fix: see "
+                           f"controller_fmu/README.md for its variables)")
+    return params
+
+
+def check_types(net: Network, fmu: FmuInfo, where: str) -> None:
+    for m in net.modules:
+        if m.type not in fmu.types:
+            raise SspError(f"{where}: module {m.name} is of type {m.type}, but {fmu.path} drives "
+                           f"{' '.join(fmu.types)} (fix: give --fmu build/fmus/"
+                           f"{DEFAULT_FMU.get(m.type, '?')}.fmu)")
+
+
+def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
+             stop_time: float, top_level: bool = True) -> str:
+    source = f"resources/{fmu.identifier}.fmu"
+    n_msg = {m.name: m.connectors for m in net.modules}
+    outputs = [n for n, v in fmu.variables.items()
+               if v.get("causality") == "output" and not n.startswith("msg_out")]
+    out = ['<?xml version="1.0" encoding="UTF-8"?>\n',
+           '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"\n'
+           '  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"\n'
+           '  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"\n'
+           f'  version="1.0" name={quoteattr(net.name)}\n'
+           f'  generationTool="gait-learning tools/ssp/make_ssp.py">\n',
+           f'  <ssd:System name={quoteattr(net.name)} description="the controller network: one '
+           f'{fmu.identifier} per module, messages wired along the connections">\n',
+           ('    <ssd:Connectors>\n'
+            '      <ssd:Connector name="reward" kind="input"><ssc:Real unit="m/s"/></ssd:Connector>\n'
+            '      <ssd:Connector name="reward_iteration" kind="input"><ssc:Integer/></ssd:Connector>\n'
+            '    </ssd:Connectors>\n') if top_level else '',
+           '    <ssd:Elements>\n']
+    for i, m in enumerate(net.modules):
+        params = component_parameters(net, i, fmu, seed, extra)
+        out.append(f'      <ssd:Component name={quoteattr(m.name)} '
+                   f'type="application/x-fmu-sharedlibrary" source="{source}">\n'
+                   '        <ssd:Connectors>\n')
+        conns = []
+        for name in params:
+            conns.append(_connector(name, "parameter", fmu.variables[name]))
+        for name in ("reward", "reward_iteration"):
+            conns.append(_connector(name, "input", fmu.variables[name]))
+        for c in range(n_msg[m.name]):
+            conns.append(_connector(f"msg_in[{c + 1}]", "input", fmu.variables[f"msg_in[{c + 1}]"]))
+        for c in range(n_msg[m.name]):
+            conns.append(_connector(f"msg_out[{c + 1}]", "output", fmu.variables[f"msg_out[{c + 1}]"]))
+        for name in outputs:
+            conns.append(_connector(name, "output", fmu.variables[name]))
+        out.extend("  " + c for c in conns)
+        out.append('        </ssd:Connectors>\n'
+                   '        <ssd:ParameterBindings>\n'
+                   '          <ssd:ParameterBinding>\n'
+                   '            <ssd:ParameterValues>\n'
+                   f'              <ssv:ParameterSet version="1.0" name="{PARAMETER_SET}">\n'
+                   '                <ssv:Parameters>\n')
+        out.extend(_parameter(n, v, fmu.variables[n]) for n, v in params.items())
+        out.append('                </ssv:Parameters>\n'
+                   '              </ssv:ParameterSet>\n'
+                   '            </ssd:ParameterValues>\n'
+                   '          </ssd:ParameterBinding>\n'
+                   '        </ssd:ParameterBindings>\n'
+                   '      </ssd:Component>\n')
+    out.append('    </ssd:Elements>\n    <ssd:Connections>\n')
+    for m in net.modules if top_level else []:
+        for name in ("reward", "reward_iteration"):
+            out.append(f'      <ssd:Connection startConnector="{name}" '
+                       f'endElement={quoteattr(m.name)} endConnector="{name}"/>\n')
+    for a, i, b, j in net.links:
+        for (sa, si, sb, sj) in ((a, i, b, j), (b, j, a, i)):
+            out.append(f'      <ssd:Connection startElement={quoteattr(sa)} startConnector="msg_out[{si + 1}]" '
+                       f'endElement={quoteattr(sb)} endConnector="msg_in[{sj + 1}]"/>\n')
+    out.append('    </ssd:Connections>\n  </ssd:System>\n')
+    out.append(f'  <ssd:DefaultExperiment startTime="0" stopTime="{stop_time!r}"/>\n')
+    out.append('</ssd:SystemStructureDescription>\n')
+    return "".join(out)
+
+
+def check_links(net: Network, where: str) -> None:
+    names = {m.name: m for m in net.modules}
+    for a, i, b, j in net.links:
+        for mod, c in ((a, i), (b, j)):
+            if mod not in names or not 0 <= c < names[mod].connectors:
+                raise SspError(f"{where}: connection {a}.{i}-{b}.{j} names no connector of this robot")
+
+
+def write_ssp(out: Path, ssd: str, fmu: FmuInfo) -> None:
+    """Fixed timestamps and order, so the same inputs give the same bytes."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, data in (("SystemStructure.ssd", ssd.encode()),
+                           (f"resources/{fmu.identifier}.fmu", fmu.path.read_bytes())):
+            info = zipfile.ZipInfo(name, date_time=(2000, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            z.writestr(info, data)
+    tmp.replace(out)
+
+
+def parse_set(items: list[str]) -> dict[str, float]:
+    extra = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            extra[name] = float(value) if sep else float("nan")
+        except ValueError:
+            extra[name] = float("nan")
+        if not sep or extra[name] != extra[name]:
+            raise SspError(f"--set {item}: expected NAME=NUMBER")
+        if extra[name] == int(extra[name]) and "." not in value and "e" not in value.lower():
+            extra[name] = int(extra[name])
+    return extra
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--robot", type=Path, help="robot file (robots/*.yaml)")
+    src.add_argument("--ring", type=int, metavar="N", help="N modules wired in a ring instead")
+    ap.add_argument("--fmu", type=Path, help="controller FMU (default: by the robot's module type)")
+    ap.add_argument("--seed", type=int, default=7, help="seed of every module (default 7, as sim_host)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="another parameter for every module, e.g. period=0.5")
+    ap.add_argument("--iterations", type=int, default=20, help="DefaultExperiment length in iterations")
+    ap.add_argument("--no-top-level-inputs", action="store_true",
+                    help="no system connectors: the importer sets each component's reward itself "
+                         "(ecos 0.7.2 refuses connections from system connectors)")
+    ap.add_argument("--sim-host", type=Path, default=ROOT / "build" / "bin" / "sim_host")
+    ap.add_argument("--out", type=Path, required=True)
+    args = ap.parse_args(argv)
+    try:
+        if not 0 <= args.seed <= 2147483647:
+            raise SspError(f"--seed {args.seed}: allowed 0..2147483647")
+        extra = parse_set(args.set)
+        if args.ring is not None:
+            if args.fmu is None:
+                raise SspError("--ring needs --fmu")
+            fmu = read_fmu(args.fmu)
+            net, where = ring_network(args.ring, fmu), f"--ring {args.ring}"
+        else:
+            if not args.robot.is_file():
+                raise SspError(f"{args.robot}: no such robot file")
+            net = robot_network(args.robot, args.sim_host)
+            where = str(args.robot)
+            kind = net.modules[0].type
+            fmu = read_fmu(args.fmu or ROOT / "build" / "fmus" / f"{DEFAULT_FMU.get(kind, kind)}.fmu")
+        check_types(net, fmu, where)
+        check_links(net, where)
+        period = extra.get("period", float(fmu.variables["period"].find("Real").get("start")))
+        ssd = ssd_text(net, fmu, args.seed, extra, args.iterations * period,
+                       top_level=not args.no_top_level_inputs)
+        write_ssp(args.out, ssd, fmu)
+    except SspError as e:
+        print(f"make_ssp: error: {e}", file=sys.stderr)
+        return 2
+    print(f"ssp: {args.out} ({len(net.modules)} modules, {len(net.links)} connections, {fmu.identifier})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
