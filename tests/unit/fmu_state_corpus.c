@@ -147,7 +147,7 @@ static fmi2Status run(const fmu *f, fmi2Component c, double *t, int steps)
             if (f->set_real(c, &r, 1, &reward) != fmi2OK || f->set_int(c, &ri, 1, &n) != fmi2OK)
                 return fmi2Error;
         }
-        fmi2Integer word = k % 37 == 5 ? (1 << 24) | (iteration + 1) : 0;
+        fmi2Integer word = k % 37 == 5 ? (fmi2Integer)((1u << 24) | (((uint32_t)iteration + 1u) & 0xffffffu)) : 0;
         if (f->set_int(c, &m1, 1, &word) != fmi2OK)
             return fmi2Error;
         fmi2Status s = f->do_step(c, *t, step_size(), fmi2True);
@@ -214,6 +214,15 @@ static int try_state(fmu *f, const blob *good, const unsigned char *bytes, size_
     return 0;
 }
 
+static void release(fmu *f, blob *b)
+{
+    if (f->reused)
+        f->free_instance(f->reused);
+    f->reused = NULL;
+    free(b->bytes);
+    b->bytes = NULL;
+}
+
 static unsigned char *copy(const blob *b)
 {
     unsigned char *p = malloc(b->size + 16);
@@ -227,7 +236,7 @@ Test(state_corpus, the_real_state_restores)
     fmu f = load();
     blob b = good_state(&f);
     cr_assert_eq(try_state(&f, &b, b.bytes, b.size), 0, "%s", last_log);
-    free(b.bytes);
+    release(&f, &b);
 }
 
 Test(state_corpus, truncated_or_lengthened_states_are_refused)
@@ -242,7 +251,7 @@ Test(state_corpus, truncated_or_lengthened_states_are_refused)
         cr_assert(strstr(last_log, "bytes"), "%s", last_log);
     }
     free(p);
-    free(b.bytes);
+    release(&f, &b);
 }
 
 /* The header as fmi2_functions.c writes it: magic, data size, GUID[40],
@@ -282,7 +291,7 @@ Test(state_corpus, every_header_field_is_checked)
         cr_assert(strstr(last_log, "time"), "%s", last_log);
         free(p);
     }
-    free(b.bytes);
+    release(&f, &b);
 }
 
 static int bad_values(const fmu_var *v, double *out)
@@ -333,7 +342,7 @@ Test(state_corpus, every_variable_out_of_its_range_is_refused_naming_it)
         }
     }
     cr_assert_gt(tried, n, "too few cases");
-    free(b.bytes);
+    release(&f, &b);
 }
 
 /* The issue's own case: atron_basic's connector count -1, then all data
@@ -353,7 +362,7 @@ Test(state_corpus, negative_connector_count_and_all_ff_data_are_refused)
     memset(p + b.header, 0xff, M->data_size);
     cr_assert_eq(try_state(&f, &b, p, b.size), 1);
     free(p);
-    free(b.bytes);
+    release(&f, &b);
 }
 
 /* Every byte of the model data, including the learner state outside the
@@ -378,7 +387,7 @@ Test(state_corpus, every_data_byte_overwritten_is_refused_or_harmless, .timeout 
     cr_log_info("%s: %zu of %zu one-byte changes refused", FMU_ID, refused, cases);
     cr_assert_gt(refused, 0);
     free(p);
-    free(b.bytes);
+    release(&f, &b);
 }
 
 Test(state_corpus, random_data_is_refused_or_harmless)
@@ -404,5 +413,5 @@ Test(state_corpus, random_data_is_refused_or_harmless)
         cr_assert_eq(try_state(&f, &b, p, b.size), 1);
     }
     free(p);
-    free(b.bytes);
+    release(&f, &b);
 }
