@@ -116,6 +116,29 @@ static void print_variable(uint32_t vr, const fmu_var *v)
     printf("/>\n    </ScalarVariable>\n");
 }
 
+static bool unit_used(const char *unit)
+{
+    for (size_t i = 0; i < M->n_groups; i++)
+        if (M->groups[i].unit && strcmp(M->groups[i].unit, unit) == 0)
+            return true;
+    return false;
+}
+
+/* The units the variables use, and no other (rad shows as deg). */
+static void print_unit_definitions(void)
+{
+    static const char *const units[][2] = {
+        {"s", "<BaseUnit s=\"1\"/>"},
+        {"rad", "<BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.295779513082323\"/>"},
+        {"rad/s", "<BaseUnit s=\"-1\" rad=\"1\"/>"},
+        {"m/s", "<BaseUnit m=\"1\" s=\"-1\"/>"}};
+    printf("  <UnitDefinitions>\n");
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
+        if (unit_used(units[i][0]))
+            printf("    <Unit name=\"%s\">%s</Unit>\n", units[i][0], units[i][1]);
+    printf("  </UnitDefinitions>\n");
+}
+
 /* Each Enumeration type once, in the order of first use. */
 static void print_type_definitions(void)
 {
@@ -186,13 +209,7 @@ static int model_description(int argc, char **argv, const fmu_deps *deps)
         printf("      <File name=\"%s\"/>\n", base ? base + 1 : argv[i]);
     }
     printf("    </SourceFiles>\n  </CoSimulation>\n");
-    printf("  <UnitDefinitions>\n"
-           "    <Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>\n"
-           "    <Unit name=\"rad\"><BaseUnit rad=\"1\"/>"
-           "<DisplayUnit name=\"deg\" factor=\"57.295779513082323\"/></Unit>\n"
-           "    <Unit name=\"rad/s\"><BaseUnit s=\"-1\" rad=\"1\"/></Unit>\n"
-           "    <Unit name=\"m/s\"><BaseUnit m=\"1\" s=\"-1\"/></Unit>\n"
-           "  </UnitDefinitions>\n");
+    print_unit_definitions();
     print_type_definitions();
     printf("  <LogCategories>\n"
            "    <Category name=\"logEvents\" description=\"initialisation and iteration events\"/>\n"
