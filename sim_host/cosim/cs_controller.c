@@ -187,9 +187,36 @@ static int set_identity(cs_controller *c, const fi_fmu *f, const cs_controller_s
     return 0;
 }
 
+/* An FMU that declares what it drives (fi_fmu_module_types) must drive
+ * this module's type and its number of joints; one that declares nothing
+ * is taken on trust. */
+static int check_module_type(const fi_fmu *f, const char *name, const cs_controller_setup *s,
+                             sh_err *err)
+{
+    const char *types = fi_fmu_module_types(f);
+    if (!types[0] || !s->type_name)
+        return 0;
+    size_t n = strlen(s->type_name);
+    bool listed = false;
+    for (const char *p = types; *p && !listed; p += strcspn(p, " ")) {
+        p += strspn(p, " ");
+        listed = strncmp(p, s->type_name, n) == 0 && (p[n] == ' ' || p[n] == 0);
+    }
+    if (listed && fi_fmu_actuators(f) == s->n_joint)
+        return 0;
+    return sh_err_set(err, s->robot_file ? s->robot_file : fi_fmu_path(f), s->robot_line,
+                      "module %s is of type %s with %d joint(s), but %s drives module type %s "
+                      "with %d joint(s) (fix: use the controller FMU for %s, see "
+                      "controller_fmu/README.md, or another robot)",
+                      name, s->type_name, s->n_joint, fi_fmu_path(f), types, fi_fmu_actuators(f),
+                      s->type_name);
+}
+
 int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
                        const cs_controller_setup *s, sh_err *err)
 {
+    if (check_module_type(f, name, s, err))
+        return -1;
     *c = (cs_controller){.api = fi_fmu_api(f), .n_conn = s->n_conn, .iteration = -1};
     c->reads_angle = find(f, "angle") != NULL;
     c->n_act = c->reads_angle ? 1 : s->n_joint;

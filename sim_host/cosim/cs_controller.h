@@ -40,6 +40,9 @@ typedef struct {
     int n_conn, n_joint;
     const double *pose;     /* n_joint home angles, rad */
     const cs_experiment *exp;
+    const char *type_name;  /* module type, as in robot files */
+    const char *robot_file; /* where the module is declared, for messages */
+    int robot_line;
 } cs_controller_setup;
 
 /* Instantiates, sets parameters (identity, seed, period, connectors, pose,

@@ -350,7 +350,8 @@ static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_e
     for (int i = 0; i < info->n_modules; i++) {
         const rb_module *m = &(*model)->mod[i];
         const mt_type *t = mt_get(m->type);
-        cs_controller_setup s = {i, (uint64_t)info->seed, t->n_conn, t->n_joint, m->pose, e};
+        cs_controller_setup s = {i, (uint64_t)info->seed, t->n_conn, t->n_joint, m->pose, e,
+                                 t->name, (*model)->file, m->line};
         if (cs_controller_open(&(*ctl)[i], *fmu, m->name, &s, err))
             return -1;
     }

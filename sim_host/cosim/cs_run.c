@@ -65,7 +65,8 @@ static int open_controllers(run *r, uint64_t seed, sh_err *err)
     for (int i = 0; i < r->n; i++) {
         const rb_module *m = &r->model->mod[i];
         const mt_type *t = mt_get(m->type);
-        cs_controller_setup s = {i, seed, t->n_conn, t->n_joint, m->pose, r->exp};
+        cs_controller_setup s = {i, seed, t->n_conn, t->n_joint, m->pose, r->exp,
+                                 t->name, r->model->file, m->line};
         if (cs_controller_open(&r->ctl[i], r->fmu, m->name, &s, err))
             return -1; /* the message names the file at fault; modules share parameters */
     }

@@ -20,6 +20,8 @@ struct fi_fmu {
     char fmi_version[16];
     double default_step;
     bool has_cs;
+    char module_types[128]; /* what the FMU says it drives; "" if it says nothing */
+    int actuators;          /* joints it commands per module; -1 if undeclared */
     fi_var *vars;
     size_t n_vars, cap_vars;
     void *so;
@@ -146,6 +148,7 @@ typedef struct {
     sh_err *err;
     bool failed;
     bool in_var;
+    bool in_tool; /* inside <Tool name="gait-learning"> of VendorAnnotations */
 } xml_ctx;
 
 static const char *attr(const XML_Char **a, const char *key)
@@ -223,6 +226,17 @@ static void on_start(void *ud, const XML_Char *el, const XML_Char **a)
     } else if (strcmp(el, "DefaultExperiment") == 0) {
         const char *s = attr(a, "stepSize");
         f->default_step = s ? strtod(s, NULL) : 0;
+    } else if (strcmp(el, "Tool") == 0) {
+        const char *name = attr(a, "name");
+        x->in_tool = name && strcmp(name, FI_TOOL_NAME) == 0;
+    } else if (x->in_tool && strcmp(el, "Module") == 0) {
+        const char *n = attr(a, "actuators");
+        char *end = NULL;
+        long k = n ? strtol(n, &end, 10) : -1;
+        if (!n || *end || k < 0 || k > 64)
+            return xml_fail(x, "<Module> of the %s annotation needs actuators=\"N\"", FI_TOOL_NAME);
+        copy_attr(x, f->module_types, sizeof f->module_types, a, "types", el);
+        f->actuators = (int)k;
     } else if (strcmp(el, "ScalarVariable") == 0) {
         add_variable(x, a);
     } else if (x->in_var && f->n_vars) {
@@ -241,6 +255,8 @@ static void on_start(void *ud, const XML_Char *el, const XML_Char **a)
 static void on_end(void *ud, const XML_Char *el)
 {
     xml_ctx *x = ud;
+    if (strcmp(el, "Tool") == 0)
+        x->in_tool = false;
     if (strcmp(el, "ScalarVariable") == 0) {
         if (x->f->n_vars && !x->f->vars[x->f->n_vars - 1].type)
             xml_fail(x, "variable %s has no type element", x->f->vars[x->f->n_vars - 1].name);
@@ -260,6 +276,7 @@ static bool c_identifier(const char *s)
 
 static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err)
 {
+    f->actuators = -1; /* until the FMU declares them */
     XML_Parser p = XML_ParserCreate(NULL);
     if (!p)
         return sh_err_set(err, f->path, 0, "out of memory");
@@ -499,6 +516,8 @@ void fi_fmu_close(fi_fmu *f)
 const char *fi_fmu_path(const fi_fmu *f) { return f->path; }
 const char *fi_fmu_guid(const fi_fmu *f) { return f->guid; }
 const char *fi_fmu_identifier(const fi_fmu *f) { return f->identifier; }
+const char *fi_fmu_module_types(const fi_fmu *f) { return f->module_types; }
+int fi_fmu_actuators(const fi_fmu *f) { return f->actuators; }
 double fi_fmu_default_step(const fi_fmu *f) { return f->default_step; }
 size_t fi_fmu_var_count(const fi_fmu *f) { return f->n_vars; }
 const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i) { return i < f->n_vars ? &f->vars[i] : NULL; }

@@ -48,6 +48,13 @@ const char *fi_fmu_path(const fi_fmu *f);
 const char *fi_fmu_guid(const fi_fmu *f);
 const char *fi_fmu_identifier(const fi_fmu *f);
 double fi_fmu_default_step(const fi_fmu *f); /* 0 if the FMU names none */
+/* What the FMU declares it drives, in <VendorAnnotations><Tool
+ * name="gait-learning"><Module types="atron ..." actuators="1"/>: module
+ * type names as in robot files ("" if undeclared) and the number of joints
+ * per module (-1 if undeclared). */
+#define FI_TOOL_NAME "gait-learning"
+const char *fi_fmu_module_types(const fi_fmu *f);
+int fi_fmu_actuators(const fi_fmu *f);
 size_t fi_fmu_var_count(const fi_fmu *f);
 const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i);
 /* The variable `name` of the given type and causality; NULL with a message
