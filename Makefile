@@ -23,6 +23,7 @@ all: fmus sim_host
 help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"
 	@echo "make fmus      build, zip and list the controller FMUs in $(BUILD)/fmus"
+	@echo "make ssp ROBOT=robots/X.yaml  the robot's controller network as an SSP package in $(BUILD)/ssp"
 	@echo "make run       main job: a learning trial of the ATRON crawler, log in runs/crawler"
 	@echo "make test      all tests (C unit tests with Criterion, Python tests with pytest)"
 	@echo "make test-asan the C tests under AddressSanitizer + UndefinedBehaviorSanitizer"

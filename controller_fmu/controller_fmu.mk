@@ -113,6 +113,16 @@ $(BUILD)/tests/test_%: tests/unit/test_%.c $(LEARNER_SRC) $(LEARNER_HDR)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CORE_CFLAGS) -o $@ $< $(LEARNER_SRC) -lcriterion -lm
 
+# ---- a robot's controller network as an SSP 1.0 package ----
+# make ssp ROBOT=robots/atron-crawler.yaml [FMU=...] [SEED=7] [SSP_ARGS=...]
+# writes $(BUILD)/ssp/<robot>.ssp (tools/ssp/make_ssp.py).
+ROBOT ?= robots/atron-crawler.yaml
+SEED  ?= 7
+.PHONY: ssp
+ssp: fmus sim_host | $(PY)
+	$(PY) tools/ssp/make_ssp.py --robot $(ROBOT) --seed $(SEED) $(if $(FMU),--fmu $(FMU)) \
+	  $(SSP_ARGS) --out $(BUILD)/ssp/$(basename $(notdir $(ROBOT))).ssp
+
 # ---- the core on a module-class microcontroller ----
 embedded-size:
 	@tools/embedded_size.sh

@@ -13,6 +13,7 @@ APT_PACKAGES=(
   clang libclang-rt-14-dev
   python3-venv
   openjdk-17-jdk-headless maven
+  libtbb12
   xvfb xauth
   chromium ffmpeg
 )
