@@ -2,12 +2,12 @@
 
 /* Wrap to (-pi, pi] without libm (the core builds freestanding).  Deltas
  * between two steps are small; a large one (a long step, or a restored
- * state) first loses its whole turns in one go, so the work is bounded
- * (|a| stays far below 2^63 by GL_ATRON_MAX_ANGLE and the input range). */
+ * state) first loses its whole turns in one go, so the work is bounded.
+ * The turns fit an int32: |a| <= 2 GL_ATRON_MAX_ANGLE, 3.2e8 turns. */
 static gl_real wrap_pi(gl_real a)
 {
     if (a > GL_TWO_PI || a < -GL_TWO_PI)
-        a -= GL_TWO_PI * (gl_real)(int64_t)(a / GL_TWO_PI);
+        a -= GL_TWO_PI * (gl_real)(int32_t)(a / GL_TWO_PI);
     while (a > GL_PI)
         a -= GL_TWO_PI;
     while (a <= -GL_PI)
