@@ -83,12 +83,16 @@ def test_lcm_spy_reads_the_log_with_the_generated_types(run_log, tmp_path):
     spy = Path(sys.executable).parent / "lcm-spy"
     jar = ROOT / "build" / "lcm_gen" / "gaitlearn-types.jar"
     n_types = len(list((ROOT / "lcm_types").glob("*.lcm")))
-    # Real-time speed: the 35 s log outlasts the 8 s look (at its end the
-    # file provider's reader thread stops with an EOFException).
-    script = (f'"{spy}" --lcm-url="file://{run_log}?speed=1" & pid=$!; sleep 8; '
+    # A fifth of real time: the 35 s log outlasts even a slow start (at its
+    # end the file provider's reader thread stops with an EOFException). The
+    # type scan's line is awaited (up to 90 s on a loaded machine), then spy
+    # must still run 2 s later.
+    script = (f'"{spy}" --lcm-url="file://{run_log}?speed=0.2" > "{tmp_path}/spy.out" 2>&1 & '
+              'pid=$!; for i in $(seq 90); do grep -q "Found" "' + str(tmp_path) + '/spy.out" && break; '
+              'sleep 1; done; sleep 2; cat "' + str(tmp_path) + '/spy.out"; '
               'kill -0 $pid || exit 3; kill $pid')
     r = subprocess.run(["xvfb-run", "-a", "bash", "-c", script], capture_output=True, text=True,
-                       timeout=120, env=dict(os.environ, CLASSPATH=str(jar)))
+                       timeout=180, env=dict(os.environ, CLASSPATH=str(jar)))
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
     assert f"Found {n_types} LCM types" in out
