@@ -84,3 +84,24 @@ Test(iteration, phase_is_clipped)
     cr_assert_eq(gl_iteration_phase(&it, &cfg, 1.0), 0);
     cr_assert_eq(gl_iteration_phase(&it, &cfg, 100.0), 1);
 }
+
+Test(iteration, a_long_step_takes_every_boundary_inside_it)
+{
+    gl_iteration it;
+    gl_iteration_init(&it, 0);
+    /* Steps of 4.3 T, no reward or SYNC: boundaries at T, 2T, ... each
+     * noticed T * 1.2 after it began, all taken, each placed at k T. */
+    int32_t expect[] = {0, 4, 8, 12};
+    for (int k = 0; k < 4; k++) {
+        gl_boundary b = gl_iteration_tick(&it, &cfg, (gl_real)(k * 4.3 * 7.0), -1, none, 8);
+        cr_assert_eq(it.iteration, expect[k], "step %d: iteration %d", k, (int)it.iteration);
+        cr_assert_eq(b, k ? GL_BOUNDARY_NO_REWARD : GL_BOUNDARY_NONE);
+        cr_assert_float_eq(it.start, 7.0 * expect[k], 1e-9);
+    }
+    /* The count saturates rather than overflowing. */
+    it.iteration = INT32_MAX - 1;
+    gl_iteration_tick(&it, &cfg, (gl_real)1e12, -1, none, 8);
+    cr_assert_eq(it.iteration, INT32_MAX);
+    const char *what = NULL;
+    cr_assert_eq(gl_iteration_state_check(&it, &what), 0, "%s", what);
+}
