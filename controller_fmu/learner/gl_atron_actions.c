@@ -1,9 +1,13 @@
 #include "gl_atron_actions.h"
 
-/* Wrap to (-pi, pi]: deltas between two steps are small, so loops are cheap
- * and need no libm (the core builds freestanding). */
+/* Wrap to (-pi, pi] without libm (the core builds freestanding).  Deltas
+ * between two steps are small; a large one (a long step, or a restored
+ * state) first loses its whole turns in one go, so the work is bounded.
+ * The turns fit an int32: |a| <= 2 GL_ATRON_MAX_ANGLE, 3.2e8 turns. */
 static gl_real wrap_pi(gl_real a)
 {
+    if (a > GL_TWO_PI || a < -GL_TWO_PI)
+        a -= GL_TWO_PI * (gl_real)(int32_t)(a / GL_TWO_PI);
     while (a > GL_PI)
         a -= GL_TWO_PI;
     while (a <= -GL_PI)
@@ -17,6 +21,22 @@ static gl_real nearest_turn(gl_real a)
     gl_real turns = a / GL_TWO_PI;
     int32_t n = (int32_t)(turns + (turns >= 0 ? (gl_real)0.5 : (gl_real)-0.5));
     return (gl_real)n * GL_TWO_PI;
+}
+
+static bool tracked(gl_real a)
+{
+    return gl_finite(a) && a <= GL_ATRON_MAX_ANGLE && a >= -GL_ATRON_MAX_ANGLE;
+}
+
+int gl_atron_rhythm_check(const gl_atron_rhythm *r, const char **what)
+{
+    if (!tracked(r->last_angle) || !tracked(r->unwrapped) || !tracked(r->origin))
+        *what = "rhythm: a joint angle is not finite or beyond the tracked range";
+    else if (r->given_up > 1)
+        *what = "rhythm: given-up flag is not 0 or 1";
+    else
+        return 0;
+    return -1;
 }
 
 void gl_atron_rhythm_init(gl_atron_rhythm *r, gl_real angle)
