@@ -14,7 +14,7 @@ controller:
   strategy: 0
 events:
 - iteration: 250
-  reconfigure: robots/atron-quadruped.yaml
+  sequence: robots/sequences/crawler-to-quadruped.yaml
 - iteration: 500
   fault: x3
   angle_deg: 90
