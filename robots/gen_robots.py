@@ -243,6 +243,17 @@ def walker():
             ("z2", (-2.5, 0, 1.5), "ORI2X"), ("o2", (3.5, 0, 0.5), "ORI2XY")]
     return mtran_robot(ring + [(n, p, o, (0, 0)) for n, p, o in legs])
 
+# The authors' fall tests (MTRANLearningSimulation.java:84-104), sampled every
+# 100 steps of 0.005 s: WALKER, module 6 in creation order (x1, x2, y1, y2,
+# z1, z2, o1, o2, lines 183-191) is o1, fallen when its y is below -0.45 m,
+# 5 cm above USSR's floor at -0.5 m; MINI, module 0 (x1) fallen when its
+# jME bank angle (Quaternion.toAngles()[0]) is above 0. Counts are
+# cumulative; the run exits after more than 25. The caterpillar has none.
+FALLS = {
+    "mtran-walker": "{module: o1, below_m: 0.05, every: 0.5, more_than: 25}",
+    "mtran-mini-walker": "{module: x1, bank_above_deg: 0, every: 0.5, more_than: 25}",
+}
+
 # --- output -----------------------------------------------------------------
 
 def fmt_num(v):
@@ -265,6 +276,8 @@ def to_yaml(name, desc, mods, links, params):
     if params:
         out.append("parameters:")
         out += [f"  {k}: {v}" for k, v in params.items()]
+    if name in FALLS:
+        out.append(f"falls: {FALLS[name]}   # the authors' fall test (robots/README.md)")
     return "\n".join(out) + "\n"
 
 

@@ -13,3 +13,4 @@ connections:
   - [y1.0, o1.4]
 parameters:
   settle: 3.0
+falls: {module: x1, bank_above_deg: 0, every: 0.5, more_than: 25}   # the authors' fall test (robots/README.md)

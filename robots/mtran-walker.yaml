@@ -21,3 +21,4 @@ connections:
   - [y2.0, y1.3]
 parameters:
   settle: 3.0
+falls: {module: o1, below_m: 0.05, every: 0.5, more_than: 25}   # the authors' fall test (robots/README.md)

@@ -219,10 +219,12 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
         const char *s;
         if (sh_yaml_str(y, n, "stop_on_fall", &s, err))
             return -1;
-        if (strcmp(s, "true") && strcmp(s, "false"))
-            return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" is not a "
-                              "boolean (fix: write true or false)", s);
-        e->stop_on_fall = strcmp(s, "true") == 0;
+        if (strcmp(s, "true") && strcmp(s, "false") && strcmp(s, "authors"))
+            return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" is not true, "
+                              "false or authors (fix: true ends the trial on our tilt test, "
+                              "authors on the robot file's falls: test)", s);
+        e->stop_on_fall = !strcmp(s, "true") ? CS_STOP_TILT
+                        : !strcmp(s, "authors") ? CS_STOP_AUTHORS : CS_STOP_NONE;
     }
     n = sh_yaml_get(y, root, "reward_distance");
     if (n) {

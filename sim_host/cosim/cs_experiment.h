@@ -33,6 +33,10 @@ typedef struct {
     int line;
 } cs_event;
 
+/* stop_on_fall: false, true (our tilt test, ph_world_health), or authors
+ * (the robot file's falls: test, cs_falls.h). */
+typedef enum { CS_STOP_NONE, CS_STOP_TILT, CS_STOP_AUTHORS } cs_stop;
+
 typedef struct {
     char file[512];
     char name[CS_NAME_MAX];
@@ -42,7 +46,7 @@ typedef struct {
     int comm_step_line, profile_line; /* where they were given, or 0 */
     int iterations;
     int horizontal_reward; /* 1: distance in the ground plane; 0: 3-D */
-    int stop_on_fall;      /* end the trial when the robot falls over */
+    cs_stop stop_on_fall;  /* which fall test ends the trial, if any */
     double poses_every;    /* s between POSES samples; 0 = none */
     cs_links links;
     int n_params;

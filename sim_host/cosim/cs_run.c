@@ -11,6 +11,7 @@
 
 #include "cs_bus.h"
 #include "cs_controller.h"
+#include "cs_falls.h"
 #include "fi_fmu.h"
 #include "gaitlearn_event_t.h"
 #include "ph_profile.h"
@@ -38,6 +39,8 @@ typedef struct {
     rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */
     double com_prev[3];
     int64_t h_us;
+    int64_t now_us;        /* the end of the last communication step */
+    cs_falls falls;
     int substeps;
     char log_path[600], summary_path[600];
 } run;
@@ -178,6 +181,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     r->n = r->model->n_mod;
     if (check_events(r, err) || !(r->profile = profile_for(e, r->model, err)))
         return -1;
+    cs_falls_init(&r->falls, r->model);
     double steps = e->comm_step / r->profile->dt;
     r->substeps = (int)lround(steps);
     if (r->substeps < 1 || fabs(steps - r->substeps) > 1e-6)
@@ -485,6 +489,11 @@ static double mean(const double *v, int from, int to)
     return to > from ? s / (to - from) : 0;
 }
 
+static const char *stop_name(cs_stop s)
+{
+    return s == CS_STOP_TILT ? "true" : s == CS_STOP_AUTHORS ? "authors" : "false";
+}
+
 static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
 {
     char part[620];
@@ -500,7 +509,9 @@ static int write_summary(const run *r, const cs_opts *o, const cs_result *res, s
             r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
     fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
             res->iterations, res->failed_modules, res->physics_glitches);
-    fprintf(f, "  \"velocity_mps\": [");
+    fprintf(f, "  \"stop_on_fall\": \"%s\"", stop_name(r->exp->stop_on_fall));
+    cs_falls_summary(&r->falls, r->now_us, f);
+    fprintf(f, ",\n  \"velocity_mps\": [");
     for (int i = 0; i < res->iterations; i++)
         fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
     fprintf(f, "]\n}\n");
@@ -538,6 +549,26 @@ static cs_outcome physics_failure(run *r, int64_t now, cs_result *res)
     return CS_OUTCOME_PHYSICS_FAILURE;
 }
 
+/* Every fall test watches every run; the experiment's stop_on_fall says
+ * which, if any, ends the trial.  Only robots that can fall over (M-TRAN
+ * walkers) should stop on the tilt test: an ATRON crawler's body module
+ * rolls in its normal gait. */
+static bool fall_ends_trial(run *r, int health, int64_t now, cs_result *res)
+{
+    cs_stop stop = r->exp->stop_on_fall;
+    int authors = cs_falls_watch(&r->falls, r->world, health, r->bus, now, stop == CS_STOP_AUTHORS);
+    if (stop == CS_STOP_TILT && (health & PH_HEALTH_FALLEN)) {
+        cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
+        snprintf(res->detail, sizeof res->detail, "the robot fell over");
+        return true;
+    }
+    if (stop == CS_STOP_AUTHORS && authors) {
+        snprintf(res->detail, sizeof res->detail, "the robot fell over (the authors' fall test)");
+        return true;
+    }
+    return false;
+}
+
 static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
 {
     const cs_experiment *e = r->exp;
@@ -571,13 +602,9 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
         int health = ph_world_health(r->world);
         if (health & PH_HEALTH_FAILED)
             return physics_failure(r, next, res);
-        /* Only robots that can fall over (M-TRAN walkers) watch for it: an
-         * ATRON crawler's body module rolls in its normal gait. */
-        if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
-            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
-            snprintf(res->detail, sizeof res->detail, "the robot fell over");
+        r->now_us = next;
+        if (fall_ends_trial(r, health, next, res))
             return CS_OUTCOME_FELL;
-        }
         if (next >= next_boundary) {
             double com[3];
             ph_world_com(r->world, com);

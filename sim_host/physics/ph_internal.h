@@ -63,6 +63,7 @@ struct ph_world {
     dTriMeshDataID tmdata[MT_COUNT][MT_MAX_PARTS][MT_MAX_SHAPES];
     int uf[PH_MAX_PARTS];           /* scratch union-find */
     double up_ref[PH_MAX_PARTS][3]; /* initial world up in each part frame */
+    double pos_ref[PH_MAX_PARTS][3]; /* each part's position as built, world */
     double time;
     double fast_since;          /* when a body went over the speed limit, or -1 */
     int exploded;               /* over it for PH_EXPLODE_HOLD, and still */

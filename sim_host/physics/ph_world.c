@@ -9,6 +9,7 @@
 
 #include "mg_poly.h"
 #include "ph_guard.h"
+#include "sh_fit.h"
 #include "sh_math.h"
 
 /* ODE is built in double precision here (Debian libode-dev), so the model's
@@ -104,12 +105,13 @@ static void ph_world_setup(ph_world *w)
     w->ode_seed = 0;
 }
 
-/* Each part's initial up axis in its own frame (R^T (0, 1, 0)). */
+/* Each part's initial up axis in its own frame (R^T (0, 1, 0)), and its
+ * position as built. */
 static void ph_upright_ref(ph_world *w)
 {
     for (int i = 0; i < w->n_part; i++) {
-        double R[9], pos[3];
-        ph_world_part_pose(w, w->part[i].mod, w->part[i].index, pos, R);
+        double R[9];
+        ph_world_part_pose(w, w->part[i].mod, w->part[i].index, w->pos_ref[i], R);
         sh_v3_set(w->up_ref[i], R[3], R[4], R[5]);
     }
 }
@@ -339,6 +341,56 @@ static int ph_fallen(const ph_world *w)
             u[k] += m * up[k];
     }
     return u[1] < 0.5 * sh_v3_norm(u);
+}
+
+/* Mass-weighted mean of the parts' positions now (now) and as built (ref). */
+static double ph_centres(const ph_world *w, double now[3], double ref[3])
+{
+    double mass = 0;
+    sh_v3_set(now, 0, 0, 0);
+    sh_v3_set(ref, 0, 0, 0);
+    for (int i = 0; i < w->n_part; i++) {
+        const ph_part *p = &w->part[i];
+        double m = mt_get(w->model->mod[p->mod].type)->part[p->index].mass, pos[3], R[9];
+        ph_world_part_pose(w, p->mod, p->index, pos, R);
+        for (int k = 0; k < 3; k++) {
+            now[k] += m * pos[k];
+            ref[k] += m * w->pos_ref[i][k];
+        }
+        mass += m;
+    }
+    for (int k = 0; k < 3; k++)
+        now[k] /= mass, ref[k] /= mass;
+    return mass;
+}
+
+/* The robot's rotation since the build: the best fit (sh_fit) of the
+ * parts' positions, mass-weighted, plus their up axes weighted by
+ * PH_UP_WEIGHT m^2. The positions decide wherever they span the robot: a
+ * crawler's spinning hemispheres turn their own up axes all the way round
+ * (their mean points down 27 % of a 250-iteration run) but hardly move their
+ * centres. The up axes decide only the roll of a straight chain, about which
+ * positions say nothing. */
+#define PH_UP_WEIGHT 1e-4
+double ph_world_up_tilt(const ph_world *w)
+{
+    double c[3], c0[3], S[9] = {0};
+    ph_centres(w, c, c0);
+    for (int i = 0; i < w->n_part; i++) {
+        const ph_part *p = &w->part[i];
+        double m = mt_get(w->model->mod[p->mod].type)->part[p->index].mass, pos[3], R[9], up[3];
+        ph_world_part_pose(w, p->mod, p->index, pos, R);
+        sh_m3_mulv(up, R, w->up_ref[i]);
+        for (int r = 0; r < 3; r++)
+            for (int k = 0; k < 3; k++)
+                S[3 * r + k] += m * (w->pos_ref[i][r] - c0[r]) * (pos[k] - c[k]);
+        for (int k = 0; k < 3; k++)
+            S[3 + k] += PH_UP_WEIGHT * m * up[k]; /* reference up is (0, 1, 0) */
+    }
+    double Rfit[9], up[3];
+    sh_fit_rotation(S, Rfit);
+    sh_m3_mulv(up, Rfit, w->model->up);
+    return acos(sh_clamp(up[1], -1, 1));
 }
 
 int ph_world_glitches(const ph_world *w)

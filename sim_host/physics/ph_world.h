@@ -75,6 +75,12 @@ int ph_world_n_connections(const ph_world *w);
  * merged bodies. */
 double ph_world_max_latch_gap(const ph_world *w);
 
+/* Angle, rad, between the vertical and the robot's up axis (rb_model up,
+ * as built) turned by the robot's rotation since the build (the best fit
+ * of its parts' positions and up axes): 0 upright, pi upside down. Not the
+ * fallen test's mean up axis (ph_world_health). */
+double ph_world_up_tilt(const ph_world *w);
+
 /* PH_HEALTH_* bits for NaN, exploding velocities (a body faster than the
  * profile's explode_speed, or 10x that in rad/s, for PH_EXPLODE_HOLD s),
  * robot fallen over, ODE error. */

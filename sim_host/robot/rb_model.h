@@ -36,6 +36,20 @@ typedef struct {
     int line;
 } rb_link;
 
+/* The authors' own fall test of a robot (MTRANLearningSimulation.java:84-104):
+ * every `every` s, a sample where module `mod`'s part 0 is below `value` m
+ * (RB_FALL_BELOW) or its jME bank angle is above `value` rad
+ * (RB_FALL_BANK_ABOVE) counts one; the count is cumulative and the verdict
+ * is "fell" once it exceeds `more_than`. */
+typedef enum { RB_FALL_NONE, RB_FALL_BELOW, RB_FALL_BANK_ABOVE } rb_fall_kind;
+
+typedef struct {
+    rb_fall_kind kind;
+    int mod;
+    double value, every;
+    int more_than;
+} rb_falls;
+
 typedef struct {
     char file[256];
     char name[64];
@@ -43,6 +57,8 @@ typedef struct {
     rb_module mod[RB_MAX_MODULES];
     rb_link link[RB_MAX_MODULES * 4];
     double settle;      /* s the world holds the pose before time 0 */
+    double up[3];       /* the robot's up as built, unit (default world up) */
+    rb_falls falls;     /* kind RB_FALL_NONE: the robot file gives none */
     /* Shape polytopes in part frames, shared by all modules of a type. */
     mg_poly poly[MT_COUNT][MT_MAX_PARTS][MT_MAX_SHAPES];
 } rb_model;

@@ -175,22 +175,78 @@ static int rb_parse_link(sh_yaml *y, yaml_node_t *n, rb_model *m, sh_err *err)
     return 0;
 }
 
+/* up: [x, y, z], the robot's up axis as built; a robot built on its back
+ * says [0, -1, 0]. */
+static int rb_parse_up(sh_yaml *y, yaml_node_t *n, rb_model *m, sh_err *err)
+{
+    int count;
+    if (sh_yaml_nums(y, n, "up", 3, 3, m->up, &count, err))
+        return -1;
+    double len = sh_v3_norm(m->up);
+    if (!(len > 1e-9) || !isfinite(len))
+        return sh_err_set(err, y->file, sh_yaml_line(n), "up [%g, %g, %g] has no direction (fix: "
+                          "a non-zero vector, e.g. [0, 1, 0])", m->up[0], m->up[1], m->up[2]);
+    for (int k = 0; k < 3; k++)
+        m->up[k] /= len;
+    return 0;
+}
+
 static int rb_parse_params(sh_yaml *y, yaml_node_t *n, rb_model *m, sh_err *err)
 {
-    static const char *const keys[] = {"settle", NULL};
+    static const char *const keys[] = {"settle", "up", NULL};
     m->settle = 1.0;
+    sh_v3_set(m->up, 0, 1, 0);
     if (!n)
         return 0;
     if (sh_yaml_expect(y, n, YAML_MAPPING_NODE, "parameters", err) ||
         sh_yaml_keys(y, n, keys, "parameters", err))
         return -1;
-    yaml_node_t *s = sh_yaml_get(y, n, "settle");
+    yaml_node_t *s = sh_yaml_get(y, n, "settle"), *up = sh_yaml_get(y, n, "up");
     if (s && sh_yaml_num(y, s, "settle", &m->settle, err))
         return -1;
     if (s && (m->settle < 0 || m->settle > 60))
         return sh_err_set(err, y->file, sh_yaml_line(s),
                           "settle %g s is out of range (fix: 0 to 60 s)",
                           m->settle);
+    return up ? rb_parse_up(y, up, m, err) : 0;
+}
+
+/* falls: {module: NAME, below_m: H | bank_above_deg: A, every: S, more_than: N} */
+static int rb_parse_falls(sh_yaml *y, yaml_node_t *n, rb_model *m, sh_err *err)
+{
+    static const char *const keys[] = {"module", "below_m", "bank_above_deg", "every",
+                                       "more_than", NULL};
+    rb_falls *f = &m->falls;
+    *f = (rb_falls){RB_FALL_NONE, -1, 0, 0, 0};
+    if (!n)
+        return 0;
+    if (sh_yaml_expect(y, n, YAML_MAPPING_NODE, "falls", err) ||
+        sh_yaml_keys(y, n, keys, "falls", err))
+        return -1;
+    yaml_node_t *mn = sh_yaml_get(y, n, "module"), *below = sh_yaml_get(y, n, "below_m"),
+                *bank = sh_yaml_get(y, n, "bank_above_deg"), *every = sh_yaml_get(y, n, "every"),
+                *limit = sh_yaml_get(y, n, "more_than");
+    if (!mn || !every || !limit || !below == !bank)
+        return sh_err_set(err, y->file, sh_yaml_line(n), "falls needs module, every, more_than "
+                          "and one of below_m or bank_above_deg (fix: e.g. {module: o1, below_m: "
+                          "0.05, every: 0.5, more_than: 25})");
+    const char *name;
+    if (sh_yaml_str(y, mn, "falls module", &name, err) ||
+        sh_yaml_num(y, below ? below : bank, below ? "below_m" : "bank_above_deg", &f->value,
+                    err) ||
+        sh_yaml_num(y, every, "every", &f->every, err) ||
+        sh_yaml_int(y, limit, "more_than", &f->more_than, err))
+        return -1;
+    if ((f->mod = rb_model_find(m, name)) < 0)
+        return sh_err_set(err, y->file, sh_yaml_line(mn), "falls: unknown module '%s' (fix: use "
+                          "a name from the modules list)", name);
+    if (f->every <= 0 || f->every > 3600 || f->more_than < 0)
+        return sh_err_set(err, y->file, sh_yaml_line(n), "falls: every %g s or more_than %d is "
+                          "out of range (fix: every 0 to 3600 s, more_than >= 0)", f->every,
+                          f->more_than);
+    f->kind = below ? RB_FALL_BELOW : RB_FALL_BANK_ABOVE;
+    if (bank)
+        f->value *= SH_PI / 180;
     return 0;
 }
 
@@ -227,14 +283,15 @@ static int rb_parse_lists(sh_yaml *y, yaml_node_t *root, rb_model *m, sh_err *er
     for (int i = 0; i < nl; i++)
         if (rb_parse_link(y, sh_yaml_at(y, links, i), m, err))
             return -1;
-    return rb_parse_params(y, sh_yaml_get(y, root, "parameters"), m, err);
+    return rb_parse_params(y, sh_yaml_get(y, root, "parameters"), m, err) ||
+           rb_parse_falls(y, sh_yaml_get(y, root, "falls"), m, err);
 }
 
 int rb_parse(const char *file, rb_model *m, sh_err *err)
 {
     static const char *const keys[] = {"name", "description", "lattice",
                                        "modules", "connections", "parameters",
-                                       NULL};
+                                       "falls", NULL};
     sh_yaml y;
     if (sh_yaml_load(&y, file, err))
         return -1;
