@@ -84,3 +84,11 @@ $(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
 
 $(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
 	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<
+
+# The fall watch on real worlds; shares the physics tests' helpers.
+$(BUILD)/tests/test_falls: tests/cosim/test_falls.c tests/physics/tp_util.c $(CO_LIBA) \
+                           $(BUILD)/lib/libsimhost.a $(LCM_C_OBJ)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -o $@ $< tests/physics/tp_util.c $(CO_LIBA) \
+	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion

@@ -1,0 +1,167 @@
+/* The fall watch (cs_falls.h) on real worlds: the authors' test counts a
+ * scripted fall and its verdict comes after more_than samples; a rearing
+ * caterpillar and a resting mini walker are no fall; a crawler turned over
+ * onto its back is upside down, a standing one is not. */
+#include <criterion/criterion.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include "cs_falls.h"
+#include "ph_internal.h"
+#include "sh_math.h"
+#include "tp_util.h"
+
+static cs_bus *bus;
+static char log_path[64];
+
+static void open_bus(void)
+{
+    snprintf(log_path, sizeof log_path, "/tmp/cs-falls-%d.lcmlog", (int)getpid());
+    cs_links links = {0};
+    sh_err err;
+    bus = cs_bus_create(RB_MAX_MODULES, &links, 1, log_path, &err);
+    cr_assert_not_null(bus, "%s", err.msg);
+}
+
+static void close_bus(void)
+{
+    cs_bus_finish(bus, CS_LOG_DISCARD, NULL);
+}
+
+TestSuite(falls, .init = open_bus, .fini = close_bus);
+
+/* Steps the world `seconds` in communication steps of 0.01 s, watching;
+ * returns how many steps the authors' verdict became "fell" in. */
+static int watch(cs_falls *f, ph_world *w, double seconds, int64_t *now_us)
+{
+    int verdicts = 0, steps = (int)lround(seconds / 0.01);
+    int n = (int)lround(0.01 / ph_world_profile(w)->dt);
+    for (int s = 0; s < steps; s++) {
+        ph_world_step(w, n);
+        *now_us += 10000;
+        verdicts += cs_falls_watch(f, w, ph_world_health(w), bus, *now_us, 1);
+    }
+    return verdicts;
+}
+
+/* test_robots.c's tower (two M-TRAN modules stacked upright) with the
+ * authors' kind of test on its top module: it stands, counting nothing,
+ * then the lower module folds both joints and the tower collapses onto its
+ * side: module b's first block drops from 172 mm to 79 mm, below the
+ * test's 0.1 m, counted every 0.5 s, "fell" once after more than 3. On its side is not upside down. */
+Test(falls, authors_test_counts_a_scripted_fall)
+{
+    sh_err err;
+    rb_model *m = tp_load_text(
+        "name: tower\nmodules:\n"
+        "  - {name: a, type: mtran, pos: [0, 0, 0], rot: [[z, 90]]}\n"
+        "  - {name: b, type: mtran, pos: [0, 2, 0], rot: [[z, 90]]}\n"
+        "connections:\n  - [b.0, a.3]\n"
+        "falls: {module: b, below_m: 0.1, every: 0.5, more_than: 3}\n", &err, NULL, 0);
+    cr_assert_not_null(m, "%s", err.msg);
+    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    cs_falls f;
+    cs_falls_init(&f, m);
+    int64_t now = 0;
+    cr_expect_eq(watch(&f, w, 2.0, &now), 0);
+    double pos[3], R[9];
+    ph_world_part_pose(w, 1, 0, pos, R);
+    cr_log_info("tower standing: b's first block at %.1f mm", pos[1] * 1000);
+    cr_expect_eq(f.count, 0, "a standing tower counted %d", f.count);
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
+    ph_world_set_command(w, 0, 1, PH_MODE_POSITION, SH_PI / 2);
+    int verdicts = watch(&f, w, 6.0, &now);
+    ph_world_part_pose(w, 1, 0, pos, R);
+    cr_log_info("tower: b's first block at %.1f mm, counted %d, fell at %.2f s, tilt %.0f deg",
+                pos[1] * 1000, f.count, f.fell_us * 1e-6, ph_world_up_tilt(w) * 180 / SH_PI);
+    cr_assert(pos[1] < 0.1, "setup: the tower did not fall (%.3f m)", pos[1]);
+    cr_expect_eq(verdicts, 1, "the verdict comes once, not %d times", verdicts);
+    cr_expect(f.count > 3 && f.fell_us > 2000000, "count %d, fell at %lld us", f.count,
+              (long long)f.fell_us);
+    cr_expect(f.tilt_fell_us > 2000000, "the tilt test saw it too");
+    cr_expect_eq(f.episodes, 0, "a tower on its side is not upside down");
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
+
+/* test_robots.c's rearing caterpillar: its head block turned past 60 deg is
+ * no fall of any test: the caterpillar has no authors' test (the authors
+ * gave it none), and it is neither tilted nor upside down. */
+Test(falls, rearing_caterpillar_is_no_fall)
+{
+    rb_model *m = tp_load("robots/mtran-caterpillar.yaml");
+    cr_assert_eq(m->falls.kind, RB_FALL_NONE);
+    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    cs_falls f;
+    cs_falls_init(&f, m);
+    int64_t now = 0;
+    watch(&f, w, m->settle, &now);
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
+    watch(&f, w, 5.0, &now);
+    cr_log_info("caterpillar rearing: tilt %.1f deg, max %.1f deg", ph_world_up_tilt(w) * 180 / SH_PI,
+                f.max_tilt * 180 / SH_PI);
+    cr_expect_eq(f.count, 0);
+    cr_expect_eq(f.tilt_fell_us, -1, "tilt test fired at %lld us", (long long)f.tilt_fell_us);
+    cr_expect_eq(f.episodes, 0);
+    cr_expect(f.max_tilt < SH_PI / 6, "max tilt %.1f deg", f.max_tilt * 180 / SH_PI);
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
+
+/* The mini walker resting in its pose: the authors' test (x1's bank angle
+ * past 0) counts nothing. */
+Test(falls, resting_mini_walker_is_no_fall)
+{
+    rb_model *m = tp_load("robots/mtran-mini-walker.yaml");
+    cr_assert_eq(m->falls.kind, RB_FALL_BANK_ABOVE);
+    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    cs_falls f;
+    cs_falls_init(&f, m);
+    int64_t now = 0;
+    watch(&f, w, m->settle + 10, &now);
+    cr_expect_eq(f.count, 0, "counted %d", f.count);
+    cr_expect_eq(f.episodes, 0);
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
+
+/* Turns every body of the world 180 deg about the world x axis through
+ * the centre of mass, lifted so the robot lies on its back on the floor. */
+static void turn_over(ph_world *w)
+{
+    double c[3];
+    ph_world_com(w, c);
+    dMatrix3 flip;
+    dRFromAxisAndAngle(flip, 1, 0, 0, SH_PI);
+    for (int i = 0; i < w->n_body; i++) {
+        const dReal *p = dBodyGetPosition(w->body[i]), *R = dBodyGetRotation(w->body[i]);
+        dMatrix3 Rn;
+        dMultiply0_333(Rn, flip, R);
+        dBodySetRotation(w->body[i], Rn);
+        dBodySetPosition(w->body[i], p[0], 2 * c[1] - p[1] + 0.02, 2 * c[2] - p[2]);
+        dBodySetLinearVel(w->body[i], 0, 0, 0);
+        dBodySetAngularVel(w->body[i], 0, 0, 0);
+    }
+}
+
+Test(falls, crawler_turned_over_is_upside_down)
+{
+    rb_model *m = tp_load("robots/atron-crawler.yaml");
+    ph_world *w = tp_world(m, ph_profile_find("ussr"));
+    cs_falls f;
+    cs_falls_init(&f, m);
+    int64_t now = 0;
+    watch(&f, w, 5.0, &now);
+    cr_expect_eq(f.episodes, 0, "a standing crawler is upside down");
+    turn_over(w);
+    watch(&f, w, 5.0, &now);
+    cr_log_info("crawler turned over: tilt %.1f deg, %d episode(s)", ph_world_up_tilt(w) * 180 / SH_PI,
+                f.episodes);
+    cr_expect(ph_world_up_tilt(w) > 150 * SH_PI / 180);
+    cr_expect_eq(f.episodes, 1);
+    cr_expect(f.upside && now - f.upside_from_us > 4900000, "upside down for %lld us",
+              (long long)(now - f.upside_from_us));
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
