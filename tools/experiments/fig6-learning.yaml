@@ -4,9 +4,14 @@
 # {-30, 0, 30} deg (the FMU's defaults, paper IV-C).
 # Choices the paper leaves open:
 # - trial length 4800 iterations = 7200 s: the paper's "two hour trials".
-# - stop_on_fall: a robot that falls over ends its trial (outcome "fell"); the
-#   sweep runs trials until 10 have completed, and the fall-over rate is the
-#   fallen share of all trials it needed (paper: "censored away").
+# - stop_on_fall: authors: a trial ends as the authors' did, when the robot
+#   file's falls: test (MTRANLearningSimulation.java:84-104: walker o1 below
+#   5 cm, mini walker x1 banked past 0, sampled every 0.5 s) has counted more
+#   than 25 (outcome "fell"); the caterpillar has no test and never ends so.
+#   Our tilt test (mean up axis past 60 deg) watches too and is recorded
+#   (summary.json tilt_fell_at_s), not stopping. The sweep runs trials until
+#   10 have completed; the fall-over rate is the fallen share of all trials it
+#   needed (paper: "censored away"), for each test.
 # - initial poses: the robot files' (robots/README.md): mini walker ring
 #   (-45, +45) deg, walker ring (-30, +30) deg and legs 0, caterpillar 0,
 #   from the normalised offsets of the authors' M-TRAN code.
@@ -23,7 +28,7 @@ comm_step: 0.01
 iterations: 4800
 reward_distance: horizontal
 poses_every: 0
-stop_on_fall: true
+stop_on_fall: authors
 controller:
   alpha: 0.0333
   epsilon: 0.04

@@ -3,6 +3,7 @@
     run fig3 [fig4 ...] [--quick]   run what is missing, then results, figures, report
     report [--quick]                results, figures and report from the trials on disk
     bench                           sweep throughput with 1 and 2 workers
+    snapshot SOURCE                 keep today's numbers as results/previous.json
 """
 from __future__ import annotations
 
@@ -69,6 +70,12 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_snapshot(args) -> int:
+    from .compare import snapshot
+    print(f"snapshot: {snapshot(sp.results_root(), args.source)}")
+    return 0
+
+
 def whole_number(text: str) -> int:
     """argparse type of --workers and --trials: a whole number >= 1."""
     try:
@@ -92,12 +99,15 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
     b.add_argument("--trials", type=whole_number, default=8)
+    n = sub.add_parser("snapshot", help="keep today's numbers as results/previous.json, for the "
+                       "report after a rerun")
+    n.add_argument("source", help="what they are, e.g. 'results at commit 721fb90'")
     args = ap.parse_args(argv)
     try:
         if args.cmd == "bench":
             from .bench import main as bench_main
             return bench_main(args.trials)
-        return {"run": cmd_run, "report": cmd_report}[args.cmd](args)
+        return {"run": cmd_run, "report": cmd_report, "snapshot": cmd_snapshot}[args.cmd](args)
     except (sp.SpecError, TrialError) as exc:
         print(f"sweep: {exc}", file=sys.stderr)
         return 1

@@ -10,6 +10,12 @@ Definitions (also in results/REPORT.md):
 - divergence: after convergence, c(k) falls below 0.5 (half the legs lost:
   a major drop); one event per fall, counted again only after c(k) has come
   back to >= 0.85.
+- distance per iteration: velocity (cm/s) x T, the cm the centre of mass
+  moved in one iteration (the authors' logged reward, results/REPORT.md).
+- falls (Fig. 6): "tilt", our test (the mean up axis past 60 deg, any time
+  in the trial); "authors", the robot file's falls: test, the authors' own
+  (its verdict, more than 25 counted samples). Older records without the
+  fall watch count a trial ended as "fell" as a tilt fall, authors unknown.
 """
 from __future__ import annotations
 
@@ -21,7 +27,8 @@ import numpy as np
 CONVERGED, DIVERGED = 0.85, 0.5
 PAPER_FIT = (52.0, 182.0)             # s per module, s (paper V-B)
 PAPER_FALL = {"mtran-mini-walker": 0.23, "mtran-caterpillar": 0.08, "mtran-walker": 0.47}
-PAPER_MILLIPEDE3 = {"learning": 13.3, "blind": 9.9}   # cm/s (paper V-C)
+# The paper's "cm/sec" (V-C); most likely cm per 7-s iteration (REPORT.md, "Units")
+PAPER_MILLIPEDE3 = {"learning": 13.3, "blind": 9.9}
 FIT_MAX_MODULES = 60                  # the paper's fit interval: 4..24 legs
 
 
@@ -84,23 +91,47 @@ def _ms(xs) -> dict:
     return {"mean": mean, "std": std, "n": len(xs)}
 
 
+def tilt_fell(r: dict) -> bool:
+    if "tilt_fell_at_s" in r and r.get("stop_on_fall") is not None:
+        return r["tilt_fell_at_s"] is not None
+    return r["outcome"] == "fell"
+
+
+def _trial_row(r: dict) -> dict:
+    return {"trial": r["trial"], "seed": r["seed"], "outcome": r["outcome"],
+            "iterations": r["iterations"],
+            "final_velocity_cms": _r(final_velocity(r["velocity_mps"]), 4),
+            "tilt_fell": tilt_fell(r), "authors_fell": r.get("authors_fell"),
+            "authors_fall_count": r.get("authors_fall_count"),
+            "upside_down_s": r.get("upside_down_s")}
+
+
 def group_result(g, n_iter: int) -> dict:
     records, complete = g.selected()
     fin = [final_velocity(r["velocity_mps"]) for r in records if r["outcome"] == "completed"]
     mean, std = _mean_std(fin)
+    period = records[0]["period_s"] if records else None
     out = {
         "condition": g.cond.label, "robot": Path(g.robot).stem, "iterations": n_iter,
         "complete": complete, "trials_done": len(records),
         "trials_wanted": g.cond.until_completed or g.cond.trials, "dynamic": g.dynamic,
-        "trials": [{"trial": r["trial"], "seed": r["seed"], "outcome": r["outcome"],
-                    "iterations": r["iterations"],
-                    "final_velocity_cms": _r(final_velocity(r["velocity_mps"]), 4)} for r in records],
+        "trials": [_trial_row(r) for r in records],
         "final_velocity_cms": {"mean": mean, "std": std, "n": len(fin)},
+        "period_s": period,
+        "final_distance_cm_per_iteration": _per_iteration({"mean": mean, "std": std, "n": len(fin)}, period),
+        "upside_down_trials": sum((r.get("upside_down_s") or 0) > 0 for r in records),
         "series": series([r for r in records if r["outcome"] == "completed"], n_iter),
     }
     if g.sweep.analysis == "fig4":
         out.update(_legs(records))
     return out
+
+
+def _per_iteration(ms: dict, period: float | None) -> dict:
+    """A cm/s mean and sd as cm per iteration of T s."""
+    if ms.get("mean") is None or period is None:
+        return {"mean": None, "std": None, "n": ms.get("n", 0)}
+    return {"mean": _r(ms["mean"] * period, 4), "std": _r(ms["std"] * period, 4), "n": ms["n"]}
 
 
 def _legs(records: list[dict]) -> dict:
@@ -191,9 +222,10 @@ def _fig5(groups, objs, sweep) -> dict:
     """Final velocities, and how many learning trials ended clearly above
     random movement (final velocity > random mean + 2 sd): the paper's "all
     the 40 experimental trials converged to good performing gaits"."""
-    out, good = {}, {}
+    out, per_it, good = {}, {}, {}
     for g in groups:
         out.setdefault(g["robot"], {})[g["condition"]] = g["final_velocity_cms"]
+        per_it.setdefault(g["robot"], {})[g["condition"]] = g["final_distance_cm_per_iteration"]
     for robot, c in out.items():
         rnd = c.get("random") or {}
         lrn = next((g for g in groups if g["robot"] == robot and g["condition"] == "learning"), None)
@@ -201,17 +233,32 @@ def _fig5(groups, objs, sweep) -> dict:
             bar = rnd["mean"] + 2 * rnd["std"]
             fins = [t["final_velocity_cms"] for t in lrn["trials"] if t["outcome"] == "completed"]
             good[robot] = {"above": sum(f > bar for f in fins), "of": len(fins), "threshold_cms": _r(bar, 4)}
-    return {"final_velocity_cms": out, "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good}
+    return {"final_velocity_cms": out, "final_distance_cm_per_iteration": per_it,
+            "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good}
+
+
+def _rate(n: int, of: int):
+    return _r(n / of, 4) if of else None
 
 
 def _fig6(groups, objs, sweep) -> dict:
+    """Per robot and condition: trials ended by a fall (fall_rate, of all
+    trials run), and each fall test's rate over those trials."""
     out = {}
     for g in groups:
-        outcomes = [t["outcome"] for t in g["trials"]]
+        trials = g["trials"]
+        outcomes = [t["outcome"] for t in trials]
+        n_tilt = sum(t["tilt_fell"] for t in trials)
+        known = [t for t in trials if t["authors_fell"] is not None]
+        n_auth = sum(t["authors_fell"] for t in known)
         row = {"trials_run": len(outcomes), "completed": outcomes.count("completed"),
                "fell": outcomes.count("fell"), "physics_failure": outcomes.count("physics_failure"),
-               "fall_rate": _r(outcomes.count("fell") / len(outcomes), 4) if outcomes else None,
-               "final_velocity_cms": g["final_velocity_cms"]}
+               "fall_rate": _rate(outcomes.count("fell"), len(outcomes)),
+               "tilt_fell": n_tilt, "fall_rate_tilt": _rate(n_tilt, len(trials)),
+               "authors_fell": n_auth if known else None, "authors_known": len(known),
+               "fall_rate_authors": _rate(n_auth, len(known)),
+               "final_velocity_cms": g["final_velocity_cms"],
+               "final_distance_cm_per_iteration": g["final_distance_cm_per_iteration"]}
         if g["condition"] == "learning":
             row["paper_fall_rate"] = PAPER_FALL.get(g["robot"])
         out.setdefault(g["robot"], {})[g["condition"]] = row

@@ -28,6 +28,18 @@ def _curve(ax, g: dict, label=None):
                 capsize=0, label=f"{label or name} (n={s['n']})")
 
 
+def _per_iteration_axis(ax, groups: list):
+    """A right-hand axis in cm per iteration (velocity x T): the unit the
+    authors' reward and logs most likely had (results/REPORT.md, "Units")."""
+    periods = {g.get("period_s") or (round(g["series"]["t_min"][0] * 60 / g["series"]["window"], 2)
+                                     if g["series"]["n"] else None) for g in groups} - {None}
+    if len(periods) != 1:
+        return
+    T = periods.pop()
+    sec = ax.secondary_yaxis("right", functions=(lambda v: v * T, lambda d: d / T))
+    sec.set_ylabel(f"distance per iteration (cm, T = {T:g} s)")
+
+
 def fig3(res: dict):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     for g in res["groups"]:
@@ -39,6 +51,7 @@ def fig3(res: dict):
     ax.set(xlabel="time (min)", ylabel="velocity (cm/s)",
            title=_title(res, "Fig. 3: crawler -> quadruped, fault, reactivation"))
     ax.set_ylim(bottom=0)
+    _per_iteration_axis(ax, res["groups"])
     ax.legend(loc="lower right", fontsize=8)
     ax.title.set_fontsize(9)
     return fig
@@ -84,15 +97,33 @@ def fig4b(res: dict):
     return fig
 
 
+def _falls(res: dict, robot: str) -> str:
+    """Fig. 6: the fall rates of the robot's learning trials, both tests."""
+    lr = (res["metrics"].get("robots", {}).get(robot) or {}).get("learning")
+    if not lr:
+        return ""
+    pct = lambda r: "-" if r is None else f"{100 * r:.0f} %"  # noqa: E731
+    text = f"fell (ended the trial) {pct(lr.get('fall_rate'))} of {lr['trials_run']}"
+    if lr.get("fall_rate_tilt") is not None:
+        text += f"; tilt test {pct(lr['fall_rate_tilt'])}"
+    if lr.get("authors_known"):
+        text += f"; authors' test {pct(lr.get('fall_rate_authors'))}"
+    if lr.get("paper_fall_rate") is not None:
+        text += f"; paper {pct(lr['paper_fall_rate'])}"
+    return f"  [learning: {text}]"
+
+
 def _per_robot(res: dict, text: str):
     robots = list(dict.fromkeys(g["robot"] for g in res["groups"]))
     fig, axes = plt.subplots(len(robots), 1, figsize=(8, 3 * len(robots)), squeeze=False)
     for ax, robot in zip(axes[:, 0], robots):
-        for g in res["groups"]:
-            if g["robot"] == robot:
-                _curve(ax, g)
-        ax.set(ylabel="velocity (cm/s)", title=robot)
+        mine = [g for g in res["groups"] if g["robot"] == robot]
+        for g in mine:
+            _curve(ax, g)
+        ax.set(ylabel="velocity (cm/s)")
+        ax.set_title(robot + _falls(res, robot), fontsize=8)
         ax.set_ylim(bottom=0)
+        _per_iteration_axis(ax, mine)
         ax.legend(fontsize=7, loc="lower right")
     axes[-1, 0].set_xlabel("time (min)")
     fig.suptitle(_title(res, text), fontsize=9)

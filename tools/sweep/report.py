@@ -21,10 +21,13 @@ CHOICES = """\
 | Fig. 4 convergence | first iteration with >= 85 % of legs contributing | paper V-B |
 | Fig. 4 divergence | after convergence, contributing legs fall below 50 %; counted again only after returning to 85 % | "a major drop": half the legs lost |
 | Fig. 5 trial length | 520 iterations (3640 s) | "typically learned within one hour"; the authors' 7 x 520 s runs |
-| Fig. 5 blind random search | best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper; the basic strategy's exploration rate |
+| Fig. 5 blind random search | **ours**: best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper, none in the authors' code (below); the basic strategy's exploration rate |
+| units | every velocity in cm/s and cm per iteration (x T) | the paper's "cm/sec" is most likely the authors' distance per iteration ("Units" below) |
 | Fig. 5/6 velocity after learning | mean over the last 10 % of iterations | the paper gives no window |
-| Fig. 6 trial length, falls | 4800 iterations (7200 s); a fall ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
-| Fig. 6 fall | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose | the paper gives no test; a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
+| Fig. 6 trial length, falls | 4800 iterations (7200 s); the authors' fall test ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
+| Fig. 6 fall, the authors' test | walker: module o1 (ID 6) below 5 cm; mini walker: x1 (ID 0) banked past 0; sampled every 0.5 s; fallen after more than 25 counts; caterpillar: none (robot files, `falls:`) | `MTRANLearningSimulation.java:84-104` |
+| Fig. 6 fall, our tilt test | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose; recorded, not ending the trial | a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
+| upside down (every robot) | the robot's best-fit rotation since the build turns its up axis past 120 deg for 3 s; time and episodes recorded, never ending a trial | sim_host/cosim/README.md, "Falls" |
 | M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | softens the walkers' closed rings: fewer solver glitches (sim_host/README.md, "Closed loops") |
 | exploding | a body over 20 m/s or 200 rad/s for 0.05 s; shorter spikes are counted glitches | ODE's exact solver spins an M-TRAN block for a step or two and recovers (sim_host/README.md, "Solver glitches") |
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
@@ -88,35 +91,39 @@ def _status(res: dict) -> str:
 
 
 def _groups_table(res: dict) -> list[str]:
-    out = ["| condition | robot | trials done / wanted | outcomes | final velocity (cm/s) |", "|---|---|---|---|---|"]
+    out = ["| condition | robot | trials done / wanted | outcomes | final velocity (cm/s) | per iteration (cm) | "
+           "trials upside down |", "|---|---|---|---|---|---|---|"]
     for g in res["groups"]:
         oc = {}
         for t in g["trials"]:
             oc[t["outcome"]] = oc.get(t["outcome"], 0) + 1
         wanted = f"{g['trials_wanted']} completed" if g["dynamic"] else str(g["trials_wanted"])
         out.append(f"| {g['condition']} | {g['robot']} | {g['trials_done']} / {wanted} | "
-                   f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} |")
+                   f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} | "
+                   f"{_ms(g.get('final_distance_cm_per_iteration'), 1)} | {g.get('upside_down_trials', 'not recorded')} |")
     return out
 
 
-def _fig3(res):
-    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
-    ph = {p["phase"]: p for p in res["metrics"]["phases"]}
+def _phases(res):
+    return {p["phase"]: p for p in res["metrics"]["phases"]}
 
-    def late(name, c="learning"):
-        return ph.get(name, {}).get(c, {}).get("late_cms", {})
 
-    def early(name, c="learning"):
-        return ph.get(name, {}).get(c, {}).get("early_cms", {})
-    for name in ph:
-        rows.append(f"| learning, end of {name} phase (last 20 %), cm/s | not stated | {_ms(late(name), 2)} | - |")
-        rows.append(f"| random, end of {name} phase, cm/s | not stated | {_ms(late(name, 'random'), 2)} | - |")
+def _phase(res, name, c="learning", when="late_cms"):
+    return _phases(res).get(name, {}).get(c, {}).get(when, {})
+
+
+def fig3_claims(res) -> list[tuple[str, str, str, dict, dict]]:
+    """The paper's qualitative points on Fig. 3 (V-A) as (text, paper, got,
+    a, b): got is "yes" when mean a < mean b."""
+    ph = _phases(res)
+    out = []
 
     def claim(text, a, b, paper="yes"):
         ok = a.get("mean") is not None and b.get("mean") is not None
         got = ("yes" if a["mean"] < b["mean"] else "no") if ok else "-"
-        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)}) | "
-                    f"{'same' if got == paper else 'differs' if ok else '-'} |")
+        out.append((text, paper, got, a, b))
+    early = lambda n: _phase(res, n, when="early_cms")  # noqa: E731
+    late = lambda n, c="learning": _phase(res, n, c)  # noqa: E731
     if {"crawler", "quadruped"} <= ph.keys():
         claim("velocity drops after self-reconfiguration (first 10 % of quadruped < end of crawler)",
               early("quadruped"), late("crawler"))
@@ -130,6 +137,21 @@ def _fig3(res):
         claim("velocity rises again after reactivation", late("fault"), late("reactivated"))
     for name in ph:
         claim(f"learning beats random movement, end of {name}", late(name, "random"), late(name))
+    return out
+
+
+def _fig3(res):
+    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
+    T = res["groups"][0].get("period_s") if res["groups"] else None
+    for name in _phases(res):
+        for c in ("learning", "random"):
+            ms = _phase(res, name, c)
+            per_it = f" = {_ms({k: v * T if v is not None else None for k, v in ms.items() if k != 'n'}, 1)} cm per iteration" \
+                if T and ms.get("mean") is not None else ""
+            rows.append(f"| {c}, end of {name} phase (last 20 %) | not stated | {_ms(ms, 2)} cm/s{per_it} | - |")
+    for text, paper, got, a, b in fig3_claims(res):
+        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)} cm/s) | "
+                    f"{'same' if got == paper else 'differs' if got != '-' else '-'} |")
     return rows
 
 
@@ -153,34 +175,48 @@ def _fig4(res):
 
 
 def _fig5(res):
-    fv = res["metrics"]["final_velocity_cms"]
-    rows = ["| robot | learning (cm/s) | random | blind random search | paper |", "|---|---|---|---|---|"]
+    m = res["metrics"]
+    fv, per_it = m["final_velocity_cms"], m.get("final_distance_cm_per_iteration", {})
+    rows = ["| robot | learning, cm/s (cm per iteration) | random | blind random search (ours) | paper |",
+            "|---|---|---|---|---|"]
     for robot, c in fv.items():
-        paper = "learning 13.3, blind 9.9" if robot == "atron-millipede3" else "not stated (better than random)"
-        rows.append(f"| {robot} | {_ms(c.get('learning'), 2)} | {_ms(c.get('random'), 2)} | {_ms(c.get('blind'), 2)} | {paper} |")
-    good = res["metrics"].get("learning_above_random", {})
+        paper = ("learning 13.3, blind 9.9 \"cm/sec\" (most likely cm per iteration)"
+                 if robot == "atron-millipede3" else "not stated (better than random)")
+        cells = [f"{_ms(c.get(k), 2)} ({_ms(per_it.get(robot, {}).get(k), 1)})" for k in ("learning", "random", "blind")]
+        rows.append(f"| {robot} | {' | '.join(cells)} | {paper} |")
+    good = m.get("learning_above_random", {})
     total = [sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())]
     each = ", ".join(f"{r}: {v['above']}/{v['of']}" for r, v in good.items())
     rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
              f"| learning trials ending above random movement (mean + 2 sd) | 40 of 40 | {total[0]} of {total[1]} "
              f"({each}) | {total[0] - total[1]} |"]
-    m3 = fv.get("atron-millipede3", {})
     for cond, paper in (("learning", 13.3), ("blind", 9.9)):
-        got = (m3.get(cond) or {}).get("mean")
-        rows.append(f"| millipede-3, {cond}, cm/s | {paper} | {_fmt(got, 2)} | {_diff(got, paper, 2)} |")
+        got = ((per_it.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        v = ((fv.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        name = cond if cond == "learning" else "blind random search (ours)"
+        rows.append(f"| millipede-3, {name}, cm per 7-s iteration (hypothesis: the paper's \"cm/sec\") | {paper} | "
+                    f"{_fmt(got, 1)} | {_diff(got, paper, 1)} |")
+        rows.append(f"| millipede-3, {name}, cm/s (the paper's unit taken literally) | {paper} | {_fmt(v, 2)} | "
+                    f"{_diff(v, paper, 2)} |")
     return rows
 
 
+def _pct(rate):
+    return "-" if rate is None else f"{rate * 100:.0f} %"
+
+
 def _fig6(res):
-    rows = ["| robot | fall-over rate, paper | measured (fell / trials run) | difference | learning (cm/s) | random (cm/s) |",
-            "|---|---|---|---|---|---|"]
+    rows = ["| robot | fall-over rate, paper | ended by a fall (fell / trials run) | tilt test | authors' test | "
+            "learning, cm/s (cm per 1.5-s iteration) | random |",
+            "|---|---|---|---|---|---|---|"]
     for robot, c in res["metrics"]["robots"].items():
-        lr = c.get("learning", {})
-        rate, paper = lr.get("fall_rate"), lr.get("paper_fall_rate")
-        rows.append(f"| {robot} | {_fmt(paper and paper * 100, 0)} % | {_fmt(rate and rate * 100, 0)} % "
-                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | "
-                    f"{_diff(rate and rate * 100, paper and paper * 100, 0)} points | "
-                    f"{_ms(lr.get('final_velocity_cms'), 2)} | {_ms((c.get('random') or {}).get('final_velocity_cms'), 2)} |")
+        lr, rn = c.get("learning", {}), c.get("random") or {}
+        auth = (f"{_pct(lr.get('fall_rate_authors'))} ({lr.get('authors_fell')} / {lr.get('authors_known')})"
+                if lr.get("authors_known") else "not recorded" if robot != "mtran-caterpillar" else "none (the authors' code has none)")
+        rows.append(f"| {robot} | {_pct(lr.get('paper_fall_rate'))} | {_pct(lr.get('fall_rate'))} "
+                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | {_pct(lr.get('fall_rate_tilt'))} | {auth} | "
+                    f"{_ms(lr.get('final_velocity_cms'), 2)} ({_ms(lr.get('final_distance_cm_per_iteration'), 1)}) | "
+                    f"{_ms(rn.get('final_velocity_cms'), 2)} ({_ms(rn.get('final_distance_cm_per_iteration'), 1)}) |")
     return rows
 
 
@@ -261,6 +297,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    from .compare import blind_note, table, units  # compare imports this module
+    out += units(root, quick) + [blind_note(), ""] + table(root, quick)
     if not quick:
         out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
     out += ["## Choices where the paper is silent", "", CHOICES]

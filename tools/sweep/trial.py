@@ -96,6 +96,10 @@ def run_trial(task: dict) -> dict:
     return rec
 
 
+FALL_KEYS = ("stop_on_fall", "authors_fall_count", "authors_fell", "tilt_fell_at_s", "upside_down_s",
+             "upside_down_episodes")
+
+
 def _record(task: dict, summary: dict) -> dict:
     if summary["seed"] != task["seed"]:
         raise TrialError(f"{task['id']}: summary seed {summary['seed']} is not the task's {task['seed']}")
@@ -106,6 +110,8 @@ def _record(task: dict, summary: dict) -> dict:
         "outcome": summary["outcome"], "iterations": summary["iterations"],
         "period_s": summary["period_s"], "failed_modules": summary["failed_modules"],
         "velocity_mps": summary["velocity_mps"],
+        # the fall watch (sim_host/cosim/cs_falls.h); absent from older summaries
+        **{k: summary.get(k) for k in FALL_KEYS},
     }
 
 

@@ -1,0 +1,74 @@
+"""The report's units and paper/previous/new table (tools/sweep/compare.py),
+and Fig. 6's two fall rates (tools/sweep/analysis.py)."""
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "tools"))
+from sweep import analysis, compare, report  # noqa: E402
+
+
+def _root(tmp_path):
+    for name in report.NAMES:
+        (tmp_path / name).mkdir()
+        shutil.copy(ROOT / "results" / name / "results.json", tmp_path / name)
+    shutil.copy(ROOT / "results" / "previous.json", tmp_path)
+    return tmp_path
+
+
+def test_previous_json_holds_the_committed_results(tmp_path):
+    """results/previous.json is what `sweep snapshot` makes of the results
+    it names (until the rerun replaces them, the committed ones)."""
+    prev = json.loads((ROOT / "results" / "previous.json").read_text())
+    if "721fb90" not in prev["source"]:
+        return  # after the rerun: the snapshot is of older results
+    assert prev["numbers"] == compare.numbers(_root(tmp_path))
+
+
+def test_report_compares_the_papers_numbers_with_previous_and_new(tmp_path, monkeypatch):
+    root = _root(tmp_path)
+    monkeypatch.setattr(report, "estimate", lambda root, workers: ["(no estimate in this test)"])
+    text = report.write(root, quick=False).read_text()
+    assert "## Units: what the paper's \"cm/sec\" most likely is" in text
+    assert "`skills/SkillQ.java:190-191`" in text and "`SkillLearner.java:179-183`" in text
+    m3 = json.loads((root / "fig5" / "results.json").read_text())["metrics"]["final_velocity_cms"][
+        "atron-millipede3"]["learning"]["mean"]
+    value = f"{m3:.2f} cm/s = {m3 * 7:.1f} cm per iteration"
+    assert f"| Fig. 5: millipede-3, learning (paper \"13.3 cm/sec\") | 13.3 | {value} | {value} |" in text
+    assert "| Fig. 6: mtran-walker falls over while learning | 47 % |" in text
+    assert "blind random search (ours" in text
+
+
+def _group(robot, condition, trials):
+    return {"robot": robot, "condition": condition, "trials": trials,
+            "final_velocity_cms": {"mean": 2.0, "std": 0.5, "n": 2},
+            "final_distance_cm_per_iteration": {"mean": 3.0, "std": 0.75, "n": 2}}
+
+
+def _trial(outcome, tilt, authors):
+    return {"outcome": outcome, "tilt_fell": tilt, "authors_fell": authors}
+
+
+def test_fig6_gives_both_fall_rates():
+    walker = _group("mtran-walker", "learning", [_trial("fell", True, True), _trial("completed", True, False),
+                                                  _trial("completed", False, False), _trial("completed", False, False)])
+    old = _group("mtran-mini-walker", "learning", [_trial("fell", True, None), _trial("completed", False, None)])
+    cat = _group("mtran-caterpillar", "learning", [_trial("completed", False, None)])
+    robots = analysis._fig6([walker, old, cat], None, None)["robots"]
+    w = robots["mtran-walker"]["learning"]
+    assert (w["fall_rate"], w["fall_rate_tilt"], w["fall_rate_authors"], w["paper_fall_rate"]) == (0.25, 0.5, 0.25, 0.47)
+    o = robots["mtran-mini-walker"]["learning"]
+    assert o["fall_rate_tilt"] == 0.5 and o["fall_rate_authors"] is None and o["authors_known"] == 0
+    assert robots["mtran-caterpillar"]["learning"]["fall_rate_authors"] is None
+
+
+def test_older_records_count_an_ended_trial_as_a_tilt_fall():
+    assert analysis.tilt_fell({"outcome": "fell"}) is True
+    assert analysis.tilt_fell({"outcome": "completed"}) is False
+    new = {"outcome": "completed", "stop_on_fall": "authors", "tilt_fell_at_s": 12.5}
+    assert analysis.tilt_fell(new) is True
+    assert analysis.tilt_fell({**new, "tilt_fell_at_s": None}) is False
