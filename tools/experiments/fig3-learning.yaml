@@ -1,12 +1,19 @@
 # Paper V-A, Fig. 3: the ATRON crawler learns (Algorithm 1, Table I: alpha 0.1,
 # 1 - epsilon 0.8, T 7 s), self-reconfigures into the quadruped at iteration
-# 250, a leg-carrying module stops in a non-home position at 500, is
+# 250, a leg module stops in a non-home position at 500, is
 # reactivated at 750; the trial ends at 1000 (paper V-A).
 # Choices the paper leaves open:
-# - faulty module: x3 (module ID 2, the hip of leg y3), as in the authors'
-#   SRFAULT code (ussr-models.md section 4: "Module ID 2 fails").
-# - its non-home position: 90 deg, a quarter turn, the farthest a swinging hip
-#   can be from home without being home again after half a turn.
+# - faulty module: y3, a leg. The paper (V-A) stops "a leg module in a
+#   non-home position" and on reactivation the robot "learns again to use its
+#   leg"; in Fig. 1(b)'s quadruped (robots/atron-quadruped.yaml) the legs are
+#   y1-y4 and x1-x4 the body. The authors' SRFAULT code fails module ID 2,
+#   which in WALKER1 order is x3, a body module (ussr-models.md section 7);
+#   y3 is the leg x3 carries: the paper's kind of module at the authors'
+#   place. (Until issue 12 this was x3 itself, which made our quadruped
+#   faster.) Measured, 2 seeds per leg: with y3 or y2 held the quadruped can
+#   turn over onto its back (summary.json upside_down_s); y1, y4 did not.
+# - its non-home position: 90 deg, a quarter turn, the farthest a turning
+#   module can be from home without being home again after half a turn.
 # - reconfiguration: the world is rebuilt as robots/atron-quadruped.yaml with
 #   every controller kept (sim_host/cosim/README.md; the motion is not
 #   simulated).
@@ -27,5 +34,5 @@ controller:
   strategy: 0
 events:
   - {iteration: 250, reconfigure: robots/atron-quadruped.yaml}
-  - {iteration: 500, fault: x3, angle_deg: 90}
-  - {iteration: 750, reactivate: x3}
+  - {iteration: 500, fault: y3, angle_deg: 90}
+  - {iteration: 750, reactivate: y3}

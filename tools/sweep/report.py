@@ -14,7 +14,7 @@ NAMES = ["fig3", "fig4", "fig5", "fig6"]
 CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
-| Fig. 3 faulty module and its position | x3 (ID 2) held at 90 deg | the authors' SRFAULT code fails module ID 2; a quarter turn is far from home |
+| Fig. 3 faulty module and its position | leg y3 held at 90 deg | the paper stops "a leg module"; the authors' SRFAULT code fails ID 2, in WALKER1 order x3, the body module that carries y3; a quarter turn is far from home (tools/experiments/fig3-learning.yaml) |
 | Fig. 3 self-reconfiguration | world rebuilt as `robots/atron-quadruped.yaml`, controllers kept | the authors' script forms no new connection in simulation (robots/README.md) |
 | Fig. 4 trial length | 1030 iterations (7210 s) | the authors' older ATRON runs (7 x 1030 s); 1.5 x the paper fit's 4862 s for 90 modules |
 | Fig. 4 contributing leg | its greedy action (unique largest Q) is the rotation of the best-known gait for its side, for the better of the two walking directions | the paper's "learned to contribute"; the played action also carries 20 % exploration |
