@@ -10,8 +10,10 @@
 #   which in WALKER1 order is x3, a body module (ussr-models.md section 7);
 #   y3 is the leg x3 carries: the paper's kind of module at the authors'
 #   place. (Until issue 12 this was x3 itself, which made our quadruped
-#   faster.) Measured, 2 seeds per leg: with y3 or y2 held the quadruped can
-#   turn over onto its back (summary.json upside_down_s); y1, y4 did not.
+#   faster.) Measured (this file, seeds 1-4; the other legs with the two
+#   events' module changed, seeds 1-2): with y3 held the quadruped turned
+#   over onto its back in 2 of 4 trials (summary.json upside_down_s), with y2
+#   in 2 of 2, with y1 and y4 in none.
 # - its non-home position: 90 deg, a quarter turn, the farthest a turning
 #   module can be from home without being home again after half a turn.
 # - reconfiguration: the world is rebuilt as robots/atron-quadruped.yaml with
