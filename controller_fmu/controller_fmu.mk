@@ -4,7 +4,8 @@
 # zipped into $(BUILD)/fmus/<id>.fmu.
 
 CF := controller_fmu
-LEARNER_SRC := $(addprefix $(CF)/learner/,gl_rng.c gl_learner.c gl_gait_table.c gl_atron_actions.c gl_iteration.c)
+LEARNER_SRC := $(addprefix $(CF)/learner/,gl_rng.c gl_learner.c gl_gait_table.c gl_atron_actions.c gl_iteration.c \
+                 gl_cpg.c gl_climb.c)
 LEARNER_HDR := $(wildcard $(CF)/learner/*.h)
 FMI_SRC     := $(CF)/fmi/fmi2_functions.c $(CF)/fmi/fmu_variables.c
 FMI_HDR     := $(CF)/fmi/fmu_model.h $(CF)/models/model_common.h
