@@ -13,7 +13,7 @@ CORE_CFLAGS  = $(ALL_CFLAGS) -Wpedantic -I$(CF)/learner -I$(CF)/fmi -I$(CF)/mode
 # fmpy ships the FMI 2.0 headers; found lazily, once the venv exists.
 FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
 
-FMU_IDS := atron_basic atron_gait_table mtran_gait_table
+FMU_IDS := atron_basic atron_gait_table mtran_gait_table atron_cpg_limited atron_cpg_continuous mtran_cpg
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
 
 MODEL_SRC_atron_basic      := $(CF)/models/atron_basic/atron_basic.c
@@ -22,6 +22,9 @@ MODEL_SRC_atron_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_atron_gait_table := $(CF)/models/atron_gait_table/config.h
 MODEL_SRC_mtran_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_mtran_gait_table := $(CF)/models/mtran_gait_table/config.h
+# The CPG family (issue 18): one model, a config per module type.
+$(foreach f,atron_cpg_limited atron_cpg_continuous mtran_cpg,\
+  $(eval MODEL_SRC_$(f) := $(CF)/models/cpg/cpg.c)$(eval MODEL_CFG_$(f) := $(CF)/models/$(f)/config.h))
 # A controller that fails on purpose, for the host's tests (not shipped).
 TEST_FMU_IDS := fault_injector
 TEST_FMUS    := $(TEST_FMU_IDS:%=$(BUILD)/test-fmus/%.fmu)

@@ -44,6 +44,7 @@ int gl_cpg_config_check(const gl_cpg_config *cfg, const char **field)
            : !(cfg->frequency > 0)                                  ? "frequency"
            : !(cfg->coupling >= 0)                                  ? "coupling"
            : !(cfg->window > 0)                                     ? "window"
+           : cfg->every < 1                                         ? "phase_every"
                                                                     : NULL;
     for (uint8_t k = 0; !*field && k < cfg->actuators; k++)
         if (!(cfg->lo[k] < cfg->hi[k]))
@@ -53,7 +54,7 @@ int gl_cpg_config_check(const gl_cpg_config *cfg, const char **field)
 
 void gl_cpg_init(gl_cpg *c, gl_real phi0, gl_real detune)
 {
-    *c = (gl_cpg){.phi = gl_wrap_phase(phi0), .detune = detune, .first = 1};
+    *c = (gl_cpg){.phi = gl_wrap_phase(phi0), .detune = detune};
     for (int i = 0; i < GL_MAX_CONNECTORS; i++)
         c->heard_at[i] = c->last_heard[i] = -1;
 }
@@ -96,7 +97,7 @@ int32_t gl_cpg_message(gl_cpg *c, const gl_cpg_config *cfg, gl_real now, unsigne
         return 0;
     if (sync)
         return sync;
-    if (c->first || fresh(c->last_heard[con], cfg, now))
+    if (c->steps == 0 || (c->steps % cfg->every == 0 && fresh(c->last_heard[con], cfg, now)))
         return GL_MSG(GL_MSG_PHASE, gl_phase_encode(c->phi));
     return 0;
 }

@@ -20,8 +20,9 @@
  * gait emerges from neighbour-to-neighbour messages.
  *
  * Messages: a PHASE word (type GL_MSG_PHASE, 24-bit payload phi / 2 pi *
- * 2^24) goes every step on every connector heard from within the window,
- * and on all connectors in the module's first step, so free connectors are
+ * 2^24) goes every `every` steps (default every step) on every connector
+ * heard from within the window, and on all connectors in the module's
+ * first step, so free connectors are
  * not flooded; the iteration clock's SYNC words (sent on all connectors)
  * take precedence in their step and refresh which links are alive. */
 #ifndef GL_CPG_H
@@ -41,6 +42,7 @@ typedef struct {
     gl_real frequency;              /* Hz, the same on every module */
     gl_real coupling;               /* K, rad/s */
     gl_real window;                 /* s a received phase stays usable */
+    uint16_t every;                 /* PHASE words every this many steps, >= 1 */
     gl_real lo[GL_MAX_ACTUATORS];   /* command limits per actuator */
     gl_real hi[GL_MAX_ACTUATORS];
 } gl_cpg_config;
@@ -56,7 +58,7 @@ typedef struct {
     gl_real heard_phi[GL_MAX_CONNECTORS];     /* last phase received */
     gl_real heard_at[GL_MAX_CONNECTORS];      /* when; < 0: never */
     gl_real last_heard[GL_MAX_CONNECTORS];    /* any word, for link liveness */
-    uint8_t first;                            /* 1 until the first message goes out */
+    uint32_t steps;                           /* steps whose words went out */
 } gl_cpg;
 
 int  gl_cpg_config_check(const gl_cpg_config *cfg, const char **field);
@@ -69,7 +71,7 @@ void gl_cpg_advance(gl_cpg *c, const gl_cpg_config *cfg, gl_real now, gl_real h)
  * word (0 if none), which takes precedence. */
 int32_t gl_cpg_message(gl_cpg *c, const gl_cpg_config *cfg, gl_real now, unsigned con, int32_t sync);
 /* Call once after all words of a step were taken. */
-static inline void gl_cpg_sent(gl_cpg *c) { c->first = 0; }
+static inline void gl_cpg_sent(gl_cpg *c) { c->steps++; }
 
 /* Amplitude >= 0 and offset clipped so that offset +- amplitude stays in
  * [lo, hi] of actuator k. */

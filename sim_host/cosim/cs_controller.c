@@ -129,8 +129,26 @@ static int get_param_int(cs_controller *c, const fi_fmu *f, const char *name, in
     return 0;
 }
 
-/* What goes into the LEARNER log: the action and Q (basic), or the used
- * entries and their estimates (gait tables). */
+/* The CPG family (no `rows`): its last keep/revert decision as the one
+ * choice; the oscillator parameters played and the reference phase as q. */
+static int bind_cpg_state(cs_controller *c, const fi_fmu *f, sh_err *err)
+{
+    char name[40];
+    c->n_choice = 1;
+    c->n_q = 0;
+    if (vr_of(f, "kept", FI_INTEGER, "output", &c->vr_choice[0], err))
+        return -1;
+    for (int k = 0; k < c->n_act; k++)
+        for (int p = 0; p < 3; p++) {
+            snprintf(name, sizeof name, "param[%d,%d]", k + 1, p + 1);
+            if (vr_of(f, name, FI_REAL, "local", &c->vr_q[c->n_q++], err))
+                return -1;
+        }
+    return vr_of(f, "phase", FI_REAL, "output", &c->vr_q[c->n_q++], err);
+}
+
+/* What goes into the LEARNER log: the action and Q (basic), the used
+ * entries and their estimates (gait tables), or the CPG's parameters. */
 static int bind_state(cs_controller *c, const fi_fmu *f, sh_err *err)
 {
     char name[40];
@@ -146,6 +164,8 @@ static int bind_state(cs_controller *c, const fi_fmu *f, sh_err *err)
         }
         return 0;
     }
+    if (!find(f, "rows"))
+        return bind_cpg_state(c, f, err);
     int rows, sets;
     if (get_param_int(c, f, "rows", &rows, err) || get_param_int(c, f, "setpoints", &sets, err))
         return -1;

@@ -4,7 +4,8 @@
  * Two families are recognised by their variables: a controller with an
  * `angle` input drives joint 0 through `mode`/`command` (AtronBasic); one
  * with `actuators` drives joint k through `mode[k+1]`/`command[k+1]` and
- * gets the module's pose as `pose[k+1]` (the gait tables).  Variables are
+ * gets the module's pose as `pose[k+1]` (the gait tables, and the CPGs,
+ * which have no `rows` and log `kept`, `param[k,p]` and `phase`).  Variables are
  * looked up once; stepping only moves numbers. */
 #ifndef CS_CONTROLLER_H
 #define CS_CONTROLLER_H

@@ -8,7 +8,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "build" / "fmus"
-FMU_IDS = ["atron_basic", "atron_gait_table", "mtran_gait_table"]
+FMU_IDS = ["atron_basic", "atron_gait_table", "mtran_gait_table",
+           "atron_cpg_limited", "atron_cpg_continuous", "mtran_cpg"]
 sys.path.insert(0, str(ROOT / "tools"))
 
 

@@ -9,7 +9,7 @@
 static gl_cpg_config atron_limited(void)
 {
     gl_cpg_config c = {.actuators = 1, .connectors = 8, .frequency = 1.0 / 7, .coupling = 1.0,
-                       .window = 7.0, .lo = {-GL_PI / 2}, .hi = {GL_PI / 2}};
+                       .window = 7.0, .every = 1, .lo = {-GL_PI / 2}, .hi = {GL_PI / 2}};
     return c;
 }
 
@@ -102,6 +102,12 @@ Test(cpg, phase_goes_only_to_connectors_heard_recently)
                  "SYNC takes precedence, on every connector");
     cr_assert_eq(gl_cpg_message(&c, &cfg, 0.1 + 7.01, 3, 0), 0, "link silent for a window: stop");
     cr_assert_eq(gl_cpg_message(&c, &cfg, 0.15, 8, 0), 0, "beyond `connectors`");
+    cfg.every = 3; /* steps 1, 2 silent, 3 sends */
+    cr_assert_eq(gl_cpg_message(&c, &cfg, 0.15, 3, 0), 0);
+    gl_cpg_sent(&c);
+    cr_assert_eq(gl_cpg_message(&c, &cfg, 0.2, 3, 0), 0);
+    gl_cpg_sent(&c);
+    cr_assert_eq(GL_MSG_TYPE(gl_cpg_message(&c, &cfg, 0.25, 3, 0)), GL_MSG_PHASE);
 }
 
 Test(cpg, amplitude_and_offset_respect_the_joint_limits)

@@ -1,0 +1,211 @@
+/* Cpg: a central pattern generator on one module, its parameters learned
+ * from the shared reward by the module alone.
+ *
+ * Each actuator follows an oscillator (gl_cpg.h) whose amplitude, offset
+ * and phase this module learns with hill climbing or SPSA (gl_climb.h);
+ * the oscillators' reference phases are coupled to the neighbours' through
+ * PHASE words on the connectors, and the iteration clock (gl_iteration.h)
+ * delimits the trials of the learner.  Module-type defaults (drive, limits,
+ * frequency) come from the FMU's config.h. */
+#include "config.h"
+#include "fmu_model.h"
+#include "gl_actuator.h"
+#include "gl_climb.h"
+#include "gl_cpg.h"
+#include "gl_iteration.h"
+#include "model_common.h"
+
+typedef struct {
+    /* parameters */
+    int32_t module_id, seed, strategy, connectors, actuators, drive, phase_every;
+    double period, timeout, frequency, coupling, detune, link_window;
+    double lower, upper, amplitude_start, sigma, forget, gain;
+    double pose[GL_MAX_ACTUATORS];
+    /* inputs */
+    double reward;
+    int32_t reward_iteration;
+    int32_t msg_in[GL_MAX_CONNECTORS];
+    /* outputs */
+    int32_t iteration, kept;
+    int32_t mode[GL_MAX_ACTUATORS];
+    double command[GL_MAX_ACTUATORS];
+    double phase;
+    int32_t msg_out[GL_MAX_CONNECTORS];
+    /* locals */
+    double param[GL_MAX_ACTUATORS][GL_CPG_PARAMS];
+    double record;
+    /* state */
+    gl_cpg_config cfg;
+    gl_climb_config ccfg;
+    gl_iteration_config icfg;
+    gl_iteration clock;
+    gl_cpg cpg;
+    gl_climb climb;
+} cpg_data;
+
+#define OFF(f) offsetof(cpg_data, f)
+
+static const double default_pose[GL_MAX_ACTUATORS] = {0};
+
+static const fmu_var_group groups[] = {
+    PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number; selects this module's random streams"),
+    PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "seed of the trial"),
+    PARAM_INT("strategy", OFF(strategy), GL_CLIMB_HILL, 0, GL_CLIMB_COUNT - 1,
+              "0 = stochastic hill climbing, 1 = SPSA gradient steps"),
+    PARAM_INT("connectors", OFF(connectors), DEFAULT_CONNECTORS, 0, GL_MAX_CONNECTORS,
+              "connectors used for messages"),
+    PARAM_INT("actuators", OFF(actuators), DEFAULT_ACTUATORS, 1, GL_MAX_ACTUATORS,
+              "actuators driven by this module, one oscillator each"),
+    PARAM_INT("drive", OFF(drive), DEFAULT_DRIVE, 0, 1,
+              "0 = velocity (command and limits in rad/s), 1 = position (in rad)"),
+    PARAM_REAL_OPEN("period", OFF(period), DEFAULT_PERIOD, 0, 1e6, "s", "learning iteration T"),
+    PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10, NULL,
+               "start the next iteration alone after T * (1 + this) without reward or SYNC"),
+    PARAM_REAL_OPEN("frequency", OFF(frequency), DEFAULT_FREQUENCY, 0, 100, NULL,
+                    "oscillator frequency in Hz, the same on every module of the robot"),
+    PARAM_REAL("coupling", OFF(coupling), DEFAULT_COUPLING, 0, 1000, "rad/s",
+               "phase coupling gain K toward the neighbours' reference phases"),
+    PARAM_REAL("detune", OFF(detune), 0.01, 0, 0.5, NULL,
+               "bound of this module's clock error: its frequency is f (1 + U(-detune, detune))"),
+    PARAM_INT("phase_every", OFF(phase_every), 1, 1, 1000,
+              "communication steps between PHASE words (1 = every step)"),
+    PARAM_REAL_OPEN("link_window", OFF(link_window), DEFAULT_PERIOD, 0, 1e6, "s",
+                    "a link heard within this time gets PHASE words; a received phase is used this long"),
+    PARAM_REAL("lower", OFF(lower), DEFAULT_LOWER, -100, 100, NULL,
+               "lower limit of every command (rad, or rad/s in velocity drive)"),
+    PARAM_REAL("upper", OFF(upper), DEFAULT_UPPER, -100, 100, NULL,
+               "upper limit of every command (rad, or rad/s in velocity drive)"),
+    PARAM_REAL("amplitude_start", OFF(amplitude_start), 0.3, 0, 1, NULL,
+               "start amplitude as a fraction of half the limits' span"),
+    PARAM_REAL_OPEN("sigma", OFF(sigma), 0.1, 0, 0.5, NULL,
+                    "perturbation size in normalised parameter units (span of a parameter = 1)"),
+    PARAM_REAL("forget", OFF(forget), 0.1, 0, 1, NULL,
+               "hill climbing: how far the record fades toward a worse reward"),
+    PARAM_REAL_OPEN("gain", OFF(gain), 2.0, 0, 1e6, NULL,
+                    "SPSA: step in normalised units per (m/s) of reward per unit of parameter"),
+    PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
+                "initial pose of each actuator: the start offset in position drive", GL_MAX_ACTUATORS),
+    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration the reward belongs to; -1 = none yet"),
+    INPUT_MSG("msg_in", OFF(msg_in)),
+    OUTPUT_INT("iteration", OFF(iteration), "current learning iteration", 0),
+    OUTPUT_INT("kept", OFF(kept),
+               "last decision: hill 1 kept / 0 reverted; SPSA 1 if R+ > R-; -1 none yet", 0),
+    OUTPUT_INT("mode", OFF(mode), "actuator mode: 0 velocity, 1 position", GL_MAX_ACTUATORS),
+    OUTPUT_REAL("command", OFF(command), NULL, "target of each actuator (rad/s or rad, by drive)",
+                GL_MAX_ACTUATORS),
+    OUTPUT_REAL("phase", OFF(phase), "rad", "reference phase of the module's oscillators", 0),
+    OUTPUT_MSG("msg_out", OFF(msg_out)),
+    LOCAL_REAL("param", OFF(param), NULL,
+               "oscillator [actuator, p] played: p = 1 amplitude, 2 offset (rad or rad/s), 3 phase (rad)",
+               GL_MAX_ACTUATORS, GL_CPG_PARAMS),
+    LOCAL_REAL("record", OFF(record), "m/s", "hill climbing: reward of the incumbent", 0),
+};
+
+static void configs(const cpg_data *d, gl_cpg_config *c, gl_climb_config *cc)
+{
+    *c = (gl_cpg_config){.actuators = (uint8_t)d->actuators, .connectors = (uint8_t)d->connectors,
+                         .frequency = (gl_real)d->frequency, .coupling = (gl_real)d->coupling,
+                         .window = (gl_real)d->link_window,
+                         .every = (uint16_t)d->phase_every};
+    for (int k = 0; k < GL_MAX_ACTUATORS; k++)
+        c->lo[k] = (gl_real)d->lower, c->hi[k] = (gl_real)d->upper;
+    uint16_t wrap = 0;
+    for (int k = 0; k < d->actuators; k++)
+        wrap |= (uint16_t)(1u << (GL_CPG_PARAMS * k + GL_CPG_PHASE));
+    *cc = (gl_climb_config){.method = (gl_climb_method)d->strategy,
+                            .n = (uint8_t)(GL_CPG_PARAMS * d->actuators), .wrap_mask = wrap,
+                            .sigma = (gl_real)d->sigma, .forget = (gl_real)d->forget,
+                            .gain = (gl_real)d->gain};
+}
+
+static int check(const void *p, char *msg, size_t len)
+{
+    gl_cpg_config c;
+    gl_climb_config cc;
+    configs(p, &c, &cc);
+    const char *field;
+    if (gl_cpg_config_check(&c, &field) == 0 && gl_climb_config_check(&cc, &field) == 0)
+        return 0;
+    if (field[0] == 'l' && field[1] == 'i')
+        snprintf(msg, len, "lower = %g, upper = %g: the limits are empty; allowed: lower < upper",
+                 ((const cpg_data *)p)->lower, ((const cpg_data *)p)->upper);
+    else
+        snprintf(msg, len, "parameter %s is out of range (see controller_fmu/README.md)", field);
+    return -1;
+}
+
+static void publish(cpg_data *d, double now, bool stepped)
+{
+    const gl_real *u = gl_climb_params(&d->climb);
+    for (int k = 0; k < GL_MAX_ACTUATORS; k++) {
+        bool used = k < d->actuators;
+        gl_oscillator o = used ? gl_cpg_oscillator(&d->cfg, (uint8_t)k, u) : (gl_oscillator){0, 0, 0};
+        d->mode[k] = used && d->drive ? GL_MODE_POSITION : GL_MODE_VELOCITY;
+        d->command[k] = used ? gl_cpg_command(&d->cpg, &d->cfg, (uint8_t)k, o) : 0;
+        d->param[k][GL_CPG_AMPLITUDE] = o.amplitude;
+        d->param[k][GL_CPG_OFFSET] = o.offset;
+        d->param[k][GL_CPG_PHASE] = o.phase;
+    }
+    d->phase = d->cpg.phi;
+    d->kept = d->climb.kept;
+    d->record = d->climb.record;
+    d->iteration = d->clock.iteration;
+    int32_t sync = gl_iteration_message(&d->clock);
+    for (unsigned c = 0; c < GL_MAX_CONNECTORS; c++)
+        d->msg_out[c] = gl_cpg_message(&d->cpg, &d->cfg, (gl_real)now, c, sync);
+    /* The host reads messages only after a step: the first step's words,
+     * sent on every connector, introduce the module to its neighbours. */
+    if (stepped)
+        gl_cpg_sent(&d->cpg);
+}
+
+static void setup(void *p, double start_time)
+{
+    cpg_data *d = p;
+    configs(d, &d->cfg, &d->ccfg);
+    d->icfg = (gl_iteration_config){(gl_real)d->period, (gl_real)d->timeout};
+    gl_iteration_init(&d->clock, (gl_real)start_time);
+    /* Stream 0 starts the oscillator (phase, clock error); stream 1 learns. */
+    gl_rng start;
+    gl_rng_seed(&start, (uint32_t)d->seed, 2u * (uint32_t)d->module_id);
+    gl_real phi0 = GL_TWO_PI * gl_rng_unit(&start);
+    gl_real detune = (gl_real)d->detune * (2 * gl_rng_unit(&start) - 1);
+    gl_cpg_init(&d->cpg, phi0, detune);
+    gl_real u0[GL_CLIMB_MAX] = {0};
+    for (int k = 0; k < d->actuators; k++) {
+        gl_real mid = (d->cfg.lo[k] + d->cfg.hi[k]) / 2;
+        gl_oscillator o = {(gl_real)d->amplitude_start * (d->cfg.hi[k] - d->cfg.lo[k]) / 2,
+                           d->drive ? (gl_real)d->pose[k] : mid, GL_TWO_PI * gl_rng_unit(&start)};
+        gl_cpg_normalise(&d->cfg, (uint8_t)k, o, u0);
+    }
+    gl_climb_init(&d->climb, &d->ccfg, u0, (uint32_t)d->seed, 2u * (uint32_t)d->module_id + 1);
+    publish(d, start_time, false);
+}
+
+static int step(void *p, double time, double h, char *msg, size_t len)
+{
+    (void)msg, (void)len;
+    cpg_data *d = p;
+    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
+                                      d->msg_in, (unsigned)d->connectors);
+    if (b == GL_BOUNDARY_REWARD)
+        gl_climb_reward(&d->climb, &d->ccfg, (gl_real)d->reward);
+    gl_cpg_receive(&d->cpg, &d->cfg, (gl_real)time, d->msg_in);
+    gl_cpg_advance(&d->cpg, &d->cfg, (gl_real)time, (gl_real)h);
+    publish(d, time + h, true);
+    return 0;
+}
+
+const fmu_model fmu_the_model = {
+    .identifier = MODEL_IDENTIFIER,
+    .name = MODEL_NAME,
+    .description = MODEL_DESCRIPTION,
+    .groups = groups,
+    .n_groups = sizeof groups / sizeof groups[0],
+    .data_size = sizeof(cpg_data),
+    .default_step = DEFAULT_STEP,
+    .check = check,
+    .setup = setup,
+    .step = step,
+};
