@@ -13,6 +13,7 @@ OUT=${BUILD:-build}/embedded
 mkdir -p "$OUT"
 SRC="controller_fmu/learner/gl_rng.c controller_fmu/learner/gl_learner.c controller_fmu/learner/gl_gait_table.c
      controller_fmu/learner/gl_atron_actions.c controller_fmu/learner/gl_iteration.c
+     controller_fmu/learner/gl_cpg.c controller_fmu/learner/gl_climb.c
      controller_fmu/embedded/module_firmware.c"
 FLAGS="-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -std=c99 -ffreestanding
        -Wall -Wextra -Werror -ffunction-sections -fdata-sections -Icontroller_fmu/learner"
@@ -23,16 +24,20 @@ text_of() { # bytes of code of the given functions in the linked image
 }
 
 echo "learner core on Cortex-M4F (arm-none-eabi-gcc $($CC -dumpversion), -Os, -ffreestanding -nostdlib)"
-printf '%-8s %22s %24s %22s %18s\n' gl_real "flash: one process" "flash: whole core+demo" "RAM: one process" "RAM: gait table"
+printf '%-8s %22s %24s %22s %18s %14s %12s\n' gl_real "flash: one process" "flash: whole core+demo" "RAM: one process" "RAM: gait table" \
+  "flash: CPG" "RAM: CPG"
 for real in double float; do
   elf="$OUT/module_firmware_$real.elf"
   # shellcheck disable=SC2086
   $CC $FLAGS -DGL_REAL=$real -nostdlib -Wl,--gc-sections -Wl,--entry=Reset_Handler \
       -o "$elf" $SRC -lgcc
   learner=$(text_of "$elf" '^(gl_learner_|gl_rng_|gl_hash32|greedy_action|epsilon_greedy|update_estimate|uses_init_phase|mix32)')
+  cpg=$(text_of "$elf" '^(gl_cpg_|gl_climb_|gl_sin|gl_wrap_phase|gl_phase_|fresh|bound|perturb|spsa_|hill_reward)')
   total=$(arm-none-eabi-size -A "$elf" | awk '$1 == ".text" || $1 == ".rodata" || $1 == ".data" { n += $2 } END { print n }')
-  printf '%-8s %16s bytes %18s bytes %16s bytes %12s bytes\n' "$real" "$learner" "$total" \
-    "$(size_of "$elf" gl_size_learner)" "$(size_of "$elf" gl_size_gait_table)"
+  printf '%-8s %16s bytes %18s bytes %16s bytes %12s bytes %8s bytes %6s bytes\n' "$real" "$learner" "$total" \
+    "$(size_of "$elf" gl_size_learner)" "$(size_of "$elf" gl_size_gait_table)" "$cpg" \
+    "$(( $(size_of "$elf" gl_size_cpg) + $(size_of "$elf" gl_size_climb) ))"
 done
 echo "one process = Algorithm 1 (gl_learner.c with its PRNG); code is shared by all processes of a module."
 echo "RAM: one process = sizeof(gl_learner) with GL_MAX_ACTIONS = 8; gait table = all $(( 4 * 8 )) entries (GL_MAX_ENTRIES)."
+echo "CPG = oscillator, coupling and phase words (gl_cpg.c) + hill climbing and SPSA (gl_climb.c); RAM: gl_cpg + gl_climb of one module."

@@ -6,13 +6,23 @@
 SWEEP      := env PYTHONPATH=tools $(PY) -m sweep
 SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
 
-.PHONY: fig3 fig4 fig5 fig6 reproduce report sweep-ready bench-sweep
+.PHONY: fig3 fig4 fig5 fig6 fig-cpg fig-links reproduce report sweep-ready bench-sweep
 
 sweep-ready: deps
 	@$(MAKE) --no-print-directory fmus sim_host lcm-types
 
 fig3 fig4 fig5 fig6: sweep-ready
 	nice $(SWEEP) run $@ $(SWEEP_ARGS)
+
+# Issue 18, beyond the paper: the CPG learners against the paper's strategy
+# (which comes from fig3/fig5/fig6's results on disk), and both families
+# under link faults.  Logs are deleted after each trial's analysis (a CPG
+# module sends a message every step: a two-hour M-TRAN log is ~300 MB).
+fig-cpg: sweep-ready
+	nice $(SWEEP) run cpg $(SWEEP_ARGS) --no-logs
+
+fig-links: sweep-ready
+	nice $(SWEEP) run links $(SWEEP_ARGS) --no-logs
 
 # All four at the paper's trial counts and durations (hours on 2 cores;
 # interrupt and rerun at will: finished trials are kept).

@@ -6,6 +6,8 @@
  * reward and the joint angle come from memory-mapped stand-ins here; on a
  * module they come from the radio and the encoder. */
 #include "gl_atron_actions.h"
+#include "gl_climb.h"
+#include "gl_cpg.h"
 #include "gl_gait_table.h"
 #include "gl_iteration.h"
 #include "gl_learner.h"
@@ -34,6 +36,8 @@ gl_learner gl_size_learner;
 gl_gait_table gl_size_gait_table;
 gl_iteration gl_size_iteration;
 gl_atron_rhythm gl_size_atron_rhythm;
+gl_cpg gl_size_cpg;
+gl_climb gl_size_climb;
 
 volatile gl_real reward_register, angle_register;
 volatile int32_t reward_iteration_register, connector_register[GL_MAX_CONNECTORS];
@@ -82,10 +86,44 @@ static void gait_table_module(void)
     }
 }
 
+/* An M-TRAN-like CPG module: two oscillators on one coupled phase, their six
+ * parameters learned by hill climbing (SPSA shares the code). */
+static void cpg_module(void)
+{
+    static const gl_cpg_config cfg = {.actuators = 2, .connectors = 6, .frequency = (gl_real)0.667,
+                                      .coupling = 2, .window = (gl_real)1.5, .every = 1,
+                                      .lo = {(gl_real)-1.57, (gl_real)-1.57}, .hi = {(gl_real)1.57, (gl_real)1.57}};
+    static const gl_climb_config ccfg = {GL_CLIMB_HILL, 6, 0x24, (gl_real)0.1, (gl_real)0.1, 2};
+    static const gl_iteration_config icfg = {(gl_real)1.5, (gl_real)0.2};
+    gl_real u0[GL_CLIMB_MAX] = {0};
+    gl_iteration_init(&gl_size_iteration, 0);
+    gl_cpg_init(&gl_size_cpg, 0, 0);
+    gl_climb_init(&gl_size_climb, &ccfg, u0, 1, 0);
+    int32_t msgs[GL_MAX_CONNECTORS];
+    for (uint32_t tick = 0; tick < 1000; tick++) {
+        gl_real now = (gl_real)tick * (gl_real)0.01;
+        for (int c = 0; c < GL_MAX_CONNECTORS; c++)
+            msgs[c] = connector_register[c];
+        if (gl_iteration_tick(&gl_size_iteration, &icfg, now, reward_iteration_register, msgs, 6) ==
+            GL_BOUNDARY_REWARD)
+            gl_climb_reward(&gl_size_climb, &ccfg, reward_register);
+        gl_cpg_receive(&gl_size_cpg, &cfg, now, msgs);
+        gl_cpg_advance(&gl_size_cpg, &cfg, now, (gl_real)0.01);
+        for (uint8_t k = 0; k < 2; k++)
+            command_register = gl_cpg_command(&gl_size_cpg, &cfg, k,
+                                              gl_cpg_oscillator(&cfg, k, gl_climb_params(&gl_size_climb)));
+        int32_t sync = gl_iteration_message(&gl_size_iteration);
+        for (unsigned c = 0; c < 6; c++)
+            connector_register[c] = gl_cpg_message(&gl_size_cpg, &cfg, now, c, sync);
+        gl_cpg_sent(&gl_size_cpg);
+    }
+}
+
 void Reset_Handler(void)
 {
     basic_module();
     gait_table_module();
+    cpg_module();
     for (;;) {
     }
 }

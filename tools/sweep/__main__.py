@@ -60,7 +60,7 @@ def cmd_run(args) -> int:
 
 def cmd_report(args) -> int:
     root = sp.results_root()
-    for name in report.NAMES:
+    for name in report.NAMES + list(report.EXTRA):
         s = sp.load(name, args.quick)
         groups = runner.groups_of(s, root, True)
         if any(g.records for g in groups):
@@ -84,7 +84,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="sweep", description="the paper's experiments as resumable Dask sweeps")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run what is missing of the named sweeps")
-    r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6 or a sweep file")
+    r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6, cpg, links or a sweep file")
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
     r.add_argument("--workers", type=whole_number, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")

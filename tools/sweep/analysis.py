@@ -10,6 +10,9 @@ Definitions (also in results/REPORT.md):
 - divergence: after convergence, c(k) falls below 0.5 (half the legs lost:
   a major drop); one event per fall, counted again only after c(k) has come
   back to >= 0.85.
+- time to 90 % (CPG and links sweeps): the end of the first plotted window
+  (window_of iterations) whose mean velocity reaches 90 % of the trial's
+  final velocity; none if the final velocity is not positive.
 """
 from __future__ import annotations
 
@@ -145,7 +148,8 @@ def results(sweep, objs, module_names) -> dict:
         if sweep.analysis == "fig4":
             r["legs"] = sum(n.startswith(("xleg", "yleg")) for n in names)
         groups.append(r)
-    fn = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}[sweep.analysis]
+    fn = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6, "cpg": _cpg,
+          "links": _links}[sweep.analysis]
     return {"sweep": sweep.tag, "title": sweep.title, "quick": sweep.quick,
             "complete": all(g["complete"] for g in groups),
             "trials_done": sum(g["trials_done"] for g in groups),
@@ -215,4 +219,105 @@ def _fig6(groups, objs, sweep) -> dict:
         if g["condition"] == "learning":
             row["paper_fall_rate"] = PAPER_FALL.get(g["robot"])
         out.setdefault(g["robot"], {})[g["condition"]] = row
+    return {"robots": out}
+
+
+# ---- issue 18: the CPG family, and learning when the links fail ----------
+
+# Where the paper's strategy ran each robot: (sweep, condition).
+PAPER_RUNS = {"atron-crawler": ("fig3", "learning")}
+PAPER_RUNS.update({r: ("fig5", "learning") for r in
+                   ("atron-snake7", "atron-millipede2", "atron-millipede3", "atron-quadrupedal-gt")})
+PAPER_RUNS.update({r: ("fig6", "learning") for r in ("mtran-caterpillar", "mtran-mini-walker", "mtran-walker")})
+
+
+def time_to_90(v: list[float], period: float, n_iter: int) -> float | None:
+    fin = final_velocity(v)
+    if fin <= 0:
+        return None
+    w = window_of(n_iter)
+    for i in range(len(v) // w):
+        if np.mean(v[i * w:(i + 1) * w]) * 100 >= 0.9 * fin:
+            return (i + 1) * w * period
+    return None
+
+
+def _family_stats(records: list[dict], n_iter: int) -> dict:
+    """Final velocity and time to 90 % over completed trials; falls over all."""
+    done = [r for r in records if r["outcome"] == "completed"]
+    outcomes = [r["outcome"] for r in records]
+    return {"trials": len(records), "completed": len(done), "fell": outcomes.count("fell"),
+            "final_velocity_cms": _ms([final_velocity(r["velocity_mps"]) for r in done]),
+            "t90_s": _ms([t for t in (time_to_90(r["velocity_mps"], r["period_s"], n_iter) for r in done)
+                          if t is not None]),
+            "series": series(done, n_iter)}
+
+
+def paper_records(robot: str, n_iter: int) -> tuple[list[dict], str | None]:
+    """The paper's strategy on `robot` from its figure's trials on disk, cut
+    to the first n_iter iterations: a trial that ran them counts as
+    completed, one that ended earlier keeps its outcome."""
+    from . import runner
+    from . import spec as sp
+    name, label = PAPER_RUNS.get(robot, (None, None))
+    root = sp.results_root()
+    if name is None or not (root / name / "results.json").is_file():
+        return [], None
+    groups = [g for g in runner.groups_of(sp.load(name, quick=False), root, keep_logs=True)
+              if g.cond.label == label and Path(g.robot).stem == robot]
+    out = []
+    for g in groups:
+        for r in g.selected()[0]:
+            v = r["velocity_mps"]
+            ran = len(v) >= n_iter
+            out.append({"velocity_mps": v[:n_iter], "period_s": r["period_s"], "trial": r["trial"],
+                        "outcome": "completed" if ran else r["outcome"]})
+    return out, name
+
+
+def _verdict(a: dict, b: dict, higher_better: bool = True) -> str:
+    """a against b: better or worse when the means differ by more than twice
+    the standard error of the difference, otherwise no clear difference."""
+    if a.get("mean") is None or b.get("mean") is None or a["n"] < 2 or b["n"] < 2:
+        return "not enough trials"
+    se = math.sqrt(a["std"] ** 2 / a["n"] + b["std"] ** 2 / b["n"])
+    d = a["mean"] - b["mean"]
+    if abs(d) <= 2 * se:
+        return "no clear difference"
+    return "better" if (d > 0) == higher_better else "worse"
+
+
+def _cpg(groups, objs, sweep) -> dict:
+    robots: dict = {}
+    for g in objs:
+        recs, _ = g.selected()
+        fam = g.cond.label.split("-")[0]
+        robots.setdefault(Path(g.robot).stem, {"iterations": g.cond.iterations})[fam] = \
+            _family_stats(recs, g.cond.iterations)
+    for robot, row in robots.items():
+        recs, source = paper_records(robot, row["iterations"])
+        row["paper"] = _family_stats(recs, row["iterations"]) if recs else None
+        row["paper_source"] = source
+        if row["paper"]:
+            for fam in ("hill", "spsa"):
+                if fam in row:
+                    row[f"{fam}_vs_paper"] = {
+                        "final_velocity": _verdict(row[fam]["final_velocity_cms"], row["paper"]["final_velocity_cms"]),
+                        "t90": _verdict(row[fam]["t90_s"], row["paper"]["t90_s"], higher_better=False)}
+    return {"robots": robots}
+
+
+def _links(groups, objs, sweep) -> dict:
+    """Per family and robot, one row per link setting."""
+    out: dict = {}
+    for g in objs:
+        fam, robot, m, r = g.cond.label.split("-")
+        links = g.cond.experiment_doc.get("links", {})
+        stats = _family_stats(g.selected()[0], g.cond.iterations)
+        stats.pop("series")
+        stats.update({"message_loss": links.get("loss", 0), "reward_loss": links.get("reward_loss", 0)})
+        out.setdefault(robot, {}).setdefault(fam, []).append(stats)
+    for robot in out.values():
+        for rows in robot.values():
+            rows.sort(key=lambda x: (x["reward_loss"], x["message_loss"]))
     return {"robots": out}

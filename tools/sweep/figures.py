@@ -108,8 +108,63 @@ def fig6(res: dict):
     return _per_robot(res, "Fig. 6: gait tables on M-TRAN (completed trials)")
 
 
+FAMILY = {"paper": ("k", "paper's strategy"), "hill": ("tab:green", "CPG, hill climbing"),
+          "spsa": ("tab:purple", "CPG, SPSA"), "cpg": ("tab:green", "CPG, hill climbing")}
+
+
+def cpg(res: dict):
+    """Velocity against time per robot: the paper's strategy and both CPG learners."""
+    robots = res["metrics"]["robots"]
+    fig, axes = plt.subplots(len(robots), 1, figsize=(8, 2.6 * len(robots)), squeeze=False)
+    for ax, (robot, row) in zip(axes[:, 0], robots.items()):
+        for fam in ("paper", "hill", "spsa"):
+            st = row.get(fam)
+            if not st or not st["series"]["n"]:
+                continue
+            s, (color, name) = st["series"], FAMILY[fam]
+            ax.errorbar(s["t_min"], s["mean_cms"], yerr=s["std_cms"], color=color, lw=1, elinewidth=0.5,
+                        capsize=0, label=f"{name} (n={s['n']})")
+        ax.set(ylabel="velocity (cm/s)", title=robot)
+        ax.set_ylim(bottom=0)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[-1, 0].set_xlabel("time (min)")
+    fig.suptitle(_title(res, "CPG learners against the paper's strategy"), fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
+    return fig
+
+
+def _links(res: dict, key: str, ylabel: str, text: str):
+    robots = res["metrics"]["robots"]
+    fig, axes = plt.subplots(len(robots), 2, figsize=(9, 2.8 * len(robots)), squeeze=False)
+    for row_axes, (robot, fams) in zip(axes, robots.items()):
+        for fam, rows in fams.items():
+            color, name = FAMILY[fam]
+            for ax, axis, other in ((row_axes[0], "message_loss", "reward_loss"),
+                                    (row_axes[1], "reward_loss", "message_loss")):
+                pts = [r for r in rows if r[other] == 0 and r[key]["mean"] is not None]
+                ax.errorbar([100 * r[axis] for r in pts], [r[key]["mean"] for r in pts],
+                            yerr=[r[key]["std"] for r in pts], fmt="o-", color=color, capsize=3, label=name)
+        row_axes[0].set(ylabel=ylabel, title=f"{robot}: message loss", xlabel="message loss (%)")
+        row_axes[1].set(title=f"{robot}: reward loss", xlabel="reward loss (%)")
+        for ax in row_axes:
+            ax.set_ylim(bottom=0)
+            ax.legend(fontsize=7)
+    fig.suptitle(_title(res, text), fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    return fig
+
+
+def links_velocity(res: dict):
+    return _links(res, "final_velocity_cms", "final velocity (cm/s)", "Learning when the links fail: final velocity")
+
+
+def links_time(res: dict):
+    return _links(res, "t90_s", "time to 90 % (s)", "Learning when the links fail: time to 90 % of the final velocity")
+
+
 FIGURES = {"fig3": {"fig3": fig3}, "fig4": {"fig4a": fig4a, "fig4b": fig4b},
-           "fig5": {"fig5": fig5}, "fig6": {"fig6": fig6}}
+           "fig5": {"fig5": fig5}, "fig6": {"fig6": fig6}, "cpg": {"cpg": cpg},
+           "links": {"links-velocity": links_velocity, "links-time": links_time}}
 
 
 def write(res: dict, analysis: str, folder: Path) -> list[Path]:

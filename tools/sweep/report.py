@@ -11,6 +11,8 @@ from pathlib import Path
 from . import spec as sp
 
 NAMES = ["fig3", "fig4", "fig5", "fig6"]
+# Beyond the paper (issue 18): their own section, after the paper's.
+EXTRA = {"cpg": "fig-cpg", "links": "fig-links"}
 CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
@@ -184,7 +186,55 @@ def _fig6(res):
     return rows
 
 
-TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}
+def _st(row: dict | None, key: str, nd=1) -> str:
+    return _ms(row[key], nd) if row else "-"
+
+
+def _falls(row: dict | None) -> str:
+    return f"{row['fell']}/{row['trials']}" if row else "-"
+
+
+def _cpg(res):
+    rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
+            "time to 90 % (s): paper / hill / SPSA | falls (fell / trials): paper / hill / SPSA | "
+            "hill vs paper (velocity; time) | SPSA vs paper (velocity; time) |",
+            "|---|---|---|---|---|---|---|"]
+    for robot, r in res["metrics"]["robots"].items():
+        p, h, sp_ = r.get("paper"), r.get("hill"), r.get("spsa")
+
+        def vs(fam):
+            v = r.get(f"{fam}_vs_paper")
+            return f"{v['final_velocity']}; {v['t90']}" if v else "no paper results on disk"
+        src = f" (from {r['paper_source']})" if r.get("paper_source") else ""
+        rows.append(f"| {robot} | {r['iterations']} | {_st(p, 'final_velocity_cms', 2)}{src} / "
+                    f"{_st(h, 'final_velocity_cms', 2)} / {_st(sp_, 'final_velocity_cms', 2)} | "
+                    f"{_st(p, 't90_s', 0)} / {_st(h, 't90_s', 0)} / {_st(sp_, 't90_s', 0)} | "
+                    f"{_falls(p)}, {_falls(h)}, {_falls(sp_)} | {vs('hill')} | {vs('spsa')} |")
+    rows += ["", "Better or worse: the means differ by more than twice the standard error of their "
+             "difference (completed trials); a shorter time to 90 % is better. The paper's strategy is "
+             "its figure's trials on disk, cut to the same number of iterations."]
+    return rows
+
+
+def _links(res):
+    rows = ["| robot | strategy | message loss | reward loss | final velocity (cm/s) | time to 90 % (s) | "
+            "fell / trials | completed |", "|---|---|---|---|---|---|---|---|"]
+    for robot, fams in res["metrics"]["robots"].items():
+        for fam, settings in fams.items():
+            base = next((x for x in settings if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
+            for x in settings:
+                rel = ""
+                if base and base["final_velocity_cms"]["mean"] and x["final_velocity_cms"]["mean"] is not None \
+                        and x is not base:
+                    rel = f" ({100 * x['final_velocity_cms']['mean'] / base['final_velocity_cms']['mean']:.0f} % of no loss)"
+                rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
+                            f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
+                            f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
+                            f"{x['fell']} / {x['trials']} | {x['completed']} |")
+    return rows
+
+
+TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6, "cpg": _cpg, "links": _links}
 
 
 def estimate(root: Path, workers: int) -> list[str]:
@@ -226,6 +276,31 @@ def estimate(root: Path, workers: int) -> list[str]:
             [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |"])
 
 
+def extra_sections(root: Path, quick: bool) -> list[str]:
+    """Issue 18's sweeps, beyond the paper: each marked complete, PARTIAL,
+    QUICK or not run, like the paper's."""
+    out = ["# Beyond the paper: CPG learners, and learning when the links fail (issue 18)", ""]
+    for name, target in EXTRA.items():
+        tag = f"{name}-quick" if quick else name
+        path = root / tag / "results.json"
+        cmd = f"make {target}{' QUICK=1' if quick else ''}"
+        if not path.is_file():
+            also = "" if quick or not (root / f"{name}-quick" / "results.json").is_file() else \
+                f" A QUICK run (`make {target} QUICK=1`) is in REPORT-quick.md."
+            out += [f"## {name}", "", f"Not run {'yet' if quick else 'in full yet'} (`{cmd}`).{also}", ""]
+            continue
+        res = json.loads(path.read_text())
+        t = timings(root / tag)
+        mark = " **QUICK: reduced trials and iterations, a smoke test, not a result.**" if quick else ""
+        out += [f"## {res['title']}", "", f"Status: {_status(res)}.{mark} Command: `{cmd}`. Trial time "
+                f"{t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); code of the "
+                f"trials: {_versions(t['versions'])}.", ""]
+        out += TABLES[name](res) + [""]
+        figs = sorted(p.name for p in (root / tag).glob("*.png"))
+        out += ["Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    return out
+
+
 def write(root: Path, quick: bool, workers: int = 2) -> Path:
     tags = [f"{n}-quick" if quick else n for n in NAMES]
     out = ["# Reproduction of the paper's experiments: results", ""]
@@ -261,6 +336,7 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    out += extra_sections(root, quick)
     if not quick:
         out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
     out += ["## Choices where the paper is silent", "", CHOICES]

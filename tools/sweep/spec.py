@@ -4,6 +4,9 @@ A sweep lists conditions; each names a sim_host experiment file, the robots
 to run it on, and either a fixed number of trials or `until_completed` (run
 trials until that many ended as "completed", bounded by `max_trials`).
 QUICK shrinks trials, iterations (events scale with them) and robots.
+A condition may also override the experiment's `controller` parameters and
+`links` settings (keys merged into the experiment's own), so one experiment
+file serves several strategies or link-fault levels.
 """
 from __future__ import annotations
 
@@ -17,9 +20,11 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 SWEEPS = ROOT / "tools" / "experiments" / "sweeps"
 SWEEP_KEYS = {"name", "title", "analysis", "conditions", "quick"}
-CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials"}
+CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials",
+                  "controller", "links"}
+LINK_KEYS = {"loss", "delay_steps", "baud", "reward_loss"}
 QUICK_KEYS = {"trials", "iterations", "robots", "until_completed", "max_trials"}
-ANALYSES = {"fig3", "fig4", "fig5", "fig6"}
+ANALYSES = {"fig3", "fig4", "fig5", "fig6", "cpg", "links"}
 
 
 class SpecError(ValueError):
@@ -123,6 +128,7 @@ def _condition(path: Path, i: int, c, quick: dict) -> Condition:
     max_trials = _int(path, f"{where}.max_trials", quick.get("max_trials", c.get("max_trials", 4 * until)), 0)
     trials = until if until else _int(path, f"{where}.trials", quick.get("trials", c.get("trials")))
     doc = yaml.safe_load(exp.read_text())
+    _overrides(path, where, c, doc)
     full = _int(exp, "iterations", doc.get("iterations", 0))
     iters = min(full, _int(path, "quick.iterations", quick.get("iterations", full)))
     doc["iterations"] = iters
@@ -130,6 +136,23 @@ def _condition(path: Path, i: int, c, quick: dict) -> Condition:
         for ev in doc.get("events", []):
             ev["iteration"] = max(1, round(ev["iteration"] * iters / full))
     return Condition(c["label"], c["experiment"], list(robots), trials, until, max_trials, iters, doc)
+
+
+def _overrides(path: Path, where: str, c: dict, doc: dict) -> None:
+    """The condition's `controller` and `links` keys, merged into the
+    experiment's (sim_host checks the values themselves)."""
+    for key, allowed in (("controller", None), ("links", LINK_KEYS)):
+        if key not in c:
+            continue
+        over = c[key]
+        if not isinstance(over, dict) or not over:
+            _fail(path, f"{where}.{key}", "not a mapping of names to values", f"write {key}: {{name: value}}")
+        for name, value in over.items():
+            if allowed is not None and name not in allowed:
+                _fail(path, f"{where}.{key}.{name}", "unknown key", f"use only {', '.join(sorted(allowed))}")
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                _fail(path, f"{where}.{key}.{name}", f"{value!r} is not a number", "give a number")
+        doc[key] = {**(doc.get(key) or {}), **over}
 
 
 def seed_of(experiment_name: str, robot: str, trial: int) -> int:

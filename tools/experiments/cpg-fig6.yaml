@@ -1,0 +1,23 @@
+# Issue 18, `make fig-cpg`: the CPG learners on the Fig. 6 robots (M-TRAN;
+# the sweep gives the robot) at Fig. 6's trial length, 4800 iterations of
+# T = 1.5 s (two hours), a fall ending the trial, as
+# tools/experiments/fig6-learning.yaml.  Two oscillators per module sharing
+# its reference phase, position driven within +-90 deg, start offsets at the
+# robot file's pose.
+# - phase_every 5: PHASE words every 0.05 s (20 Hz, the ATRON's rate at its
+#   0.05 s step) instead of every 0.01 s step, so that a two-hour trial's log
+#   is about 300 MB rather than 1.4 GB; the coupling extrapolates a received
+#   phase between words (controller_fmu/README.md).
+name: cpg-fig6
+robot: robots/mtran-caterpillar.yaml
+fmu: build/fmus/mtran_cpg.fmu
+profile: ussr-mtran
+period: 1.5
+comm_step: 0.01
+iterations: 4800
+reward_distance: horizontal
+poses_every: 0
+stop_on_fall: true
+controller:
+  strategy: 0
+  phase_every: 5
