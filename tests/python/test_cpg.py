@@ -53,7 +53,7 @@ connections:
 """
 
 
-def pair_run(tmp_path, loss: float):
+def pair_run(tmp_path, loss: float, run: str = "run"):
     robot = tmp_path / "pair.yaml"
     robot.write_text(TWO_MODULES)
     exp = tmp_path / f"loss{loss}.yaml"
@@ -63,7 +63,7 @@ def pair_run(tmp_path, loss: float):
                    "period: 7.0\ncomm_step: 0.05\niterations: 20\nposes_every: 0\n"
                    "controller: {detune: 0.05, coupling: 1.0}\n"
                    f"links: {{loss: {loss}}}\n")
-    out = tmp_path / f"run{loss}"
+    out = tmp_path / f"{run}{loss}"
     sim_host("--experiment", exp, "--seed", 11, "--out", out, "--quiet")
     log = out / "run.lcmlog"
     states = lcm_log.table(log, "LEARNER")
@@ -93,3 +93,15 @@ def test_two_coupled_modules_keep_their_phase_difference_and_drift_without_messa
     assert abs(drift) > 1.0, f"all messages lost: the clocks must drift apart (drift {drift:.3f} rad)"
     steps = np.diff(unwrapped)
     assert np.all(np.sign(steps) == np.sign(drift)), "a steady drift, one direction, iteration after iteration"
+
+
+def test_a_cpg_run_repeats_byte_for_byte_and_replays(tmp_path):
+    """Same seed, same log; replay re-creates the CPGs from the log and
+    matches every PHASE word and every logged phase bit for bit."""
+    logs = []
+    for name in ("a", "b"):
+        pair_run(tmp_path, 0.3, run=name)
+        logs.append(tmp_path / f"{name}0.3" / "run.lcmlog")
+    assert logs[0].read_bytes() == logs[1].read_bytes()
+    r = sim_host("--replay", logs[0])
+    assert "replay: no divergence" in r.stdout + r.stderr
