@@ -286,7 +286,7 @@ def extra_sections(root: Path, quick: bool) -> list[str]:
         cmd = f"make {target}{' QUICK=1' if quick else ''}"
         if not path.is_file():
             also = "" if quick or not (root / f"{name}-quick" / "results.json").is_file() else \
-                f" A QUICK run (`make {target} QUICK=1`) is in REPORT-quick.md."
+                f" A QUICK run (`make {target} QUICK=1`) is on disk: REPORT-quick.md (QUICK outputs are not committed)."
             out += [f"## {name}", "", f"Not run {'yet' if quick else 'in full yet'} (`{cmd}`).{also}", ""]
             continue
         res = json.loads(path.read_text())
