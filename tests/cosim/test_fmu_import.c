@@ -67,8 +67,9 @@ static void refused(const char *path, const char *expected)
 
 Test(fmu_import, project_fmus_load_with_their_variables)
 {
-    const char *ids[] = {"atron_basic", "atron_gait_table", "mtran_gait_table"};
-    for (int i = 0; i < 3; i++) {
+    const char *ids[] = {"atron_basic", "atron_gait_table", "mtran_gait_table",
+                         "atron_cpg_limited", "atron_cpg_continuous", "mtran_cpg"};
+    for (int i = 0; i < 6; i++) {
         char path[256];
         snprintf(path, sizeof path, FMU("%s"), ids[i]);
         sh_err err = {0};
