@@ -102,7 +102,8 @@ def test_links_results_figures_and_report_from_scripted_trials(tmp_path, monkeyp
     assert "(55 % of no loss)" in line and line.endswith("| 0 / 2 | 2 |"), line
     assert "## cpg\n\nNot run yet (`make fig-cpg QUICK=1`)." in text
     full = "\n".join(report.extra_sections(tmp_path, quick=False))
-    assert "Not run in full yet (`make fig-links`)." in full
+    assert "Not run in full yet (`make fig-links`).\n\n**QUICK smoke test only** (`make fig-links QUICK=1`" in full
+    assert "Not run in full yet (`make fig-cpg`).\n" in full and full.count("QUICK smoke test only") == 1
 
 
 def test_cpg_results_compare_with_the_papers_trials_on_disk(tmp_path, monkeypatch):

@@ -285,9 +285,13 @@ def extra_sections(root: Path, quick: bool) -> list[str]:
         path = root / tag / "results.json"
         cmd = f"make {target}{' QUICK=1' if quick else ''}"
         if not path.is_file():
-            also = "" if quick or not (root / f"{name}-quick" / "results.json").is_file() else \
-                f" A QUICK run (`make {target} QUICK=1`) is on disk: REPORT-quick.md (QUICK outputs are not committed)."
-            out += [f"## {name}", "", f"Not run {'yet' if quick else 'in full yet'} (`{cmd}`).{also}", ""]
+            out += [f"## {name}", "", f"Not run {'yet' if quick else 'in full yet'} (`{cmd}`).", ""]
+            smoke = root / f"{name}-quick" / "results.json"
+            if not quick and smoke.is_file():
+                res = json.loads(smoke.read_text())
+                out += [f"**QUICK smoke test only** (`make {target} QUICK=1`, {res['trials_done']} trials, "
+                        "reduced trials and iterations; its files are not committed): it shows the sweep "
+                        "runs end to end. These numbers are not a result.", ""] + TABLES[name](res) + [""]
             continue
         res = json.loads(path.read_text())
         t = timings(root / tag)
