@@ -15,6 +15,8 @@
 #include "gl_iteration.h"
 #include "model_common.h"
 
+#include <string.h>
+
 typedef struct {
     /* parameters */
     int32_t module_id, seed, strategy, connectors, actuators, drive, phase_every;
@@ -127,7 +129,7 @@ static int check(const void *p, char *msg, size_t len)
     const char *field;
     if (gl_cpg_config_check(&c, &field) == 0 && gl_climb_config_check(&cc, &field) == 0)
         return 0;
-    if (field[0] == 'l' && field[1] == 'i')
+    if (strcmp(field, "limits") == 0)
         snprintf(msg, len, "lower = %g, upper = %g: the limits are empty; allowed: lower < upper",
                  ((const cpg_data *)p)->lower, ((const cpg_data *)p)->upper);
     else
