@@ -196,7 +196,7 @@ def _falls(row: dict | None) -> str:
 
 def _cpg(res):
     rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
-            "time to 90 % (s): paper / hill / SPSA | falls (fell / trials): paper / hill / SPSA | "
+            "time to 90 % (s): paper / hill / SPSA | fell/trials: paper, hill, SPSA | "
             "hill vs paper (velocity; time) | SPSA vs paper (velocity; time) |",
             "|---|---|---|---|---|---|---|"]
     for robot, r in res["metrics"]["robots"].items():
@@ -231,6 +231,10 @@ def _links(res):
                             f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
                             f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
                             f"{x['fell']} / {x['trials']} | {x['completed']} |")
+    rows += ["", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
+             "broadcast is missed): with every reward received, message loss cannot change it, so its "
+             "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
+             "every message."]
     return rows
 
 
