@@ -11,6 +11,31 @@ int gl_climb_config_check(const gl_climb_config *cfg, const char **field)
     return *field ? -1 : 0;
 }
 
+bool gl_climb_config_equal(const gl_climb_config *a, const gl_climb_config *b)
+{
+    return a->method == b->method && a->n == b->n && a->wrap_mask == b->wrap_mask &&
+           a->sigma == b->sigma && a->forget == b->forget && a->gain == b->gain;
+}
+
+static bool unit(gl_real x)
+{
+    return x >= 0 && x <= 1; /* false for NaN */
+}
+
+int gl_climb_state_check(const gl_climb *c, const gl_climb_config *cfg, const char **what)
+{
+    *what = c->record - c->record != 0 || c->r_plus - c->r_plus != 0 ? "climb: a reward is not finite"
+          : c->has_record > 1 || c->half > 1                          ? "climb: a flag is not 0 or 1"
+          : c->kept < -1 || c->kept > 1                               ? "climb: kept is not -1, 0 or 1"
+                                                                      : NULL;
+    for (uint8_t i = 0; !*what && i < cfg->n; i++)
+        if (!unit(c->best[i]) || !unit(c->x[i]))
+            *what = "climb: a parameter is outside [0, 1]";
+        else if (cfg->method == GL_CLIMB_SPSA && c->delta[i] != 1 && c->delta[i] != -1)
+            *what = "climb: an SPSA direction is not +-1";
+    return *what ? -1 : 0;
+}
+
 static gl_real bound(const gl_climb_config *cfg, uint8_t i, gl_real u)
 {
     if (cfg->wrap_mask & (1u << i)) {

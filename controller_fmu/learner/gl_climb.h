@@ -55,6 +55,10 @@ typedef struct {
 } gl_climb;
 
 int  gl_climb_config_check(const gl_climb_config *cfg, const char **field);
+bool gl_climb_config_equal(const gl_climb_config *a, const gl_climb_config *b);
+/* Checks a learner's state (e.g. restored from a saved copy); 0, or -1
+ * with the fault in *what. */
+int  gl_climb_state_check(const gl_climb *c, const gl_climb_config *cfg, const char **what);
 /* x0: the start vector in [0, 1]^n. */
 void gl_climb_init(gl_climb *c, const gl_climb_config *cfg, const gl_real *x0,
                    uint32_t seed, uint32_t stream);

@@ -52,6 +52,37 @@ int gl_cpg_config_check(const gl_cpg_config *cfg, const char **field)
     return *field ? -1 : 0;
 }
 
+bool gl_cpg_config_equal(const gl_cpg_config *a, const gl_cpg_config *b)
+{
+    bool same = a->actuators == b->actuators && a->connectors == b->connectors &&
+                a->frequency == b->frequency && a->coupling == b->coupling &&
+                a->window == b->window && a->every == b->every;
+    for (int k = 0; same && k < GL_MAX_ACTUATORS; k++)
+        same = a->lo[k] == b->lo[k] && a->hi[k] == b->hi[k];
+    return same;
+}
+
+static bool finite(gl_real x)
+{
+    return x - x == 0; /* false for NaN and infinities, without libm */
+}
+
+static bool is_phase(gl_real x)
+{
+    return x >= 0 && x < GL_TWO_PI;
+}
+
+int gl_cpg_state_check(const gl_cpg *c, const char **what)
+{
+    *what = !is_phase(c->phi)                            ? "cpg: reference phase outside [0, 2 pi)"
+          : !(c->detune > -1 && c->detune < 1)           ? "cpg: clock error outside (-1, 1)"
+                                                         : NULL;
+    for (int i = 0; !*what && i < GL_MAX_CONNECTORS; i++)
+        if (!is_phase(c->heard_phi[i]) || !finite(c->heard_at[i]) || !finite(c->last_heard[i]))
+            *what = "cpg: a neighbour's phase or time is not a finite phase or time";
+    return *what ? -1 : 0;
+}
+
 void gl_cpg_init(gl_cpg *c, gl_real phi0, gl_real detune)
 {
     *c = (gl_cpg){.phi = gl_wrap_phase(phi0), .detune = detune};

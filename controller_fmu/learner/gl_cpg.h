@@ -62,6 +62,10 @@ typedef struct {
 } gl_cpg;
 
 int  gl_cpg_config_check(const gl_cpg_config *cfg, const char **field);
+bool gl_cpg_config_equal(const gl_cpg_config *a, const gl_cpg_config *b);
+/* Checks an oscillator's state (e.g. restored from a saved copy); 0, or -1
+ * with the fault in *what. */
+int  gl_cpg_state_check(const gl_cpg *c, const char **what);
 void gl_cpg_init(gl_cpg *c, gl_real phi0, gl_real detune);
 /* Words received this step at `now` (0 = none). */
 void gl_cpg_receive(gl_cpg *c, const gl_cpg_config *cfg, gl_real now, const int32_t *msg_in);

@@ -9,6 +9,7 @@
 #define MODEL_IDENTIFIER "atron_cpg_continuous"
 #define MODEL_NAME "AtronCpgContinuous"
 #define MODEL_DESCRIPTION "ATRON module controller (endless joint): a coupled CPG of joint speed learned by hill climbing or SPSA"
+#define MODULE_TYPES "atron"
 #define DEFAULT_ACTUATORS 1
 #define DEFAULT_CONNECTORS 8
 #define DEFAULT_DRIVE 0

@@ -8,6 +8,7 @@
 #define MODEL_IDENTIFIER "atron_cpg_limited"
 #define MODEL_NAME "AtronCpgLimited"
 #define MODEL_DESCRIPTION "joint-limited ATRON module controller: a coupled CPG learned by hill climbing or SPSA"
+#define MODULE_TYPES "atron-limited atron"
 #define DEFAULT_ACTUATORS 1
 #define DEFAULT_CONNECTORS 8
 #define DEFAULT_DRIVE 1

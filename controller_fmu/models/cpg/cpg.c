@@ -15,8 +15,6 @@
 #include "gl_iteration.h"
 #include "model_common.h"
 
-#include <string.h>
-
 typedef struct {
     /* parameters */
     int32_t module_id, seed, strategy, connectors, actuators, drive, phase_every;
@@ -47,23 +45,36 @@ typedef struct {
 
 #define OFF(f) offsetof(cpg_data, f)
 
+/* Smallest accepted values of parameters that must be positive (FMI ranges
+ * are closed): a slower oscillation than once a day, a smaller perturbation
+ * or step than this, learn nothing in any trial. */
+#define MIN_FREQUENCY 1e-5
+#define MIN_SIGMA     1e-6
+#define MIN_GAIN      1e-9
+#define MIN_LIMIT     1e-3 /* rad or rad/s: the smallest motion worth commanding */
+
 static const double default_pose[GL_MAX_ACTUATORS] = {0};
+
+static const char *const climb_items[] = {"hill", "spsa"};
+static const char *const climb_item_descriptions[] = {
+    "stochastic hill climbing: perturb, keep or revert by the reward",
+    "SPSA: a two-sided gradient estimate per two iterations"};
+static const fmu_enum climb_enum = {"CpgStrategy", climb_items, climb_item_descriptions, 2};
 
 static const fmu_var_group groups[] = {
     PARAM_INT("module_id", OFF(module_id), 0, 0, 65535, "module number; selects this module's random streams"),
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "seed of the trial"),
-    PARAM_INT("strategy", OFF(strategy), GL_CLIMB_HILL, 0, GL_CLIMB_COUNT - 1,
-              "0 = stochastic hill climbing, 1 = SPSA gradient steps"),
+    PARAM_ENUM("strategy", OFF(strategy), GL_CLIMB_HILL, &climb_enum, "how the parameters are learned"),
     PARAM_INT("connectors", OFF(connectors), DEFAULT_CONNECTORS, 0, GL_MAX_CONNECTORS,
-              "connectors used for messages"),
+              "connectors used for messages (msg_in[1..connectors], msg_out[1..connectors])"),
     PARAM_INT("actuators", OFF(actuators), DEFAULT_ACTUATORS, 1, GL_MAX_ACTUATORS,
               "actuators driven by this module, one oscillator each"),
-    PARAM_INT("drive", OFF(drive), DEFAULT_DRIVE, 0, 1,
-              "0 = velocity (command and limits in rad/s), 1 = position (in rad)"),
-    PARAM_REAL_OPEN("period", OFF(period), DEFAULT_PERIOD, 0, 1e6, "s", "learning iteration T"),
+    PARAM_ENUM("drive", OFF(drive), DEFAULT_DRIVE, &mode_enum,
+               "how the oscillators drive the actuators (command and limits in rad/s or rad)"),
+    PARAM_REAL("period", OFF(period), DEFAULT_PERIOD, MIN_PERIOD, 1e6, "s", "learning iteration T"),
     PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10, NULL,
                "start the next iteration alone after T * (1 + this) without reward or SYNC"),
-    PARAM_REAL_OPEN("frequency", OFF(frequency), DEFAULT_FREQUENCY, 0, 100, NULL,
+    PARAM_REAL("frequency", OFF(frequency), DEFAULT_FREQUENCY, MIN_FREQUENCY, 100, NULL,
                     "oscillator frequency in Hz, the same on every module of the robot"),
     PARAM_REAL("coupling", OFF(coupling), DEFAULT_COUPLING, 0, 1000, "rad/s",
                "phase coupling gain K toward the neighbours' reference phases"),
@@ -71,31 +82,35 @@ static const fmu_var_group groups[] = {
                "bound of this module's clock error: its frequency is f (1 + U(-detune, detune))"),
     PARAM_INT("phase_every", OFF(phase_every), 1, 1, 1000,
               "communication steps between PHASE words (1 = every step)"),
-    PARAM_REAL_OPEN("link_window", OFF(link_window), DEFAULT_PERIOD, 0, 1e6, "s",
+    PARAM_REAL("link_window", OFF(link_window), DEFAULT_PERIOD, MIN_PERIOD, 1e6, "s",
                     "a link heard within this time gets PHASE words; a received phase is used this long"),
-    PARAM_REAL("lower", OFF(lower), DEFAULT_LOWER, -100, 100, NULL,
+    /* Limits hold 0 (the home angle, standstill), so no pair of them is empty. */
+    PARAM_REAL("lower", OFF(lower), DEFAULT_LOWER, -100, -MIN_LIMIT, NULL,
                "lower limit of every command (rad, or rad/s in velocity drive)"),
-    PARAM_REAL("upper", OFF(upper), DEFAULT_UPPER, -100, 100, NULL,
+    PARAM_REAL("upper", OFF(upper), DEFAULT_UPPER, MIN_LIMIT, 100, NULL,
                "upper limit of every command (rad, or rad/s in velocity drive)"),
     PARAM_REAL("amplitude_start", OFF(amplitude_start), 0.3, 0, 1, NULL,
                "start amplitude as a fraction of half the limits' span"),
-    PARAM_REAL_OPEN("sigma", OFF(sigma), 0.1, 0, 0.5, NULL,
+    PARAM_REAL("sigma", OFF(sigma), 0.1, MIN_SIGMA, 0.5, NULL,
                     "perturbation size in normalised parameter units (span of a parameter = 1)"),
     PARAM_REAL("forget", OFF(forget), 0.1, 0, 1, NULL,
                "hill climbing: how far the record fades toward a worse reward"),
-    PARAM_REAL_OPEN("gain", OFF(gain), 2.0, 0, 1e6, NULL,
+    PARAM_REAL("gain", OFF(gain), 2.0, MIN_GAIN, 1e6, NULL,
                     "SPSA: step in normalised units per (m/s) of reward per unit of parameter"),
     PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
-                "initial pose of each actuator: the start offset in position drive", GL_MAX_ACTUATORS),
+                "initial pose of actuator [k]: its start offset in position drive", GL_MAX_ACTUATORS),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, "iteration the reward belongs to; -1 = none yet"),
+    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
+              "iteration the reward belongs to; -1 = none yet"),
     INPUT_MSG("msg_in", OFF(msg_in)),
-    OUTPUT_INT("iteration", OFF(iteration), "current learning iteration", 0),
-    OUTPUT_INT("kept", OFF(kept),
+    OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
+    OUTPUT_INT("kept", OFF(kept), -1, 1,
                "last decision: hill 1 kept / 0 reverted; SPSA 1 if R+ > R-; -1 none yet", 0),
-    OUTPUT_INT("mode", OFF(mode), "actuator mode: 0 velocity, 1 position", GL_MAX_ACTUATORS),
-    OUTPUT_REAL("command", OFF(command), NULL, "target of each actuator (rad/s or rad, by drive)",
-                GL_MAX_ACTUATORS),
+    OUTPUT_ENUM("mode", OFF(mode), &mode_enum,
+                "mode of actuator [k]: the drive for used actuators, velocity (with command 0) "
+                "for unused ones", GL_MAX_ACTUATORS),
+    OUTPUT_REAL("command", OFF(command), NULL,
+                "target of actuator [k] (rad/s or rad, by drive; 0 if unused)", GL_MAX_ACTUATORS),
     OUTPUT_REAL("phase", OFF(phase), "rad", "reference phase of the module's oscillators", 0),
     OUTPUT_MSG("msg_out", OFF(msg_out)),
     LOCAL_REAL("param", OFF(param), NULL,
@@ -129,11 +144,27 @@ static int check(const void *p, char *msg, size_t len)
     const char *field;
     if (gl_cpg_config_check(&c, &field) == 0 && gl_climb_config_check(&cc, &field) == 0)
         return 0;
-    if (strcmp(field, "limits") == 0)
-        snprintf(msg, len, "lower = %g, upper = %g: the limits are empty; allowed: lower < upper",
-                 ((const cpg_data *)p)->lower, ((const cpg_data *)p)->upper);
-    else
-        snprintf(msg, len, "parameter %s is out of range (see controller_fmu/README.md)", field);
+    /* Unreachable through the declared ranges; kept so that a model can
+     * never start with settings the core would reject. */
+    snprintf(msg, len, "parameter %s is out of range (see controller_fmu/README.md)", field);
+    return -1;
+}
+
+static int validate(const void *p, char *msg, size_t len)
+{
+    const cpg_data *d = p;
+    gl_cpg_config c;
+    gl_climb_config cc;
+    configs(d, &c, &cc);
+    gl_iteration_config icfg = {(gl_real)d->period, (gl_real)d->timeout};
+    const char *what = NULL;
+    if (!gl_cpg_config_equal(&d->cfg, &c) || !gl_climb_config_equal(&d->ccfg, &cc) ||
+        !gl_iteration_config_equal(&d->icfg, &icfg))
+        what = "the CPG settings differ from the parameters";
+    else if (gl_cpg_state_check(&d->cpg, &what) == 0 && gl_climb_state_check(&d->climb, &cc, &what) == 0 &&
+             gl_iteration_state_check(&d->clock, &what) == 0)
+        return 0;
+    snprintf(msg, len, "%s", what);
     return -1;
 }
 
@@ -207,7 +238,11 @@ const fmu_model fmu_the_model = {
     .n_groups = sizeof groups / sizeof groups[0],
     .data_size = sizeof(cpg_data),
     .default_step = DEFAULT_STEP,
+    .default_stop = 20 * DEFAULT_PERIOD, /* 20 iterations of the default T */
+    .module_types = MODULE_TYPES,
+    .actuators = DEFAULT_ACTUATORS,
     .check = check,
     .setup = setup,
     .step = step,
+    .validate = validate,
 };

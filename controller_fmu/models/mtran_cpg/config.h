@@ -8,6 +8,7 @@
 #define MODEL_IDENTIFIER "mtran_cpg"
 #define MODEL_NAME "MtranCpg"
 #define MODEL_DESCRIPTION "M-TRAN III module controller: coupled CPGs learned by hill climbing or SPSA"
+#define MODULE_TYPES "mtran"
 #define DEFAULT_ACTUATORS 2
 #define DEFAULT_CONNECTORS 6
 #define DEFAULT_DRIVE 1
