@@ -291,7 +291,10 @@ def robots():
     m, l = mini_walker()
     r["mtran-mini-walker"] = ("M-TRAN mini walker, 4-module ring (paper V-D)", m, l, {"settle": 3.0})
     m, l = walker()
-    r["mtran-walker"] = ("M-TRAN walker, ring plus 4 legs (paper V-D)", m, l, {"settle": 3.0})
+    # With USSR's pose convention the walker's ring lifts the body onto the
+    # four feet; under the exact solver the closed ring takes about 7 s to
+    # reach its pose (sim_host/README.md, "M-TRAN pose convention").
+    r["mtran-walker"] = ("M-TRAN walker, ring plus 4 legs (paper V-D)", m, l, {"settle": 8.0})
     return r
 
 

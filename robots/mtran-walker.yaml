@@ -20,4 +20,4 @@ connections:
   - [x2.0, x1.3]
   - [y2.0, y1.3]
 parameters:
-  settle: 3.0
+  settle: 8.0

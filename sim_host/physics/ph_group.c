@@ -85,13 +85,25 @@ static void ph_group_partition(ph_world *w)
     }
 }
 
+/* A part's mass and principal inertia under the profile: ours, or as USSR's
+ * code left them (box_inertia for ATRON, mtran_masses for M-TRAN). */
+static double ph_part_props(const ph_world *w, int i, const double **inertia)
+{
+    const ph_part *p = &w->part[i];
+    mt_id type = w->model->mod[p->mod].type;
+    const mt_part *mp = &mt_get(type)->part[p->index];
+    int ussr = type == MT_MTRAN ? w->prof.mtran_masses : w->prof.box_inertia;
+    *inertia = ussr ? mp->ussr_inertia : mp->inertia;
+    return type == MT_MTRAN && ussr ? mp->ussr_mass : mp->mass;
+}
+
 static void ph_part_mass(const ph_world *w, int i, dMass *out)
 {
     const ph_part *p = &w->part[i];
-    const mt_part *mp = &mt_get(w->model->mod[p->mod].type)->part[p->index];
+    const double *I;
+    double mass = ph_part_props(w, i, &I);
     dMatrix3 o;
-    dMassSetParameters(out, mp->mass, 0, 0, 0, mp->inertia[0], mp->inertia[1],
-                       mp->inertia[2], 0, 0, 0);
+    dMassSetParameters(out, mass, 0, 0, 0, I[0], I[1], I[2], 0, 0, 0);
     ph_rot_to_ode(p->off_R, o);
     dMassRotate(out, o);
     dMassTranslate(out, p->off_pos[0], p->off_pos[1], p->off_pos[2]);
@@ -106,8 +118,8 @@ static void ph_group_body(ph_world *w, int g)
     for (int i = 0; i < w->n_part; i++) {
         if (w->part[i].group != g)
             continue;
-        const ph_part *p = &w->part[i];
-        double m = mt_get(w->model->mod[p->mod].type)->part[p->index].mass;
+        const double *I;
+        double m = ph_part_props(w, i, &I);
         first = first < 0 ? i : first;
         M += m;
         for (int k = 0; k < 3; k++) {

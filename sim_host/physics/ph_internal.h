@@ -43,7 +43,7 @@ typedef struct {
 
 #define PH_MAX_PARTS (RB_MAX_MODULES * MT_MAX_PARTS)
 #define PH_MAX_GEOMS (PH_MAX_PARTS * MT_MAX_SHAPES)
-#define PH_CONTACT_CAP 16
+#define PH_CONTACT_CAP 64 /* >= every profile's max_contacts (USSR 50) */
 
 struct ph_world {
     const rb_model *model;

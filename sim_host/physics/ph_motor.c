@@ -3,7 +3,9 @@
  * is a P controller on the angle error, the shortest way round on endless
  * joints, clipped to the limits on limited ones, and a brake (zero speed at
  * full torque) inside the brake band. USSR's PID had a never-integrating I
- * term, so a P law is what it actually ran (sim_host/README.md). */
+ * term, so a P law is what it actually ran (sim_host/README.md). Two USSR
+ * quirks are profile switches: bang-bang set-points on limited joints and
+ * the overshoot guard. */
 #include "ph_internal.h"
 
 #include "sh_math.h"
@@ -19,6 +21,11 @@ static double ph_motor_command(const ph_world *w, int m, int j)
         err = sh_clamp(a->value, jt->lo, jt->hi) - angle;
     else
         err = sh_wrap_pi(a->value - angle);
+    /* USSR's set-point control (AtronRolePlayerPrimitive rotateToNotUnlimited,
+     * MTRANRolePlayer goToAngles): full speed toward the target every step,
+     * no dead band; an error of exactly 0 turns negative, as there. */
+    if (jt->limited && w->prof.bang_bang)
+        return err > 0 ? jt->max_vel : -jt->max_vel;
     if (fabs(err) < jt->brake_band)
         return 0.0;
     return sh_clamp(jt->kp * err, -jt->max_vel, jt->max_vel);
@@ -37,6 +44,22 @@ static double ph_motor_speed(const ph_world *w, int m, int j)
     return sh_clamp(v, -jt->max_vel, jt->max_vel);
 }
 
+/* USSR's overshoot guard (JMERotationalActuator.setDesiredVelocity): when
+ * the hinge turns faster than commanded, or against the command, the motor
+ * is told zero speed at the guard torque instead (15 N m ATRON, 8 M-TRAN). */
+static void ph_motor_guard(const ph_world *w, dJointID h, int m, double *v,
+                           double *fmax)
+{
+    double g = w->prof.guard_torque[w->model->mod[m].type];
+    if (g <= 0)
+        return;
+    double rate = dJointGetHingeAngleRate(h);
+    if (fabs(rate) > fabs(*v) || (rate != 0 && (rate > 0) != (*v > 0))) {
+        *v = 0;
+        *fmax = g;
+    }
+}
+
 void ph_motor_apply(ph_world *w)
 {
     for (int m = 0; m < w->model->n_mod; m++) {
@@ -45,8 +68,10 @@ void ph_motor_apply(ph_world *w)
             dJointID h = w->mod[m].hinge[j];
             if (!h)
                 continue; /* both sides in one rigid body: locked */
-            dJointSetHingeParam(h, dParamVel, ph_motor_speed(w, m, j));
-            dJointSetHingeParam(h, dParamFMax, t->joint[j].max_torque);
+            double v = ph_motor_speed(w, m, j), fmax = t->joint[j].max_torque;
+            ph_motor_guard(w, h, m, &v, &fmax);
+            dJointSetHingeParam(h, dParamVel, v);
+            dJointSetHingeParam(h, dParamFMax, fmax);
         }
     }
 }

@@ -1,55 +1,85 @@
 /* ph_profile: the profile table. Numbers: ussr-models.md section 1 "ODE and
- * world settings" (ATRON) and section 2 "World" (M-TRAN). */
+ * world settings" (ATRON) and section 2 "World" (M-TRAN); the USSR quirks:
+ * section 7 and sim_host/README.md ("USSR as it ran"). */
 #include "ph_profile.h"
 
 #include <stddef.h>
 #include <string.h>
 
+/* What every ussr ATRON profile shares (dt, quickstep 15, damping 0.5). */
+#define PH_ATRON_USSR                                                          \
+    .dt = 0.01, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4, .joint_cfm = 1e-4,  \
+    .iterations = 15, .surface_layer = 0.001, .linear_damping = 0.5,          \
+    .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .explode_speed = 20.0
+/* What every ussr M-TRAN profile shares (dt 0.005; damping 0.5 but in one). */
+#define PH_MTRAN_USSR_D(damping)                                               \
+    .dt = 0.005, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4, .iterations = 15,  \
+    .surface_layer = 0.001, .linear_damping = (damping),                      \
+    .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .explode_speed = 20.0
+#define PH_MTRAN_USSR PH_MTRAN_USSR_D(0.5)
+/* The USSR quirks: overshoot guard (15 N m ATRON, JMEATRONFactory.java:153;
+ * 8 N m M-TRAN, its stop torque defaults to the motor's), bang-bang
+ * set-points, odejava inertia, USSR M-TRAN masses, contacts per pair (USSR
+ * 50, OdePhysicsSpace.java:325; ours 8). */
+#define PH_QUIRKS(guard, bang, inertia, masses, contacts)                      \
+    .guard_torque = {(guard) ? 15.0 : 0.0, (guard) ? 15.0 : 0.0,              \
+                     (guard) ? 8.0 : 0.0},                                     \
+    .bang_bang = (bang), .box_inertia = (inertia), .mtran_masses = (masses),  \
+    .max_contacts = (contacts)
+
 static const ph_profile ph_table[] = {
-    {.name = "ussr", .dt = 0.01, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4,
-     .joint_cfm = 1e-4, .iterations = 15, .surface_layer = 0.001,
-     .linear_damping = 0.5, .mu_ground = {1.0, 1.0, 100.0},
-     .mu_module = 0.002, .max_contacts = 8, .explode_speed = 20.0},
+    {.name = "ussr", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 8)},
     /* USSR exactly: latches as fixed joints (for comparison; they drift). */
-    {.name = "ussr-fixed", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15, .fixed_joints = 1,
-     .surface_layer = 0.001, .linear_damping = 0.5,
-     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
-     .explode_speed = 20.0},
+    {.name = "ussr-fixed", PH_ATRON_USSR, .fixed_joints = 1,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
     /* ussr with trimesh hemispheres, to measure the hull-vs-trimesh choice. */
-    {.name = "ussr-trimesh", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15, .dome_trimesh = 1,
-     .surface_layer = 0.001, .linear_damping = 0.5,
-     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
-     .explode_speed = 20.0},
+    {.name = "ussr-trimesh", PH_ATRON_USSR, .dome_trimesh = 1,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
+    /* One USSR quirk each, to measure it alone; then all of them. */
+    {.name = "ussr+inertia", PH_ATRON_USSR, PH_QUIRKS(0, 0, 1, 0, 8)},
+    {.name = "ussr+guard", PH_ATRON_USSR, PH_QUIRKS(1, 0, 0, 0, 8)},
+    {.name = "ussr+bangbang", PH_ATRON_USSR, PH_QUIRKS(0, 1, 0, 0, 8)},
+    {.name = "ussr+contacts50", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 50)},
+    {.name = "ussr-asran", PH_ATRON_USSR, PH_QUIRKS(1, 1, 1, 0, 50)},
+    {.name = "ussr-asran-fixed", PH_ATRON_USSR, .fixed_joints = 1,
+     PH_QUIRKS(1, 1, 1, 0, 50)},
     /* M-TRAN's light link between two motorised hinges makes quickstep's
      * 15 SOR iterations diverge from the constraints (a held joint yields
      * 10 deg, stops are passed); the exact solver is cheap at 8 modules.
      * The walker's ring is a closed loop of hinges whose set-points can
      * disagree: joint CFM 1e-3 softens it, so its LCP degenerates less
      * often (sim_host/README.md, "Closed loops"). */
-    {.name = "ussr-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 15,
-     .surface_layer = 0.001, .linear_damping = 0.5,
-     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
-     .explode_speed = 20.0},
+    {.name = "ussr-mtran", PH_MTRAN_USSR, .joint_cfm = 1e-3, .exact_solver = 1,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
     /* ussr-mtran without USSR's velocity-halving damping, to measure what
      * the hack does to the M-TRAN robots (results/DISCUSSION.md, falls). */
-    {.name = "ussr-mtran-undamped", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
-     .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 15,
-     .surface_layer = 0.001, .linear_damping = 1.0,
-     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
-     .explode_speed = 20.0},
+    {.name = "ussr-mtran-undamped", PH_MTRAN_USSR_D(1.0),
+     .joint_cfm = 1e-3, .exact_solver = 1, PH_QUIRKS(0, 0, 0, 0, 8)},
+    {.name = "ussr-mtran+guard", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     .exact_solver = 1, PH_QUIRKS(1, 0, 0, 0, 8)},
+    {.name = "ussr-mtran+bangbang", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     .exact_solver = 1, PH_QUIRKS(0, 1, 0, 0, 8)},
+    {.name = "ussr-mtran+contacts50", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     .exact_solver = 1, PH_QUIRKS(0, 0, 0, 0, 50)},
+    {.name = "ussr-mtran+masses", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     .exact_solver = 1, PH_QUIRKS(0, 0, 0, 1, 8)},
+    {.name = "ussr-mtran+quickstep", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
+    {.name = "ussr-mtran+masses+quickstep", PH_MTRAN_USSR, .joint_cfm = 1e-3,
+     PH_QUIRKS(0, 0, 0, 1, 8)},
+    /* Every quirk, and USSR's joint CFM 1e-4: M-TRAN as USSR ran it. */
+    {.name = "ussr-mtran-asran", PH_MTRAN_USSR, .joint_cfm = 1e-4,
+     PH_QUIRKS(1, 1, 0, 1, 50)},
     {.name = "realistic", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 30,
      .surface_layer = 0.001, .linear_damping = 1.0,
-     .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .max_contacts = 8,
-     .explode_speed = 20.0},
+     .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .explode_speed = 20.0,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
     {.name = "realistic-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 30,
      .surface_layer = 0.001, .linear_damping = 1.0,
-     .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .max_contacts = 8,
-     .explode_speed = 20.0},
+     .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .explode_speed = 20.0,
+     PH_QUIRKS(0, 0, 0, 0, 8)},
 };
 
 const ph_profile *ph_profile_find(const char *name)
@@ -62,8 +92,12 @@ const ph_profile *ph_profile_find(const char *name)
 
 const char *ph_profile_names(void)
 {
-    return "ussr, ussr-fixed, ussr-trimesh, ussr-mtran, ussr-mtran-undamped, "
-           "realistic, realistic-mtran";
+    return "ussr, ussr-fixed, ussr-trimesh, ussr+inertia, ussr+guard, "
+           "ussr+bangbang, ussr+contacts50, ussr-asran, ussr-asran-fixed, "
+           "ussr-mtran, ussr-mtran-undamped, ussr-mtran+guard, "
+           "ussr-mtran+bangbang, ussr-mtran+contacts50, ussr-mtran+masses, "
+           "ussr-mtran+quickstep, ussr-mtran+masses+quickstep, "
+           "ussr-mtran-asran, realistic, realistic-mtran";
 }
 
 const ph_profile *ph_profile_default(mt_id type)

@@ -25,6 +25,14 @@ typedef struct {
     double mu_module;        /* module-module friction */
     int max_contacts;        /* per colliding geom pair */
     double explode_speed;    /* m/s (and 10x rad/s) counted as exploded */
+    /* USSR's quirks, each a switch (sim_host/README.md, "USSR as it ran"). */
+    double guard_torque[MT_COUNT]; /* overshoot guard: when a hinge turns
+                                faster than commanded or the wrong way, zero
+                                speed at this torque (N m); 0 = off */
+    int bang_bang;           /* limited joints' set-points: full speed toward
+                                the target every step, no dead band */
+    int box_inertia;         /* ATRON parts with USSR's inertia (mt_part) */
+    int mtran_masses;        /* M-TRAN parts with USSR's masses and inertias */
 } ph_profile;
 
 /* Profile by name, or NULL. */

@@ -19,13 +19,18 @@
 #define A_MASS 0.4
 #define A_I (0.4 * 0.4 * 0.0577 * 0.0577)
 #define A_DOME 0.0577, 0.042, 0.0
+/* USSR: setMass(0.4f) on odejava's default box (JMEATRONFactory.java:60-61,
+ * org/odejava/Body.java:182, 320-327): 0.4/6 kg m^2, ~125x A_I. */
+#define A_UI (0.4 / 6.0)
 
 #define ATRON_BODY                                                            \
     .lattice = 0.08, .n_part = 2, .n_joint = 1, .n_conn = 8,                  \
     .part = {                                                                 \
-        {.mass = A_MASS, .inertia = {A_I, A_I, A_I}, .n_shape = 1,           \
+        {.mass = A_MASS, .inertia = {A_I, A_I, A_I}, .ussr_mass = A_MASS,     \
+         .ussr_inertia = {A_UI, A_UI, A_UI}, .n_shape = 1,                    \
          .shape = {{MT_SHAPE_DOME_NORTH, {0, 0, 0}, {A_DOME}}}},              \
-        {.mass = A_MASS, .inertia = {A_I, A_I, A_I}, .n_shape = 1,           \
+        {.mass = A_MASS, .inertia = {A_I, A_I, A_I}, .ussr_mass = A_MASS,     \
+         .ussr_inertia = {A_UI, A_UI, A_UI}, .n_shape = 1,                    \
          .shape = {{MT_SHAPE_DOME_SOUTH, {0, 0, 0}, {A_DOME}}}},              \
     },                                                                        \
     .conn = {                                                                 \
@@ -55,6 +60,11 @@
 #define M_LM 0.02
 #define M_LX (0.02 * 0.065 * 0.065 / 6.0)
 #define M_LY M_LX
+/* USSR (JMEMTRANFactory.java:63-65): north 0.2 kg, south setMass(0.2f) then
+ * setMass(0.05f), both on odejava's box (I = m/6); the link never set: ODE's
+ * default body, 1 kg, 1 kg m^2. */
+#define M_UN 0.2
+#define M_US 0.05
 #define M_CYL {MT_SHAPE_CYLINDER, {0, 0, 0}, {0.99 * 0.0325, 0.99 * 0.0325, 0}}
 /* Hinges: 6.28/4 rad/s (90 deg/s), 8 N m, +-90 deg. USSR Kp 10 per half
  * revolution of error times maxVel = 10 * 1.57 / pi = 5 /s. */
@@ -73,18 +83,27 @@ static const mt_type mt_table[MT_COUNT] = {
         .n_conn = 6,
         .part = {
             {.pos = {-0.0375, 0, 0}, .mass = M_BM, .inertia = {M_BI, M_BI, M_BI},
+             .ussr_mass = M_UN, .ussr_inertia = {M_UN / 6, M_UN / 6, M_UN / 6},
              .n_shape = 2,
              .shape = {M_CYL, {MT_SHAPE_BOX, {-0.01625, 0, 0},
                                {0.01625, 0.0325, 0.0325}}}},
             {.pos = {0, 0, 0}, .mass = M_LM, .inertia = {M_LX, M_LY, M_LY},
-             .n_shape = 1,
+             .ussr_mass = 1.0, .ussr_inertia = {1.0, 1.0, 1.0}, .n_shape = 1,
              .shape = {{MT_SHAPE_BOX, {0, 0, 0}, {0.0325, 0.008125, 0.008125}}}},
             {.pos = {0.0375, 0, 0}, .mass = M_BM, .inertia = {M_BI, M_BI, M_BI},
+             .ussr_mass = M_US, .ussr_inertia = {M_US / 6, M_US / 6, M_US / 6},
              .n_shape = 2,
              .shape = {M_CYL, {MT_SHAPE_BOX, {0.01625, 0, 0},
                                {0.01625, 0.0325, 0.0325}}}},
         },
-        .joint = {MTRAN_JOINT(0, 1, -0.0375), MTRAN_JOINT(1, 2, 0.0375)},
+        /* USSR attaches both hinges the same way, centre then block, about
+         * local y (JMEMTRANFactory.java:146,154-161), and Module.reset turns
+         * each axis to -y in the centre's frame (JMERotationalActuator.java
+         * reset, called by Module.assignToModulePosition): each angle is its
+         * block relative to the link about +y. Pose offsets (-x, +x) so bend
+         * the two blocks mirror-symmetrically, and the walker stands on its
+         * feet (robots::mtran_robots_rest_on_their_fig1_parts). */
+        .joint = {MTRAN_JOINT(1, 0, -0.0375), MTRAN_JOINT(1, 2, 0.0375)},
         .conn = {
             {0, {-0.07, 0, 0}, {-1, 0, 0}, 1},
             {0, {-0.0375, 0.0325, 0}, {0, 1, 0}, 1},

@@ -29,12 +29,19 @@ typedef struct {
     double pos[3];     /* part frame origin (= centre of mass) in the module frame */
     double mass;       /* kg */
     double inertia[3]; /* principal moments about the part axes, kg m^2 */
+    /* As USSR's code left them (profile switches box_inertia, mtran_masses):
+     * odejava's setMass only rescales its default 1 m box (I = m/6), and a
+     * body whose mass is never set keeps ODE's default, 1 kg and 1 kg m^2. */
+    double ussr_mass;
+    double ussr_inertia[3];
     int n_shape;
     mt_shape shape[MT_MAX_SHAPES];
 } mt_part;
 
 typedef struct {
-    int parent, child;  /* part indices; the angle is child relative to parent */
+    int parent, child;  /* part indices; the angle is child relative to parent
+                           (M-TRAN: each block relative to the link, USSR's
+                           convention) */
     double anchor[3];   /* module frame */
     double axis[3];     /* module frame, unit */
     int limited;        /* 0 = endless rotation */

@@ -102,7 +102,8 @@ Test(robots, detects_fallen_robot)
     double c0[3], c1[3];
     ph_world_com(w, c0);
     cr_expect_eq(ph_world_health(w), 0, "standing tower flagged");
-    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
+    /* (-90, +90): both blocks fold to the same side (USSR's convention) */
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, -SH_PI / 2);
     ph_world_set_command(w, 0, 1, PH_MODE_POSITION, SH_PI / 2);
     tp_run(w, 3.0);
     ph_world_com(w, c1);
