@@ -199,30 +199,29 @@ static int random_walker_glitches(const rb_model *m, const gt_gait *g,
 }
 
 /* The walker's ring is a closed loop of eight hinges, and random set-points
- * (the Fig. 6 baseline) make them disagree. With ODE's joint CFM at 1e-4
- * the exact solver's LCP degenerates and throws a block into a short spin
- * (a glitch: seeds 2 and 5 of 1-6, 300 s each; sim_host/README.md, "Solver
- * glitches"); the ussr-mtran profile's 1e-3 has none in the same runs, and
- * neither may break the run. Seed 5 here; the stiff run's LCP warnings
- * show in the test output. */
-Test(robots, walker_ring_glitches_less_with_joint_cfm, .timeout = 600)
+ * (the Fig. 6 baseline) make them disagree. With the old (parallel-block)
+ * pose convention and joint CFM 1e-4 the exact solver's LCP degenerated
+ * and threw a block into a short spin (a glitch: seeds 2 and 5 of 1-6,
+ * 300 s each; sim_host/README.md, "Solver glitches" and "Closed loops"),
+ * and ussr-mtran's 1e-3 had none. With USSR's convention seed 5 glitches
+ * with neither. This keeps the run clean under ussr-mtran and under USSR's
+ * own settings (quickstep, USSR masses, joint CFM 1e-4): no glitch, and
+ * neither may break the run. */
+Test(robots, walker_random_setpoints_run_clean, .timeout = 900)
 {
     rb_model *m = tp_load("robots/mtran-walker.yaml");
     sh_err err;
     gt_gait *g = gt_gait_load("robots/gaits/random-setpoints.yaml", m, &err);
     cr_assert_not_null(g, "%s", err.msg);
-    const ph_profile *p = ph_profile_find("ussr-mtran");
-    ph_profile stiff = *p;
-    stiff.joint_cfm = 1e-4;
-    int h_stiff, h;
-    int n_stiff = random_walker_glitches(m, g, &stiff, 5, 300, &h_stiff);
-    int n = random_walker_glitches(m, g, p, 5, 300, &h);
+    int h, h_asran;
+    int n = random_walker_glitches(m, g, ph_profile_find("ussr-mtran"), 5, 300, &h);
+    int n_asran = random_walker_glitches(m, g, ph_profile_find("ussr-mtran-asran"),
+                                         5, 300, &h_asran);
     cr_log_info("walker, random set-points, seed 5, 300 s: glitches with "
-                "joint CFM 1e-4: %d, with 1e-3: %d", n_stiff, n);
-    cr_assert(n_stiff > 0, "setup: joint CFM 1e-4 no longer glitches "
-              "(fix: pick another seed of 1-6)");
+                "ussr-mtran: %d, ussr-mtran-asran: %d", n, n_asran);
     cr_expect_eq(n, 0);
-    cr_expect_eq((h_stiff | h) & PH_HEALTH_FAILED, 0, "health %d, %d", h_stiff, h);
+    cr_expect_eq(n_asran, 0);
+    cr_expect_eq((h | h_asran) & PH_HEALTH_FAILED, 0, "health %d, %d", h, h_asran);
     gt_gait_free(g);
     rb_model_free(m);
 }
