@@ -20,7 +20,7 @@
 /* The USSR quirks: overshoot guard (15 N m ATRON, JMEATRONFactory.java:153;
  * 8 N m M-TRAN, its stop torque defaults to the motor's), bang-bang
  * set-points, odejava inertia, USSR M-TRAN masses, contacts per pair (USSR
- * 50, OdePhysicsSpace.java:325; ours 8). */
+ * 50, OdePhysicsSpace.java:344; ours 8). */
 #define PH_QUIRKS(guard, bang, inertia, masses, contacts)                      \
     .guard_torque = {(guard) ? 15.0 : 0.0, (guard) ? 15.0 : 0.0,              \
                      (guard) ? 8.0 : 0.0},                                     \
@@ -100,7 +100,9 @@ const char *ph_profile_names(void)
            "ussr-mtran-asran, realistic, realistic-mtran";
 }
 
+/* The paper's experiments run USSR as the authors ran it (measurements and
+ * the reasons: sim_host/README.md, "USSR as it ran"). */
 const ph_profile *ph_profile_default(mt_id type)
 {
-    return ph_profile_find(type == MT_MTRAN ? "ussr-mtran" : "ussr");
+    return ph_profile_find(type == MT_MTRAN ? "ussr-mtran-asran" : "ussr-asran");
 }

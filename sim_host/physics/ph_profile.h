@@ -38,7 +38,8 @@ typedef struct {
 /* Profile by name, or NULL. */
 const ph_profile *ph_profile_find(const char *name);
 const char *ph_profile_names(void);
-/* The profile a robot of this module type uses unless told otherwise. */
+/* The profile a robot of this module type uses unless told otherwise: the
+ * as-ran profiles, ussr-asran and ussr-mtran-asran. */
 const ph_profile *ph_profile_default(mt_id type);
 
 #endif

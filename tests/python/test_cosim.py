@@ -137,24 +137,32 @@ def test_bad_command_lines_are_refused_clearly(tmp_path, args, message):
     assert not (tmp_path / "run" / "summary.json").exists()
 
 
-def test_a_walker_that_falls_ends_its_trial_as_fell(tmp_path):
-    """stop_on_fall in a real run: the Fig. 6 learning walker (seed 3)
-    without USSR's velocity damping falls in iteration 39 and the trial ends
-    there (exit 3, outcome fell, log and summary kept); with the damping of
-    the fig6 profile it is still standing after 45 iterations."""
-    fig6 = dict(robot=ROOT / "robots" / "mtran-walker.yaml", fmu=fmu_path("mtran_gait_table"), period=1.5,
-                comm_step=0.01, iterations=45, poses_every=0, stop_on_fall="true",
-                controller="{alpha: 0.0333, epsilon: 0.04}")
+def test_a_robot_that_falls_ends_its_trial_as_fell(tmp_path):
+    """stop_on_fall in a real run: a tower of two M-TRAN modules learning
+    with the Fig. 6 settings (seed 3) topples in iteration 5 and the trial
+    ends there (exit 3, outcome fell, log and summary kept); the walker,
+    standing on its four feet (USSR's pose convention), is still standing
+    after 45 iterations. (Before that convention the walker lay on its side
+    and, undamped, fell in iteration 39; with it, undamped seeds 1-4 stand
+    for 60 iterations.)"""
+    tower = tmp_path / "tower-robot.yaml"
+    tower.write_text("name: tower\nmodules:\n"
+                     "  - {name: a, type: mtran, pos: [0, 0, 0], rot: [[z, 90]]}\n"
+                     "  - {name: b, type: mtran, pos: [0, 2, 0], rot: [[z, 90]]}\n"
+                     "connections:\n  - [b.0, a.3]\n")
+    fig6 = dict(fmu=fmu_path("mtran_gait_table"), period=1.5, comm_step=0.01, iterations=45,
+                poses_every=0, stop_on_fall="true", controller="{alpha: 0.0333, epsilon: 0.04}",
+                profile="ussr-mtran")
     runs = {}
-    for profile in ("ussr-mtran-undamped", "ussr-mtran"):
-        exp = experiment(tmp_path, profile, profile=profile, **fig6)
-        r = sim_host("--experiment", exp, "--seed", 3, "--out", tmp_path / profile, "--quiet", check=False)
-        runs[profile] = (r.returncode, json.loads((tmp_path / profile / "summary.json").read_text()), r.stderr)
-    code, summary, stderr = runs["ussr-mtran-undamped"]
-    assert code == 3 and summary["outcome"] == "fell" and summary["iterations"] == 39, (code, stderr)
-    assert "ended early after 39 iterations: fell (the robot fell over)" in stderr
-    assert (tmp_path / "ussr-mtran-undamped" / "run.lcmlog").stat().st_size > 0
-    code, summary, stderr = runs["ussr-mtran"]
+    for name, robot in (("tower", tower), ("walker", ROOT / "robots" / "mtran-walker.yaml")):
+        exp = experiment(tmp_path, name, robot=robot, **fig6)
+        r = sim_host("--experiment", exp, "--seed", 3, "--out", tmp_path / name, "--quiet", check=False)
+        runs[name] = (r.returncode, json.loads((tmp_path / name / "summary.json").read_text()), r.stderr)
+    code, summary, stderr = runs["tower"]
+    assert code == 3 and summary["outcome"] == "fell" and summary["iterations"] == 5, (code, stderr)
+    assert "ended early after 5 iterations: fell (the robot fell over)" in stderr
+    assert (tmp_path / "tower" / "run.lcmlog").stat().st_size > 0
+    code, summary, stderr = runs["walker"]
     assert code == 0 and summary["outcome"] == "completed" and summary["iterations"] == 45, (code, stderr)
 
 

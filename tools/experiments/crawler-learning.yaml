@@ -3,7 +3,7 @@
 name: crawler-learning
 robot: robots/atron-crawler.yaml
 fmu: build/fmus/atron_basic.fmu
-profile: ussr
+profile: ussr-asran   # USSR as the authors ran it (sim_host/README.md, "USSR as it ran")
 period: 7.0          # T, s (Table I)
 comm_step: 0.05      # s: 5 physics steps of the ussr profile's 0.01 s
 iterations: 250      # 29 minutes of robot time: the paper's crawler phase (V-A)

@@ -14,7 +14,7 @@
 name: fig3-random
 robot: robots/atron-crawler.yaml
 fmu: build/fmus/atron_basic.fmu
-profile: ussr
+profile: ussr-asran   # USSR as the authors ran it (sim_host/README.md, "USSR as it ran")
 period: 7.0
 comm_step: 0.05
 iterations: 1000

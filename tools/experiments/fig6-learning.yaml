@@ -15,9 +15,8 @@
 name: fig6-learning
 robot: robots/mtran-caterpillar.yaml
 fmu: build/fmus/mtran_gait_table.fmu
-profile: ussr-mtran   # not the ATRON profile `ussr`: its quickstep solver lets the walker's
-                      # closed ring hold its joints near 0 deg instead of the (-30, 30) pose,
-                      # and the walker then moves 0.055 cm/s (measured, 100 iterations)
+profile: ussr-mtran-asran   # USSR as the authors ran it: quickstep with USSR's masses holds
+                            # the walker's pose (sim_host/README.md, "USSR as it ran")
 period: 1.5
 comm_step: 0.01
 iterations: 4800
