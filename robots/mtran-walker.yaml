@@ -20,5 +20,5 @@ connections:
   - [x2.0, x1.3]
   - [y2.0, y1.3]
 parameters:
-  settle: 3.0
+  settle: 8.0
 falls: {module: o1, below_m: 0.05, every: 0.5, more_than: 25}   # the authors' fall test (robots/README.md)
