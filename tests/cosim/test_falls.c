@@ -1,6 +1,6 @@
 /* The fall watch (cs_falls.h) on real worlds: the authors' test counts a
  * scripted fall and its verdict comes after more_than samples; a rearing
- * caterpillar and a resting mini walker are no fall; a crawler turned over
+ * caterpillar and resting walkers are no fall; a crawler turned over
  * onto its back is upside down, a standing one is not. */
 #include <criterion/criterion.h>
 #include <ode/ode.h>
@@ -47,7 +47,7 @@ static int watch(cs_falls *f, ph_world *w, double seconds, int64_t *now_us)
 
 /* test_robots.c's tower (two M-TRAN modules stacked upright) with the
  * authors' kind of test on its top module: it stands, counting nothing,
- * then the lower module folds both joints and the tower collapses onto its
+ * then the lower module folds its joints to (-90, +90) deg and it falls onto its
  * side: module b's first block drops from 172 mm to 79 mm, below the
  * test's 0.1 m, counted every 0.5 s, "fell" once after more than 3. On its side is not upside down. */
 Test(falls, authors_test_counts_a_scripted_fall)
@@ -69,7 +69,7 @@ Test(falls, authors_test_counts_a_scripted_fall)
     ph_world_part_pose(w, 1, 0, pos, R);
     cr_log_info("tower standing: b's first block at %.1f mm", pos[1] * 1000);
     cr_expect_eq(f.count, 0, "a standing tower counted %d", f.count);
-    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, SH_PI / 2);
+    ph_world_set_command(w, 0, 0, PH_MODE_POSITION, -SH_PI / 2); /* as test_robots.c's */
     ph_world_set_command(w, 0, 1, PH_MODE_POSITION, SH_PI / 2);
     int verdicts = watch(&f, w, 6.0, &now);
     ph_world_part_pose(w, 1, 0, pos, R);
@@ -109,21 +109,32 @@ Test(falls, rearing_caterpillar_is_no_fall)
     rb_model_free(m);
 }
 
-/* The mini walker resting in its pose: the authors' test (x1's bank angle
- * past 0) counts nothing. */
-Test(falls, resting_mini_walker_is_no_fall)
+/* The M-TRAN walkers resting in their poses under the Fig. 6 profile: the
+ * authors' tests (mini walker: x1's bank angle past 0; walker: o1 below
+ * 5 cm, its first block rests at 16.5 cm) count nothing. */
+static void rests_uncounted(const char *file, rb_fall_kind kind)
 {
-    rb_model *m = tp_load("robots/mtran-mini-walker.yaml");
-    cr_assert_eq(m->falls.kind, RB_FALL_BANK_ABOVE);
-    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran"));
+    rb_model *m = tp_load(file);
+    cr_assert_eq(m->falls.kind, kind);
+    ph_world *w = tp_world(m, ph_profile_find("ussr-mtran-asran"));
     cs_falls f;
     cs_falls_init(&f, m);
     int64_t now = 0;
     watch(&f, w, m->settle + 10, &now);
-    cr_expect_eq(f.count, 0, "counted %d", f.count);
+    cr_expect_eq(f.count, 0, "%s: counted %d", file, f.count);
     cr_expect_eq(f.episodes, 0);
     ph_world_destroy(w);
     rb_model_free(m);
+}
+
+Test(falls, resting_mini_walker_is_no_fall)
+{
+    rests_uncounted("robots/mtran-mini-walker.yaml", RB_FALL_BANK_ABOVE);
+}
+
+Test(falls, resting_walker_is_no_fall)
+{
+    rests_uncounted("robots/mtran-walker.yaml", RB_FALL_BELOW);
 }
 
 /* Turns every body of the world 180 deg about the world x axis through

@@ -11,11 +11,10 @@
 #   Our tilt test (mean up axis past 60 deg) watches too and is recorded
 #   (summary.json tilt_fell_at_s), not stopping. The sweep runs trials until
 #   10 have completed; the fall-over rate is the fallen share of all trials it
-#   needed (paper: "censored away"), for each test. This needs USSR's M-TRAN
-#   pose convention (issue 12, item 2): with the parallel-block poses of
-#   robots/mtran-walker.yaml today the resting walker holds o1's first block
-#   at 3.2 cm, so the test counts from t = 0 and 7 of 8 quick walker trials
-#   (200 iterations) "fell" after 13 s while the tilt test saw none.
+#   needed (paper: "censored away"), for each test. The walker's test needs
+#   USSR's M-TRAN pose convention: with it the resting walker holds o1's
+#   first block at 16.5 cm; with the earlier parallel-block poses it lay at
+#   3.2 cm and 7 of 8 quick walker trials "fell" after 13 s.
 # - initial poses: the robot files' (robots/README.md): mini walker ring
 #   (-45, +45) deg, walker ring (-30, +30) deg and legs 0, caterpillar 0,
 #   from the normalised offsets of the authors' M-TRAN code.
