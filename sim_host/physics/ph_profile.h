@@ -5,6 +5,9 @@
 
 #include "mt_types.h"
 
+/* ODE's broad phase (sim_host/README.md, "Speed": measured per robot). */
+typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE } ph_space_kind;
+
 typedef struct {
     const char *name;
     double dt;               /* s per physics step */
@@ -24,6 +27,10 @@ typedef struct {
     double mu_ground[MT_COUNT]; /* module-ground Coulomb friction */
     double mu_module;        /* module-module friction */
     int max_contacts;        /* per colliding geom pair */
+    int contact_spread;      /* 1: of all the pair's contacts (up to 16) keep
+                                max_contacts spread over the patch; 0: ODE's
+                                first max_contacts (its vertex order) */
+    int space;               /* ph_space_kind; 0 = hash */
     double explode_speed;    /* m/s (and 10x rad/s) counted as exploded */
 } ph_profile;
 

@@ -84,6 +84,22 @@ static void ph_add_parts(ph_world *w, int mod)
     }
 }
 
+/* The broad phase. SAP sorts along the robots' long axis (z: the
+ * millipedes are built along it); the simple space tests every pair of
+ * AABBs, cheap enough below a few hundred geoms. */
+static dSpaceID ph_make_space(ph_space_kind kind)
+{
+    switch (kind) {
+    case PH_SPACE_SAP:
+        return dSweepAndPruneSpaceCreate(0, dSAP_AXES_ZXY);
+    case PH_SPACE_SIMPLE:
+        return dSimpleSpaceCreate(0);
+    case PH_SPACE_HASH:
+        break;
+    }
+    return dHashSpaceCreate(0);
+}
+
 static void ph_world_setup(ph_world *w)
 {
     const ph_profile *p = &w->prof;
@@ -98,7 +114,7 @@ static void ph_world_setup(ph_world *w)
     dWorldSetQuickStepNumIterations(w->world, p->iterations);
     dWorldSetContactSurfaceLayer(w->world, p->surface_layer);
     dWorldSetAutoDisableFlag(w->world, 0);
-    w->space = dHashSpaceCreate(0);
+    w->space = ph_make_space((ph_space_kind)p->space);
     w->contacts = dJointGroupCreate(0);
     dCreatePlane(w->space, 0, 1, 0, 0);
     w->ode_seed = 0;
