@@ -4,10 +4,65 @@
 # step against the number of modules, with merged rigid groups (profile
 # ussr) and with USSR's fixed joints (ussr-fixed). Single-threaded; runs
 # free (never throttled). Usage: bench_physics.sh path/to/sim_host
+#
+# First, before/after: microseconds per step of each robot size with its
+# default profile against the same profile's "-legacy" twin (the settings
+# before the speed work, issue 14), interleaved, the best of BENCH_ROUNDS
+# rounds (default 3) so that load from other processes counts least.
+# `bench_physics.sh SIM_HOST speed` prints only that table.
 set -euo pipefail
-host=${1:?usage: bench_physics.sh SIM_HOST}
+host=${1:?usage: bench_physics.sh SIM_HOST [speed]}
+only=${2:-}
 cd "$(dirname "$0")/.."
 dur=${BENCH_DURATION:-30}
+rounds=${BENCH_ROUNDS:-3}
+
+us_per_step() { # robot steps profile -> microseconds per step
+    "$host" --bench-step "$1" --steps "$2" --profile "$3" | sed -nE 's/.*us_per_step ([0-9.]+).*/\1/p'
+}
+
+speed_table() {
+    local specs=("robots/atron-crawler.yaml 3000" "robots/atron-millipede-L12.yaml 2000"
+                 "robots/atron-millipede-L20.yaml 1000" "robots/atron-millipede-L36.yaml 600"
+                 "robots/mtran-walker.yaml 600")
+    local -A best_old best_new prof_new prof_old mods
+    for spec in "${specs[@]}"; do
+        set -- $spec
+        local line
+        line=$("$host" --bench-step "$1" --steps 1)
+        prof_new[$1]=$(sed -nE 's/.*profile ([a-z-]+) .*/\1/p' <<<"$line")
+        mods[$1]=$(sed -nE 's/.*modules ([0-9]+).*/\1/p' <<<"$line")
+        # A profile the speed work left unchanged has no -legacy twin.
+        if "$host" --bench-step "$1" --steps 1 --profile "${prof_new[$1]}-legacy" >/dev/null 2>&1; then
+            prof_old[$1]=${prof_new[$1]}-legacy
+        else
+            prof_old[$1]=${prof_new[$1]}
+        fi
+    done
+    for ((r = 0; r < rounds; r++)); do
+        for spec in "${specs[@]}"; do
+            set -- $spec
+            local a b
+            a=$(us_per_step "$1" "$2" "${prof_old[$1]}")
+            b=$(us_per_step "$1" "$2" "${prof_new[$1]}")
+            best_old[$1]=$(awk -v x="$a" -v y="${best_old[$1]:-1e99}" 'BEGIN { print (x < y) ? x : y }')
+            best_new[$1]=$(awk -v x="$b" -v y="${best_new[$1]:-1e99}" 'BEGIN { print (x < y) ? x : y }')
+        done
+    done
+    echo "== microseconds per physics step, before (legacy settings) and after (defaults),"
+    echo "   robot holding its pose, best of $rounds interleaved rounds"
+    printf "%-22s %7s %-24s %9s %9s %7s\n" robot modules "profile before -> after" before after ratio
+    for spec in "${specs[@]}"; do
+        set -- $spec
+        printf "%-22s %7s %-24s %9s %9s %6.2fx\n" "$(basename "$1" .yaml)" "${mods[$1]}" \
+            "${prof_old[$1]} -> ${prof_new[$1]}" "${best_old[$1]}" "${best_new[$1]}" \
+            "$(awk -v a="${best_old[$1]}" -v b="${best_new[$1]}" 'BEGIN { print a / b }')"
+    done
+}
+
+speed_table
+[[ $only == speed ]] && exit 0
+echo
 
 echo "== physics-only: random actions for ${dur} s of simulated time"
 printf "%-24s %8s %-11s %12s %10s\n" robot modules profile sim_s/wall_s com_cm/s

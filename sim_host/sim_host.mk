@@ -23,7 +23,7 @@ SH_ROBOTS  := $(wildcard robots/*.yaml)
 
 C_TESTS += $(SH_TEST)
 
-.PHONY: sim_host test-physics robot-images bench-physics check-robots
+.PHONY: sim_host test-physics robot-images bench-physics bench-speed check-robots
 sim_host: $(SH_BIN)
 
 $(SH_OBJDIR)/%.o: sim_host/%.c $(SH_HDRS) sim_host/sim_host.mk
@@ -71,3 +71,7 @@ robot-images: $(SH_BIN) | $(PY)
 
 bench-physics: $(SH_BIN)
 	$(Q)sim_host/bench_physics.sh $(SH_BIN)
+
+# Only the before/after table of bench-physics (issue 14, ~1 min).
+bench-speed: $(SH_BIN)
+	$(Q)sim_host/bench_physics.sh $(SH_BIN) speed

@@ -87,3 +87,10 @@ def test_two_dask_worker_processes_share_a_quick_sweep(cluster, tmp_path):
     assert len(there) == 4 and there == trial_files(local / "fig3-quick")
     for rec in there.values():
         assert json.loads(rec)["outcome"] == "completed"
+    # each worker measured the speed reference for the trials it ran, the
+    # driver once for the session
+    for p in (tmp_path / "cluster" / "fig3-quick").glob("trials/*/*/*/timing.json"):
+        ref = json.loads(p.read_text())["reference"]
+        assert ref["us_per_step"] > 0 and ref["profile"] == "ussr-legacy", ref
+    sessions = json.loads((tmp_path / "cluster" / "fig3-quick" / "sessions.json").read_text())
+    assert len(sessions) == 1 and sessions[0]["reference"]["us_per_step"] > 0

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import analysis, figures, report, runner
 from . import spec as sp
-from .trial import TrialError, write_json_atomic
+from .trial import TrialError, reference_record, write_json_atomic
 
 
 def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
@@ -25,11 +25,11 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     return res
 
 
-def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str]):
+def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str], reference: dict):
     path = folder / "sessions.json"
     sessions = json.loads(path.read_text()) if path.is_file() else []
     sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
-                     "sweeps_run_together": together,
+                     "sweeps_run_together": together, "reference": reference,
                      "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
     write_json_atomic(path, sessions)
 
@@ -38,6 +38,7 @@ def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
+    reference = reference_record()  # this machine's speed, measured once per session
     t0 = time.monotonic()
     try:
         groups, interrupted = runner.run(sweeps, root, args.workers, not args.no_logs), False
@@ -47,7 +48,8 @@ def cmd_run(args) -> int:
     for s in sweeps:
         n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
         if n_new:
-            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps])
+            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps],
+                         reference)
     if interrupted:
         return 130
     for s in sweeps:

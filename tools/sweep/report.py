@@ -187,14 +187,59 @@ def _fig6(res):
 TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}
 
 
-def estimate(root: Path, workers: int) -> list[str]:
+def reference_here(repeats: int = 3) -> float | None:
+    """This machine's speed now: the trials' reference (trial.REFERENCE),
+    best of a few runs, so a busy moment counts least."""
+    from . import trial
+    runs = []
+    for _ in range(repeats):
+        trial.reference_us_per_step.cache_clear()
+        runs.append(trial.reference_us_per_step())
+    runs = [r for r in runs if r]
+    return min(runs) if runs else None
+
+
+def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
+    """A trial's wall time, scaled to this machine's speed (ref, us per
+    reference step) by the reference measured in the trial's own session;
+    as measured if it has none (counted in seen)."""
+    t = json.loads(p.read_text())
+    theirs = (t.get("reference") or {}).get("us_per_step")
+    if ref and theirs:
+        seen["normalised"] += 1
+        return t["wall_s"] * ref / theirs
+    seen["raw"] += 1
+    return t["wall_s"]
+
+
+def last_full_run(root: Path) -> str:
+    """The wall time of the latest session that ran all four sweeps together
+    (`make reproduce`), from the sweeps' sessions.json."""
+    full = []
+    for name in NAMES:
+        path = root / name / "sessions.json"
+        if path.is_file():
+            full += [s for s in json.loads(path.read_text()) if set(NAMES) <= set(s.get("sweeps_run_together", []))]
+    if not full:
+        return ("Wall time of the last full run: not recorded (no session ran all four sweeps together; "
+                "the sweeps ran in sessions of their own, listed per sweep above).")
+    last = max(full, key=lambda s: s["started_utc"])
+    return (f"Wall time of the last full run (`make reproduce`, started {last['started_utc']}, "
+            f"{last['workers']} workers): {last['elapsed_s'] / 3600:.2f} h.")
+
+
+def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
     """Full-reproduction wall time from measured per-trial times: each
     group's mean, or, where a group has no trial yet, its cost (module x
-    steps) at the sweep's measured seconds per unit of cost."""
+    steps) at the sweep's measured seconds per unit of cost.  Trial times
+    are first scaled to this machine by the speed reference (ref, us per
+    step of trial.REFERENCE measured here) against the one measured in the
+    trial's session (_trial_wall)."""
     from .runner import groups_of
     rows, total = [], 0.0
     rate_all = []
     per = {}
+    seen = {"normalised": 0, "raw": 0}
     for name in NAMES:
         sweep = sp.load(name, quick=False)
         gs = groups_of(sweep, root, keep_logs=True)
@@ -203,12 +248,12 @@ def estimate(root: Path, workers: int) -> list[str]:
             for t in g.records:
                 p = g.folder(root, t) / "timing.json"
                 if p.is_file():
-                    rate_all.append(json.loads(p.read_text())["wall_s"] / g.cost)
+                    rate_all.append(_trial_wall(p, ref, {"normalised": 0, "raw": 0}) / g.cost)
     rate = sum(rate_all) / len(rate_all) if rate_all else None
     for name, gs in per.items():
         secs, measured = 0.0, 0
         for g in gs:
-            walls = [json.loads((g.folder(root, t) / "timing.json").read_text())["wall_s"]
+            walls = [_trial_wall(g.folder(root, t) / "timing.json", ref, seen)
                      for t in g.records if (g.folder(root, t) / "timing.json").is_file()]
             n = g.cond.trials
             if g.dynamic:
@@ -223,7 +268,19 @@ def estimate(root: Path, workers: int) -> list[str]:
         rows.append(f"| {name} | {secs / 3600:.2f} h | {secs / workers / 3600:.2f} h | {measured} |")
     return (["| sweep | trial time (one worker) | wall time on %d workers | trials measured |" % workers,
              "|---|---|---|---|"] + rows +
-            [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |"])
+            [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |", "",
+             _normalised_note(ref, seen)])
+
+
+def _normalised_note(ref: float | None, seen: dict) -> str:
+    from .trial import REFERENCE
+    robot, profile, steps = REFERENCE
+    what = f"`sim_host --bench-step {robot} --profile {profile} --steps {steps}`"
+    if not ref:
+        return f"Trial times as measured: the speed reference {what} could not be measured here."
+    return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (best of 3). "
+            f"{seen['normalised']} trial times are scaled to it by the reference measured in their own session; "
+            f"{seen['raw']} trials ran before sessions recorded a reference and count as measured.")
 
 
 def write(root: Path, quick: bool, workers: int = 2) -> Path:
@@ -262,7 +319,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     if not quick:
-        out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
+        out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here())
+                + ["", last_full_run(root), ""])
     out += ["## Choices where the paper is silent", "", CHOICES]
     notes = root / "DISCUSSION.md"
     if notes.is_file() and not quick:

@@ -68,6 +68,29 @@ def sim_host_version() -> str:
     return out[1] if len(out) == 2 else "unknown"
 
 
+# The machine-speed reference: microseconds per physics step of a fixed
+# robot with frozen settings (ussr-legacy never changes), measured once per
+# process, so trial times from machines of different speed normalise to one
+# figure (report.estimate).
+REFERENCE = ("robots/atron-millipede-L08.yaml", "ussr-legacy", 2000)
+
+
+@functools.cache
+def reference_us_per_step() -> float | None:
+    robot, profile, steps = REFERENCE
+    out = subprocess.run([str(SIM_HOST), "--bench-step", robot, "--profile", profile, "--steps", str(steps)],
+                         cwd=ROOT, capture_output=True, text=True).stdout
+    for word, value in zip(out.split(), out.split()[1:]):
+        if word == "us_per_step":
+            return float(value)
+    return None
+
+
+def reference_record() -> dict:
+    robot, profile, steps = REFERENCE
+    return {"us_per_step": reference_us_per_step(), "robot": robot, "profile": profile, "steps": steps}
+
+
 def run_trial(task: dict) -> dict:
     folder = Path(task["folder"])
     folder.mkdir(parents=True, exist_ok=True)
@@ -89,7 +112,7 @@ def run_trial(task: dict) -> dict:
     if task.get("legs"):
         rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
     write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname(),
-                                               "sim_host": sim_host_version()})
+                                               "sim_host": sim_host_version(), "reference": reference_record()})
     write_json_atomic(folder / "trial.json", rec)
     if not task.get("keep_logs", True):
         (folder / "run.lcmlog").unlink(missing_ok=True)

@@ -1,0 +1,50 @@
+"""The full-reproduction estimate of results/REPORT.md normalised by the
+speed reference (tools/sweep/report.py): a trial time scales by the
+reference measured here against the one of its own session, old trials
+without one count as measured, and the last `make reproduce` session is
+found in the sweeps' sessions.json."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tools"))
+from sweep import report, trial  # noqa: E402
+
+
+def test_the_reference_is_a_real_bench_step_of_the_fixed_robot():
+    trial.reference_us_per_step.cache_clear()
+    us = trial.reference_us_per_step()
+    assert us is not None and 5 < us < 100_000, us
+    rec = trial.reference_record()
+    assert rec["robot"] == "robots/atron-millipede-L08.yaml" and rec["profile"] == "ussr-legacy"
+
+
+def test_trial_times_scale_by_the_reference_of_their_session(tmp_path):
+    slow = tmp_path / "slow.json"
+    slow.write_text(json.dumps({"wall_s": 400.0, "reference": {"us_per_step": 200.0}}))
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps({"wall_s": 300.0}))
+    seen = {"normalised": 0, "raw": 0}
+    # a machine twice as fast as the trial's (100 against 200 us per step)
+    assert report._trial_wall(slow, 100.0, seen) == 200.0
+    assert report._trial_wall(old, 100.0, seen) == 300.0
+    assert seen == {"normalised": 1, "raw": 1}
+    note = report._normalised_note(100.0, seen)
+    assert "100.0 us per step on this machine" in note and "1 trials ran before sessions" in note
+
+
+def test_last_full_run_is_the_latest_session_of_all_four(tmp_path):
+    assert "not recorded" in report.last_full_run(tmp_path)
+    four = ["fig3", "fig5", "fig6", "fig4"]
+    for name in report.NAMES:
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "sessions.json").write_text(json.dumps([
+            {"elapsed_s": 7200.0, "workers": 2, "sweeps_run_together": four, "started_utc": "2026-12-01T10:00:00Z"},
+            {"elapsed_s": 5400.0, "workers": 2, "sweeps_run_together": four, "started_utc": "2026-12-02T10:00:00Z"},
+            {"elapsed_s": 60.0, "workers": 2, "sweeps_run_together": [name], "started_utc": "2026-12-03T10:00:00Z"},
+        ]))
+    assert report.last_full_run(tmp_path) == ("Wall time of the last full run (`make reproduce`, started "
+                                              "2026-12-02T10:00:00Z, 2 workers): 1.50 h.")
