@@ -6,21 +6,28 @@
 #include <string.h>
 
 static const ph_profile ph_table[] = {
-    /* 4 contacts per pair spread over the patch and a sweep-and-prune
-     * broad phase: 1.3-1.4x faster than ussr-legacy with the same gait
-     * velocities within their noise (sim_host/README.md, "Speed"). */
+    /* A sweep-and-prune broad phase: the same contacts as the hash space
+     * of ussr-legacy, found faster (sim_host/README.md, "Speed"). */
     {.name = "ussr", .dt = 0.01, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4,
      .joint_cfm = 1e-4, .iterations = 15, .surface_layer = 0.001,
      .linear_damping = 0.5, .mu_ground = {1.0, 1.0, 100.0},
-     .mu_module = 0.002, .max_contacts = 4, .contact_spread = 1,
-     .space = PH_SPACE_SAP, .explode_speed = 20.0},
-    /* ussr as it was before the speed work: ODE's first 8 contacts per
-     * pair, hash space (make bench compares the two). */
+     .mu_module = 0.002, .max_contacts = 8, .space = PH_SPACE_SAP,
+     .explode_speed = 20.0},
+    /* ussr as it was before the speed work (hash space); make bench
+     * compares the two, and the sweeps' speed reference runs it. */
     {.name = "ussr-legacy", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15,
      .surface_layer = 0.001, .linear_damping = 0.5,
      .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 8,
      .explode_speed = 20.0},
+    /* ussr with 4 contacts per pair spread over the patch: 1.3x faster,
+     * but robots at rest creep 3-5x more, so not the default (measured:
+     * sim_host/README.md, "Speed"). */
+    {.name = "ussr-contacts4", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
+     .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15,
+     .surface_layer = 0.001, .linear_damping = 0.5,
+     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .max_contacts = 4,
+     .contact_spread = 1, .space = PH_SPACE_SAP, .explode_speed = 20.0},
     /* USSR exactly: latches as fixed joints (for comparison; they drift). */
     {.name = "ussr-fixed", .dt = 0.01, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 15, .fixed_joints = 1,
@@ -73,7 +80,7 @@ const ph_profile *ph_profile_find(const char *name)
 
 const char *ph_profile_names(void)
 {
-    return "ussr, ussr-legacy, ussr-fixed, ussr-trimesh, ussr-mtran, ussr-mtran-undamped, "
+    return "ussr, ussr-legacy, ussr-contacts4, ussr-fixed, ussr-trimesh, ussr-mtran, ussr-mtran-undamped, "
            "realistic, realistic-mtran";
 }
 
