@@ -8,7 +8,8 @@
 # First, before/after: microseconds per step of each robot size with its
 # default profile against the same profile's "-legacy" twin (the settings
 # before the speed work, issue 14), interleaved, the best of BENCH_ROUNDS
-# rounds (default 3) so that load from other processes counts least.
+# rounds (default 3) of the steps' CPU time, so that load from other
+# processes counts least.
 # `bench_physics.sh SIM_HOST speed` prints only that table.
 set -euo pipefail
 host=${1:?usage: bench_physics.sh SIM_HOST [speed]}
@@ -17,8 +18,8 @@ cd "$(dirname "$0")/.."
 dur=${BENCH_DURATION:-30}
 rounds=${BENCH_ROUNDS:-3}
 
-us_per_step() { # robot steps profile -> microseconds per step
-    "$host" --bench-step "$1" --steps "$2" --profile "$3" | sed -nE 's/.*us_per_step ([0-9.]+).*/\1/p'
+us_per_step() { # robot steps profile -> CPU microseconds per step
+    "$host" --bench-step "$1" --steps "$2" --profile "$3" | sed -nE 's/.*cpu_us_per_step ([0-9.]+).*/\1/p'
 }
 
 speed_table() {
@@ -49,8 +50,9 @@ speed_table() {
             best_new[$1]=$(awk -v x="$b" -v y="${best_new[$1]:-1e99}" 'BEGIN { print (x < y) ? x : y }')
         done
     done
-    echo "== microseconds per physics step, before (legacy settings) and after (defaults),"
-    echo "   robot holding its pose, best of $rounds interleaved rounds"
+    echo "== CPU microseconds per physics step, before (legacy settings) and after (defaults),"
+    echo "   robot holding its pose, best of $rounds interleaved rounds (CPU time: a busy"
+    echo "   machine's waits for a core do not count)"
     printf "%-22s %7s %-24s %9s %9s %7s\n" robot modules "profile before -> after" before after ratio
     for spec in "${specs[@]}"; do
         set -- $spec
@@ -89,8 +91,8 @@ for r in robots/mtran-caterpillar.yaml robots/atron-crawler.yaml robots/atron-mi
     b=$("$host" --bench-step "$r" --steps 3000 --profile "$2")
     mods=$(echo "$a" | sed -nE 's/.*modules ([0-9]+).*/\1/p')
     printf "%-24s %8s %14s %14s\n" "$name" "$mods" \
-        "$(echo "$a" | sed -nE 's/.*us_per_step ([0-9.]+).*/\1/p')" \
-        "$(echo "$b" | sed -nE 's/.*us_per_step ([0-9.]+).*/\1/p')"
+        "$(echo "$a" | sed -nE 's/.* us_per_step ([0-9.]+).*/\1/p')" \
+        "$(echo "$b" | sed -nE 's/.* us_per_step ([0-9.]+).*/\1/p')"
 done
 echo
 echo "ODE $(pkg-config --modversion ode) double precision; ussr: dt 0.01 s, quickstep 15 iterations;"

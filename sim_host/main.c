@@ -168,13 +168,14 @@ static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *
     } else {
         long n = a->steps > 0 ? a->steps : 1000;
         rc = ph_world_step(w, settle);
-        double t0 = sh_wall_time();
+        double t0 = sh_wall_time(), c0 = sh_cpu_time();
         rc = rc ? rc : ph_world_step(w, (int)n);
         double us = (sh_wall_time() - t0) * 1e6 / (double)n;
+        double cpu = (sh_cpu_time() - c0) * 1e6 / (double)n;
         if (!rc)
             printf("robot %s modules %d profile %s dt %.4f iterations %d "
-                   "us_per_step %.1f\n", m->name, m->n_mod, p->name, p->dt,
-                   p->iterations, us);
+                   "us_per_step %.1f cpu_us_per_step %.1f\n", m->name, m->n_mod,
+                   p->name, p->dt, p->iterations, us, cpu);
     }
     if (rc)
         fprintf(stderr, "sim_host: physics failure: %s\n", ph_world_error(w));

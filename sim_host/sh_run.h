@@ -33,5 +33,8 @@ int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
 
 /* Monotonic wall clock, s. */
 double sh_wall_time(void);
+/* CPU seconds of this process: on a busy machine a step's cost, where wall
+ * time also counts the waits for a core. */
+double sh_cpu_time(void);
 
 #endif
