@@ -42,9 +42,19 @@ def test_last_full_run_is_the_latest_session_of_all_four(tmp_path):
     for name in report.NAMES:
         (tmp_path / name).mkdir()
         (tmp_path / name / "sessions.json").write_text(json.dumps([
-            {"elapsed_s": 7200.0, "workers": 2, "sweeps_run_together": four, "started_utc": "2026-12-01T10:00:00Z"},
-            {"elapsed_s": 5400.0, "workers": 2, "sweeps_run_together": four, "started_utc": "2026-12-02T10:00:00Z"},
-            {"elapsed_s": 60.0, "workers": 2, "sweeps_run_together": [name], "started_utc": "2026-12-03T10:00:00Z"},
+            {"elapsed_s": 7200.0, "workers": 2, "new_trials": 10, "sweeps_run_together": four,
+             "started_utc": "2026-12-01T10:00:00Z"},
+            {"elapsed_s": 5400.0, "workers": 2, "new_trials": 10, "sweeps_run_together": four,
+             "started_utc": "2026-12-02T10:00:00Z"},
+            {"elapsed_s": 60.0, "workers": 2, "new_trials": 1, "sweeps_run_together": [name],
+             "started_utc": "2026-12-03T10:00:00Z"},
         ]))
-    assert report.last_full_run(tmp_path) == ("Wall time of the last full run (`make reproduce`, started "
-                                              "2026-12-02T10:00:00Z, 2 workers): 1.50 h.")
+    for name in report.NAMES:
+        (tmp_path / name / "results.json").write_text(json.dumps({"trials_done": 10}))
+    # each sweep's session record counts 10 new trials: the whole 40
+    assert report.last_full_run(tmp_path) == ("Wall time of the last full run, started 2026-12-02T10:00:00Z "
+                                              "on 2 workers: 1.50 h.")
+    (tmp_path / "fig4" / "results.json").write_text(json.dumps({"trials_done": 90}))
+    assert report.last_full_run(tmp_path) == (
+        "Wall time of the last `make reproduce` session (40 of the 120 trials; a resumption, not a full run), "
+        "started 2026-12-02T10:00:00Z on 2 workers: 1.50 h.")

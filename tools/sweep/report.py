@@ -214,18 +214,26 @@ def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
 
 def last_full_run(root: Path) -> str:
     """The wall time of the latest session that ran all four sweeps together
-    (`make reproduce`), from the sweeps' sessions.json."""
-    full = []
+    (`make reproduce`), from the sweeps' sessions.json; a full run if it ran
+    every trial the sweeps now hold, else a resumption, said so."""
+    sessions, held = {}, 0
     for name in NAMES:
         path = root / name / "sessions.json"
-        if path.is_file():
-            full += [s for s in json.loads(path.read_text()) if set(NAMES) <= set(s.get("sweeps_run_together", []))]
-    if not full:
+        if (root / name / "results.json").is_file():
+            held += json.loads((root / name / "results.json").read_text())["trials_done"]
+        for s in json.loads(path.read_text()) if path.is_file() else []:
+            if set(NAMES) <= set(s.get("sweeps_run_together", [])):
+                sessions.setdefault(s["started_utc"], []).append(s)
+    if not sessions:
         return ("Wall time of the last full run: not recorded (no session ran all four sweeps together; "
                 "the sweeps ran in sessions of their own, listed per sweep above).")
-    last = max(full, key=lambda s: s["started_utc"])
-    return (f"Wall time of the last full run (`make reproduce`, started {last['started_utc']}, "
-            f"{last['workers']} workers): {last['elapsed_s'] / 3600:.2f} h.")
+    start = max(sessions)
+    last = sessions[start]
+    ran = sum(s["new_trials"] for s in last)
+    workers = last[0]["workers"]
+    workers = f"{workers} workers" if isinstance(workers, int) else str(workers)
+    what = "the last full run" if ran >= held else f"the last `make reproduce` session ({ran} of the {held} trials; a resumption, not a full run)"
+    return f"Wall time of {what}, started {start} on {workers}: {last[0]['elapsed_s'] / 3600:.2f} h."
 
 
 def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
