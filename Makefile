@@ -29,7 +29,8 @@ help:
 	@echo "make test-leaks 1000 life cycles of every FMU under LeakSanitizer"
 	@echo "make fuzz      every fuzz target for FUZZ_SECONDS (default 60) each"
 	@echo "make synthetic the standalone FMU sweep on the synthetic millipede, with plot"
-	@echo "make bench     physics and co-simulation timings"
+	@echo "make bench     physics and co-simulation timings, first us/step before (legacy) and after"
+	@echo "make bench-speed  only the before/after table (8, 30, 50, 90 modules, M-TRAN walker)"
 	@echo "make robot-images  a PNG of every robot in build/robot-images"
 	@echo "make lcm-java  Java classes of the LCM types, for lcm-spy"
 	@echo "make embedded-size  flash and RAM of the learner core on a Cortex-M4"
@@ -80,8 +81,9 @@ run: deps
 synthetic: deps fmus
 	$(PY) tools/synthetic_millipede.py --out $(BUILD)/synthetic
 
-# Timings: physics alone per robot and per module count, then the cost of
-# the co-simulation against the physics in the same runs.
+# Timings: microseconds per step before (the -legacy profiles) and after,
+# physics alone per robot and per module count, then the cost of the
+# co-simulation against the physics in the same runs.
 bench: deps
 	@$(MAKE) --no-print-directory fmus sim_host
 	@$(MAKE) --no-print-directory bench-physics
