@@ -129,8 +129,26 @@ static int get_param_int(cs_controller *c, const fi_fmu *f, const char *name, in
     return 0;
 }
 
-/* What goes into the LEARNER log: the action and Q (basic), or the used
- * entries and their estimates (gait tables). */
+/* The CPG family (no `rows`): its last keep/revert decision as the one
+ * choice; the oscillator parameters played and the reference phase as q. */
+static int bind_cpg_state(cs_controller *c, const fi_fmu *f, sh_err *err)
+{
+    char name[40];
+    c->n_choice = 1;
+    c->n_q = 0;
+    if (vr_of(f, "kept", FI_INTEGER, "output", &c->vr_choice[0], err))
+        return -1;
+    for (int k = 0; k < c->n_act; k++)
+        for (int p = 0; p < 3; p++) {
+            snprintf(name, sizeof name, "param[%d,%d]", k + 1, p + 1);
+            if (vr_of(f, name, FI_REAL, "local", &c->vr_q[c->n_q++], err))
+                return -1;
+        }
+    return vr_of(f, "phase", FI_REAL, "output", &c->vr_q[c->n_q++], err);
+}
+
+/* What goes into the LEARNER log: the action and Q (basic), the used
+ * entries and their estimates (gait tables), or the CPG's parameters. */
 static int bind_state(cs_controller *c, const fi_fmu *f, sh_err *err)
 {
     char name[40];
@@ -146,6 +164,8 @@ static int bind_state(cs_controller *c, const fi_fmu *f, sh_err *err)
         }
         return 0;
     }
+    if (!find(f, "rows"))
+        return bind_cpg_state(c, f, err);
     int rows, sets;
     if (get_param_int(c, f, "rows", &rows, err) || get_param_int(c, f, "setpoints", &sets, err))
         return -1;
@@ -187,9 +207,36 @@ static int set_identity(cs_controller *c, const fi_fmu *f, const cs_controller_s
     return 0;
 }
 
+/* An FMU that declares what it drives (fi_fmu_module_types) must drive
+ * this module's type and its number of joints; one that declares nothing
+ * is taken on trust. */
+static int check_module_type(const fi_fmu *f, const char *name, const cs_controller_setup *s,
+                             sh_err *err)
+{
+    const char *types = fi_fmu_module_types(f);
+    if (!types[0] || !s->type_name)
+        return 0;
+    size_t n = strlen(s->type_name);
+    bool listed = false;
+    for (const char *p = types; *p && !listed; p += strcspn(p, " ")) {
+        p += strspn(p, " ");
+        listed = strncmp(p, s->type_name, n) == 0 && (p[n] == ' ' || p[n] == 0);
+    }
+    if (listed && fi_fmu_actuators(f) == s->n_joint)
+        return 0;
+    return sh_err_set(err, s->robot_file ? s->robot_file : fi_fmu_path(f), s->robot_line,
+                      "module %s is of type %s with %d joint(s), but %s drives module type %s "
+                      "with %d joint(s) (fix: use the controller FMU for %s, see "
+                      "controller_fmu/README.md, or another robot)",
+                      name, s->type_name, s->n_joint, fi_fmu_path(f), types, fi_fmu_actuators(f),
+                      s->type_name);
+}
+
 int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
                        const cs_controller_setup *s, sh_err *err)
 {
+    if (check_module_type(f, name, s, err))
+        return -1;
     *c = (cs_controller){.api = fi_fmu_api(f), .n_conn = s->n_conn, .iteration = -1};
     c->reads_angle = find(f, "angle") != NULL;
     c->n_act = c->reads_angle ? 1 : s->n_joint;
