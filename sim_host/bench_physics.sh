@@ -6,8 +6,8 @@
 # free (never throttled). Usage: bench_physics.sh path/to/sim_host
 #
 # First, before/after: microseconds per step of each robot size with its
-# default profile against the same profile's "-legacy" twin (the settings
-# before the speed work, issue 14), interleaved, the best of BENCH_ROUNDS
+# default profile against the defaults before issue 14 (ussr-legacy,
+# ussr-mtran), interleaved, the best of BENCH_ROUNDS
 # rounds (default 3) of the steps' CPU time, so that load from other
 # processes counts least.
 # `bench_physics.sh SIM_HOST speed` prints only that table.
@@ -33,12 +33,9 @@ speed_table() {
         line=$("$host" --bench-step "$1" --steps 1)
         prof_new[$1]=$(sed -nE 's/.*profile ([a-z-]+) .*/\1/p' <<<"$line")
         mods[$1]=$(sed -nE 's/.*modules ([0-9]+).*/\1/p' <<<"$line")
-        # A profile the speed work left unchanged has no -legacy twin.
-        if "$host" --bench-step "$1" --steps 1 --profile "${prof_new[$1]}-legacy" >/dev/null 2>&1; then
-            prof_old[$1]=${prof_new[$1]}-legacy
-        else
-            prof_old[$1]=${prof_new[$1]}
-        fi
+        # Before: the defaults before issue 14 (ussr-legacy is the ussr of
+        # then, ussr-mtran is unchanged).
+        if [[ $(basename "$1") == mtran-* ]]; then prof_old[$1]=ussr-mtran; else prof_old[$1]=ussr-legacy; fi
     done
     for ((r = 0; r < rounds; r++)); do
         for spec in "${specs[@]}"; do
@@ -53,10 +50,10 @@ speed_table() {
     echo "== CPU microseconds per physics step, before (legacy settings) and after (defaults),"
     echo "   robot holding its pose, best of $rounds interleaved rounds (CPU time: a busy"
     echo "   machine's waits for a core do not count)"
-    printf "%-22s %7s %-24s %9s %9s %7s\n" robot modules "profile before -> after" before after ratio
+    printf "%-22s %7s %-32s %9s %9s %7s\n" robot modules "profile before -> after" before after ratio
     for spec in "${specs[@]}"; do
         set -- $spec
-        printf "%-22s %7s %-24s %9s %9s %6.2fx\n" "$(basename "$1" .yaml)" "${mods[$1]}" \
+        printf "%-22s %7s %-32s %9s %9s %6.2fx\n" "$(basename "$1" .yaml)" "${mods[$1]}" \
             "${prof_old[$1]} -> ${prof_new[$1]}" "${best_old[$1]}" "${best_new[$1]}" \
             "$(awk -v a="${best_old[$1]}" -v b="${best_new[$1]}" 'BEGIN { print a / b }')"
     done
