@@ -31,7 +31,7 @@ def test_previous_json_holds_the_committed_results(tmp_path):
 
 def test_report_compares_the_papers_numbers_with_previous_and_new(tmp_path, monkeypatch):
     root = _root(tmp_path)
-    monkeypatch.setattr(report, "estimate", lambda root, workers: ["(no estimate in this test)"])
+    monkeypatch.setattr(report, "estimate", lambda *args, **kw: ["(no estimate in this test)"])
     text = report.write(root, quick=False).read_text()
     assert "## Units: what the paper's \"cm/sec\" most likely is" in text
     assert "`skills/SkillQ.java:190-191`" in text and "`SkillLearner.java:179-183`" in text
