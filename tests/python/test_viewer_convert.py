@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -233,11 +234,25 @@ def test_missing_robot_file_is_refused(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+def cut_inside_an_event(data: bytes, near: int) -> int:
+    """A byte offset inside the data of the event that holds byte `near`,
+    found by walking the event headers: where a cut lands must not depend on
+    the log's size (its recorded paths, say)."""
+    pos = 0
+    while True:
+        chan_len, data_len = struct.unpack(">ii", data[pos + 20:pos + 28])
+        end = pos + 28 + chan_len + data_len
+        if end > near:
+            return pos + 28 + chan_len + max(1, data_len // 2)
+        pos = end
+
+
 def test_incomplete_log_is_marked(fault_run, tmp_path):
     """An interrupted run's log (no END event) converts with a warning and says so."""
     log, _, _ = fault_run
     cut = tmp_path / "cut.lcmlog"
-    cut.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
+    data = log.read_bytes()
+    cut.write_bytes(data[: cut_inside_an_event(data, len(data) // 2)])
     r = cli(cut, "--out", tmp_path / "o")
     assert r.returncode == 0 and "has no END event" in r.stderr and "the last event is cut off" in r.stderr
     meta = json.loads((tmp_path / "o" / "run.json").read_text())
