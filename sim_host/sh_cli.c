@@ -91,6 +91,11 @@ static int missing(const sh_cli_opt *o)
                       o->example);
 }
 
+const char *sh_cli_version(void)
+{
+    return SH_VERSION;
+}
+
 static int help_or_version(int help)
 {
     if (help)

@@ -48,4 +48,7 @@ void sh_cli_usage(FILE *f);
 int sh_cli_long(const char *s, long lo, long hi, long *out);
 int sh_cli_double(const char *s, double *out);
 
+/* The build's `git describe` ("unknown" without one), for --version and logs. */
+const char *sh_cli_version(void);
+
 #endif

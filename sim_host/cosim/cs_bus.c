@@ -296,18 +296,16 @@ void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t r
     PUBLISH(b, "INPUT", gaitlearn_module_input_t, &m);
 }
 
-void cs_bus_run_info(cs_bus *b, const char *robot, const char *fmu, const char *guid,
-                     const char *experiment, int64_t seed, double period, double comm_step,
-                     int32_t iterations, int n_modules, char **module_names)
+void cs_bus_run_info(cs_bus *b, const gaitlearn_run_info_t *info)
 {
     b->now = 0;
-    gaitlearn_run_info_t m = {
-        .robot = (char *)robot, .fmu = (char *)fmu, .guid = (char *)guid,
-        .experiment = (char *)experiment, .seed = seed, .period_s = period,
-        .comm_step_s = comm_step, .iterations = iterations, .n_modules = n_modules,
-        .module_names = module_names,
-    };
-    PUBLISH(b, "RUN_INFO", gaitlearn_run_info_t, &m);
+    /* The robot and experiment texts may exceed the scratch buffer. */
+    int n = gaitlearn_run_info_t_encoded_size(info);
+    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
+    if (!buf || gaitlearn_run_info_t_encode(buf, 0, n, info) < 0 ||
+        lcm_publish(b->lc, "RUN_INFO", buf, (unsigned)n) < 0)
+        b->failed = 1;
+    free(buf);
 }
 
 /* ---- delivery ---------------------------------------------------------- */

@@ -17,6 +17,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "gaitlearn_run_info_t.h"
 #include "sh_err.h"
 
 #define CS_MAX_CONNECTORS 8
@@ -57,9 +58,7 @@ void cs_bus_joints(cs_bus *b, int64_t now, int n, const float *angles);
 void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t reward_iteration,
                   double reward, const int32_t *msg_in);
 /* The first message of a log: what the run is made of. */
-void cs_bus_run_info(cs_bus *b, const char *robot, const char *fmu, const char *guid,
-                     const char *experiment, int64_t seed, double period, double comm_step,
-                     int32_t iterations, int n_modules, char **module_names);
+void cs_bus_run_info(cs_bus *b, const gaitlearn_run_info_t *info);
 /* Poses: n modules, each with n_parts parts (position, quaternion w x y z)
  * and n_joints joint angles, packed module after module. */
 void cs_bus_poses(cs_bus *b, int64_t now, const double com[3], int n, const int8_t *n_parts,

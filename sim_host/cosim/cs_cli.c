@@ -112,6 +112,10 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
         (a->fmu && set_path(e->fmu, sizeof e->fmu, a->fmu)))
         return sh_cli_bad("--robot or --fmu: the path is longer than %zu characters (fix: give a "
                           "shorter one)", sizeof e->robot - 1);
+    if (a->robot)
+        e->robot_line = 0;
+    if (a->fmu)
+        e->fmu_line = 0;
     if (a->iterations)
         e->iterations = (int)a->iterations;
     if (a->duration > 0)

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cs_path.h"
 #include "sh_yaml.h"
 
 void cs_experiment_defaults(cs_experiment *e)
@@ -69,6 +70,31 @@ static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, s
                           "shorten it)", key, len - 1);
     strcpy(out, s);
     return 0;
+}
+
+/* A path key: resolved against the experiment file's folder. */
+static int path_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, size_t len,
+                      int *line, sh_err *err)
+{
+    yaml_node_t *n = sh_yaml_get(y, map, key);
+    char given[512] = "";
+    if (!n || str_field(y, map, key, given, sizeof given, err))
+        return n ? -1 : 0;
+    if (line)
+        *line = sh_yaml_line(n);
+    if (cs_path_resolve(y->file, given, out, len))
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s: the path is too long (fix: shorten "
+                          "it)", key);
+    return 0;
+}
+
+int cs_experiment_blame(const cs_experiment *e, int line, const char *what, sh_err *err)
+{
+    if (line <= 0)
+        return -1;
+    sh_err inner = *err;
+    return sh_err_set(err, e->file, line, "%s (paths are relative to the experiment file's "
+                      "folder): %s", what, inner.msg);
 }
 
 static int read_links(sh_yaml *y, yaml_node_t *map, cs_links *l, sh_err *err)
@@ -150,7 +176,7 @@ static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *er
                           "both at the same iteration if need be)");
     if (reconf) {
         ev->kind = CS_EV_RECONFIGURE;
-        if (str_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, err))
+        if (path_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, NULL, err))
             return -1;
     } else if (conn || disc) {
         ev->kind = conn ? CS_EV_CONNECT : CS_EV_DISCONNECT;
@@ -201,8 +227,8 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
         return -1;
     int iterations = e->iterations;
     if (str_field(y, root, "name", e->name, sizeof e->name, err) ||
-        str_field(y, root, "robot", e->robot, sizeof e->robot, err) ||
-        str_field(y, root, "fmu", e->fmu, sizeof e->fmu, err) ||
+        path_field(y, root, "robot", e->robot, sizeof e->robot, &e->robot_line, err) ||
+        path_field(y, root, "fmu", e->fmu, sizeof e->fmu, &e->fmu_line, err) ||
         str_field(y, root, "profile", e->profile, sizeof e->profile, err) ||
         num_field(y, root, "period", 0.01, 1e4, &e->period, err) ||
         num_field(y, root, "comm_step", 1e-4, 10, &e->comm_step, err) ||

@@ -36,7 +36,10 @@ typedef struct {
 typedef struct {
     char file[512];
     char name[CS_NAME_MAX];
+    /* Paths as the host opens them: relative to the experiment file's
+     * folder when given in it (cs_path.h), as given on the command line. */
     char robot[512], fmu[512], profile[CS_NAME_MAX];
+    int robot_line, fmu_line;  /* where the experiment names them, or 0 */
     double period;         /* T, s */
     double comm_step;      /* s, a whole number of physics steps */
     int comm_step_line, profile_line; /* where they were given, or 0 */
@@ -55,5 +58,9 @@ typedef struct {
  * iterations, horizontal reward, perfect links, no events. */
 void cs_experiment_defaults(cs_experiment *e);
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err);
+/* A file the experiment names at `line` (0: the command line's) failed to
+ * load with *err: the message then starts with the experiment's file:line,
+ * so the user sees which line named it.  Returns -1. */
+int cs_experiment_blame(const cs_experiment *e, int line, const char *what, sh_err *err);
 
 #endif

@@ -100,7 +100,7 @@ int cs_log_check(const char *path, sh_err *err)
 static const struct {
     const char *channel, *type, *layout;
 } layouts[] = {
-    {"RUN_INFO", "run_info_t", "SSSSllliN(S)"},
+    {"RUN_INFO", "run_info_t", "SSSSllliN(S)SSSlSSSS"},
     {"EVENT", "event_t", "lbiS"},
     {"JOINTS", "joints_t", "lN(i)"},
     {"LEARNER", "learner_state_t", "liin(s)n(l)"},

@@ -11,11 +11,14 @@
 
 #include "cs_bus.h"
 #include "cs_controller.h"
+#include "cs_path.h"
+#include "cs_record.h"
 #include "fi_fmu.h"
 #include "gaitlearn_event_t.h"
 #include "ph_profile.h"
 #include "ph_world.h"
 #include "rb_model.h"
+#include "sh_cli.h"
 
 /* Mutable data of a run; the model, profile, FMU and experiment are the
  * immutable inputs it is built from. */
@@ -40,6 +43,8 @@ typedef struct {
     int64_t h_us;
     int substeps;
     char log_path[600], summary_path[600];
+    cs_file_record robot_rec, exp_rec;  /* what the log records of the inputs */
+    char fmu_rec[512], fmu_sha256[CS_SHA256_HEX];
 } run;
 
 const char *cs_outcome_name(cs_outcome o)
@@ -109,7 +114,7 @@ static int load_target(run *r, int k, sh_err *err)
     const cs_event *ev = &r->exp->events[k];
     rb_model *t;
     if (rb_model_load(ev->robot, &t, err))
-        return -1;
+        return cs_experiment_blame(r->exp, ev->line, "the robot file it names", err);
     r->targets[k] = t;
     bool same = t->n_mod == r->model->n_mod;
     for (int i = 0; same && i < t->n_mod; i++)
@@ -170,11 +175,41 @@ static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
                       "--out, or pass --overwrite to replace it)", found);
 }
 
+/* The log describes the run by itself: the robot and experiment files'
+ * texts and hashes, the FMU's hash, each path as cs_path_record names it. */
+static int record_inputs(run *r, sh_err *err)
+{
+    const cs_experiment *e = r->exp;
+    cs_path_record(e->fmu, r->fmu_rec, sizeof r->fmu_rec);
+    return cs_record_file(e->robot, &r->robot_rec, err) || cs_record_file(e->file, &r->exp_rec, err) ||
+                   cs_sha256_file(e->fmu, r->fmu_sha256, err)
+               ? -1
+               : 0;
+}
+
+static void log_run_info(run *r, uint64_t seed)
+{
+    const cs_experiment *e = r->exp;
+    char *names[RB_MAX_MODULES];
+    for (int i = 0; i < r->n; i++)
+        names[i] = r->model->mod[i].name;
+    gaitlearn_run_info_t m = {
+        .robot = r->robot_rec.path, .fmu = r->fmu_rec, .guid = (char *)fi_fmu_guid(r->fmu),
+        .experiment = r->exp_rec.path, .seed = (int64_t)seed, .period_s = e->period,
+        .comm_step_s = e->comm_step, .iterations = e->iterations, .n_modules = r->n,
+        .module_names = names, .fmu_sha256 = r->fmu_sha256, .profile = (char *)r->profile->name,
+        .sim_host = (char *)sh_cli_version(), .poses_every_s = e->poses_every,
+        .robot_sha256 = r->robot_rec.sha256, .robot_text = r->robot_rec.text,
+        .experiment_sha256 = r->exp_rec.sha256, .experiment_text = r->exp_rec.text,
+    };
+    cs_bus_run_info(r->bus, &m);
+}
+
 static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
     if (rb_model_load(e->robot, &r->model, err))
-        return -1;
+        return cs_experiment_blame(e, e->robot_line, "the robot file it names", err);
     r->n = r->model->n_mod;
     if (check_events(r, err) || !(r->profile = profile_for(e, r->model, err)))
         return -1;
@@ -186,6 +221,8 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
     if (!(r->fmu = fi_fmu_open(e->fmu, err)))
+        return cs_experiment_blame(e, e->fmu_line, "the FMU it names", err);
+    if (record_inputs(r, err))
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
     r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
@@ -227,6 +264,8 @@ static void teardown(run *r)
         ph_world_destroy(r->world);
     fi_fmu_close(r->fmu);
     rb_model_free(r->model);
+    cs_record_free(&r->robot_rec);
+    cs_record_free(&r->exp_rec);
     for (int k = 0; k < CS_MAX_EVENTS; k++)
         rb_model_free(r->targets[k]);
     free(r->faulted);
@@ -391,7 +430,9 @@ static int reconfigure(run *r, int k, int64_t now, sh_err *err)
         if (r->faulted[i])
             ph_world_set_command(r->world, i, 0, PH_MODE_POSITION, r->fault_angle[i]);
     ph_world_com(r->world, r->com_prev);
-    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].robot);
+    char target[512];
+    cs_path_record(r->exp->events[k].robot, target, sizeof target);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, target);
     return 0;
 }
 
@@ -492,10 +533,10 @@ static int write_summary(const run *r, const cs_opts *o, const cs_result *res, s
     FILE *f = fopen(part, "w");
     if (!f)
         return sh_err_set(err, r->summary_path, 0, "cannot write the summary");
-    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->exp->robot,
-            r->exp->fmu, fi_fmu_guid(r->fmu));
+    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->robot_rec.path,
+            r->fmu_rec, fi_fmu_guid(r->fmu));
     fprintf(f, "  \"experiment\": \"%s\",\n  \"seed\": %llu,\n  \"profile\": \"%s\",\n",
-            r->exp->file, (unsigned long long)o->seed, r->profile->name);
+            r->exp_rec.path, (unsigned long long)o->seed, r->profile->name);
     fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
             r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
     fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
@@ -548,12 +589,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     /* The robot settles onto the ground holding its pose before time 0. */
     int settled = ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
-    char *names[RB_MAX_MODULES];
-    for (int i = 0; i < r->n; i++)
-        names[i] = r->model->mod[i].name;
-    cs_bus_run_info(r->bus, e->robot, e->fmu, fi_fmu_guid(r->fmu), e->file, (int64_t)o->seed,
-                    e->period, e->comm_step, e->iterations, r->n, names);
-    cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, e->robot);
+    log_run_info(r, o->seed);
+    cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, r->robot_rec.path);
     if (settled != 0)
         return physics_failure(r, 0, res);
     for (int64_t s = 0; it < e->iterations; s++) {

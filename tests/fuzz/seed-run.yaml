@@ -1,7 +1,7 @@
 # The run whose log seeds the fuzz_lcm_log corpus: every channel appears
 # (POSES, a link-fault event, a disconnect).
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 iterations: 2
 poses_every: 1.0
 links: {loss: 0.2}

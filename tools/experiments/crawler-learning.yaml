@@ -1,8 +1,8 @@
 # The main job's trial: the ATRON crawler (paper Fig. 1(a)) learning to move
 # with the basic strategy and the parameters of the paper's Table I.
 name: crawler-learning
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 profile: ussr
 period: 7.0          # T, s (Table I)
 comm_step: 0.05      # s: 5 physics steps of the ussr profile's 0.01 s

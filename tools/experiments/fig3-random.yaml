@@ -12,8 +12,8 @@
 # - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
 #   hold everything the analysis reads.
 name: fig3-random
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05
@@ -25,6 +25,6 @@ controller:
   epsilon: 0.2
   strategy: 2          # random movement: the paper's 1 - epsilon = 0
 events:
-  - {iteration: 250, reconfigure: robots/atron-quadruped.yaml}
+  - {iteration: 250, reconfigure: ../../robots/atron-quadruped.yaml}
   - {iteration: 500, fault: x3, angle_deg: 90}
   - {iteration: 750, reactivate: x3}

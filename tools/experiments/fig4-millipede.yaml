@@ -11,8 +11,8 @@
 #   tools/sweep/sweep_analysis.py (definitions in results/REPORT.md).
 # - poses_every 0: small logs; the analysis reads LEARNER and REWARD only.
 name: fig4-millipede
-robot: robots/atron-millipede-L04.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-millipede-L04.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05

@@ -10,8 +10,8 @@
 #   of the +-90 deg range, so every set-point is reachable.
 # - poses_every 0: small logs.
 name: fig5-learning
-robot: robots/atron-millipede3.yaml
-fmu: build/fmus/atron_gait_table.fmu
+robot: ../../robots/atron-millipede3.yaml
+fmu: ../../build/fmus/atron_gait_table.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05

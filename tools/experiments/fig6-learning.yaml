@@ -13,8 +13,8 @@
 # - comm_step 0.01 s: two physics steps of the ussr-mtran profile, the FMU's
 #   default step for M-TRAN.
 name: fig6-learning
-robot: robots/mtran-caterpillar.yaml
-fmu: build/fmus/mtran_gait_table.fmu
+robot: ../../robots/mtran-caterpillar.yaml
+fmu: ../../build/fmus/mtran_gait_table.fmu
 profile: ussr-mtran   # not the ATRON profile `ussr`: its quickstep solver lets the walker's
                       # closed ring hold its joints near 0 deg instead of the (-30, 30) pose,
                       # and the walker then moves 0.055 cm/s (measured, 100 iterations)

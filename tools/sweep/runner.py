@@ -47,7 +47,8 @@ class Group:
             "id": f"{self.sweep.tag}/{self.cond.label}/{Path(self.robot).stem}/{trial:02d}",
             "sweep": self.sweep.tag, "condition": self.cond.label, "robot": self.robot,
             "trial": trial, "seed": seed, "quick": self.sweep.quick,
-            "experiment_file": str(self.exp_file), "folder": str(self.folder(root, trial)),
+            # Relative to ROOT (sim_host's working directory): logs name it so.
+            "experiment_file": os.path.relpath(self.exp_file, sp.ROOT), "folder": str(self.folder(root, trial)),
             "spec_hash": sp.spec_hash(self.exp_text, self.robot, seed),
             "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
         }
@@ -100,8 +101,9 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
     for cond in sweep.conditions:
         text = sp.derived_experiment_text(sweep, cond)
         exp_file = exp_dir / f"{cond.label}.yaml"
-        if not exp_file.is_file() or exp_file.read_text() != text:
-            exp_file.write_text(text)
+        file_text = sp.derived_experiment_file(sweep, cond, exp_dir)
+        if not exp_file.is_file() or exp_file.read_text() != file_text:
+            exp_file.write_text(file_text)
         steps = cond.iterations * cond.experiment_doc["period"] / cond.experiment_doc["comm_step"]
         for robot in cond.robots:
             g = Group(sweep, cond, robot, exp_file, text, cost=steps * len(module_names(robot)))

@@ -1,8 +1,8 @@
 # The large log of the viewer's measurements (viewer/README.md): a two-hour
 # M-TRAN III walker trial with gait tables, 4800 iterations of 1.5 s.
 name: mtran-walker-2h
-robot: robots/mtran-walker.yaml
-fmu: build/fmus/mtran_gait_table.fmu
+robot: ../../robots/mtran-walker.yaml
+fmu: ../../build/fmus/mtran_gait_table.fmu
 period: 1.5
 comm_step: 0.01
 iterations: 4800

@@ -1,4 +1,4 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 events:
-  - {iteration: 3, reconfigure: robots/atron-snake7.yaml}
+  - {iteration: 3, reconfigure: ../../../robots/atron-snake7.yaml}

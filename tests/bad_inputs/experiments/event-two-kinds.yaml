@@ -1,4 +1,4 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 events:
   - {iteration: 3, fault: x3, reactivate: x3}

@@ -1,2 +1,2 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/no-such.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/no-such.fmu

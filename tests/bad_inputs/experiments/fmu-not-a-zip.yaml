@@ -1,2 +1,2 @@
-robot: robots/atron-crawler.yaml
-fmu: robots/atron-crawler.yaml
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../robots/atron-crawler.yaml

@@ -1,1 +1,1 @@
-fmu: build/fmus/atron_basic.fmu
+fmu: ../../../build/fmus/atron_basic.fmu

@@ -1,3 +1,3 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 reward_distance: vertical

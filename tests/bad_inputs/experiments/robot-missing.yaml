@@ -1,2 +1,2 @@
-robot: robots/no-such-robot.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/no-such-robot.yaml
+fmu: ../../../build/fmus/atron_basic.fmu

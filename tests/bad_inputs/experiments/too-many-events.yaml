@@ -1,5 +1,5 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 events:
   - {iteration: 1, fault: x3}
   - {iteration: 2, fault: x3}
