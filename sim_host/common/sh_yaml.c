@@ -7,25 +7,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err)
+/* Loads the document of an initialised parser (from a file or a text). */
+static int sh_yaml_parse(sh_yaml *y, yaml_parser_t *p, const char *file, sh_err *err)
 {
-    memset(y, 0, sizeof *y);
-    y->file = file;
-    FILE *f = fopen(file, "rb");
-    if (!f)
-        return sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)",
-                          strerror(errno));
-    yaml_parser_t p;
-    yaml_parser_initialize(&p);
-    yaml_parser_set_input_file(&p, f);
-    int ok = yaml_parser_load(&p, &y->doc);
+    int ok = yaml_parser_load(p, &y->doc);
     if (!ok) {
-        sh_err_set(err, file, (int)p.problem_mark.line + 1,
+        sh_err_set(err, file, (int)p->problem_mark.line + 1,
                    "YAML syntax error: %s (fix: correct the YAML syntax)",
-                   p.problem ? p.problem : "unknown");
+                   p->problem ? p->problem : "unknown");
     }
-    yaml_parser_delete(&p);
-    fclose(f);
+    yaml_parser_delete(p);
     if (!ok)
         return -1;
     y->loaded = 1;
@@ -37,6 +28,32 @@ int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err)
                           "'name: ...' and the other top-level keys)");
     }
     return 0;
+}
+
+int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err)
+{
+    memset(y, 0, sizeof *y);
+    y->file = file;
+    FILE *f = fopen(file, "rb");
+    if (!f)
+        return sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)",
+                          strerror(errno));
+    yaml_parser_t p;
+    yaml_parser_initialize(&p);
+    yaml_parser_set_input_file(&p, f);
+    int rc = sh_yaml_parse(y, &p, file, err);
+    fclose(f);
+    return rc;
+}
+
+int sh_yaml_load_text(sh_yaml *y, const char *name, const char *text, sh_err *err)
+{
+    memset(y, 0, sizeof *y);
+    y->file = name;
+    yaml_parser_t p;
+    yaml_parser_initialize(&p);
+    yaml_parser_set_input_string(&p, (const unsigned char *)text, strlen(text));
+    return sh_yaml_parse(y, &p, name, err);
 }
 
 void sh_yaml_free(sh_yaml *y)

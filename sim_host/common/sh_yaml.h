@@ -16,6 +16,9 @@ typedef struct {
 
 /* Loads the first document of a file; the root must be a mapping. */
 int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err);
+/* The same from a text in memory (a robot file recorded in a run log);
+ * `name` stands for the file in messages.  Both strings must outlive y. */
+int sh_yaml_load_text(sh_yaml *y, const char *name, const char *text, sh_err *err);
 void sh_yaml_free(sh_yaml *y);
 
 yaml_node_t *sh_yaml_root(sh_yaml *y);

@@ -225,6 +225,9 @@ int cs_cli_replay(int argc, char **argv)
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
+    printf("replay: %s\n", r.sources);
+    if (r.note[0])
+        printf("replay: note: %s\n", r.note);
     if (r.diverged) {
         printf("replay: first divergence at t = %.3f s, module %s (%d), variable %s: %s\n", r.time,
                r.module_name, r.module, r.variable, r.detail);

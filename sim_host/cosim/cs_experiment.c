@@ -271,10 +271,15 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
 
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
 {
+    return cs_experiment_load_text(file, NULL, e, err);
+}
+
+int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err)
+{
     cs_experiment_defaults(e);
     snprintf(e->file, sizeof e->file, "%s", file);
     sh_yaml y;
-    if (sh_yaml_load(&y, file, err))
+    if (text ? sh_yaml_load_text(&y, e->file, text, err) : sh_yaml_load(&y, e->file, err))
         return -1;
     int rc = read_root(&y, sh_yaml_root(&y), e, err);
     sh_yaml_free(&y);

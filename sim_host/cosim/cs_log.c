@@ -174,6 +174,19 @@ static int walk(const char *s, const char *e, const uint8_t *d, int len, int *po
     return 0;
 }
 
+int cs_log_is_project_channel(const char *channel)
+{
+    for (size_t i = 0; i < sizeof layouts / sizeof *layouts; i++)
+        if (strcmp(channel, layouts[i].channel) == 0)
+            return 1;
+    return 0;
+}
+
+int64_t cs_log_sim_utime(const uint8_t *data)
+{
+    return (int64_t)be(data + 8, 8);
+}
+
 int cs_log_message_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
                       int len, sh_err *err)
 {

@@ -33,6 +33,11 @@
 int cs_log_check(const char *path, sh_err *err);
 /* 0 if `data` (one message on `channel`) may be handed to its decoder;
  * channels of no project type are not decoded, so they pass. */
+/* Whether a channel carries one of the project's types. */
+int cs_log_is_project_channel(const char *channel);
+/* The simulated time (us) of a message that passed cs_log_message_ok on a
+ * project channel other than RUN_INFO: its first field. */
+int64_t cs_log_sim_utime(const uint8_t *data);
 int cs_log_message_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,
                       int len, sh_err *err);
 

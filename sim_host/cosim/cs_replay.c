@@ -7,9 +7,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cs_controller.h"
 #include "cs_log.h"
+#include "cs_path.h"
+#include "cs_record.h"
 #include "fi_fmu.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
@@ -122,10 +125,16 @@ static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char
     }
     const gaitlearn_run_info_t *info = &rec->info;
     int64_t end = (int64_t)info->iterations * llround(info->period_s * 1e6);
-    if (ev->timestamp > end)
-        return bad_event(ev, path, "is after the end of the run's planned iterations", err);
-    if (ev->timestamp > rec->end)
-        rec->end = ev->timestamp;
+    if (!cs_log_is_project_channel(ch))
+        return 0;
+    /* The simulated time inside the message, not the event's timestamp: a
+     * log re-recorded by lcm-logger or lcm-logplayer is stamped with
+     * wall-clock times.  Every type but RUN_INFO's starts with sim_utime. */
+    int64_t t = cs_log_sim_utime(d);
+    if (t < 0 || t > end)
+        return bad_event(ev, path, "is outside the run's planned iterations", err);
+    if (t > rec->end)
+        rec->end = t;
     if (strcmp(ch, "INPUT") == 0) {
         gaitlearn_module_input_t m;
         if (gaitlearn_module_input_t_decode(d, 0, n, &m) < 0)
@@ -315,17 +324,71 @@ static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu 
 static int from_log(sh_err *err, const char *log, const char *what)
 {
     sh_err inner = *err;
-    return sh_err_set(err, log, 0, "the run's %s, as RUN_INFO names it: %s", what, inner.msg);
+    return sh_err_set(err, log, 0, "the run's %s, as RUN_INFO records it: %s", what, inner.msg);
 }
 
-static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_experiment *e,
-                             rb_model **model, fi_fmu **fmu, cs_controller **ctl, sh_err *err)
+/* A text recorded in RUN_INFO must be the one its hash names. */
+static int check_text(const char *log, const char *what, const char *text, const char *sha256,
+                      sh_err *err)
 {
-    const gaitlearn_run_info_t *info = &rec->info;
-    if (cs_experiment_load(o->experiment ? o->experiment : info->experiment, e, err))
-        return -1;
-    e->period = info->period_s;
-    e->comm_step = info->comm_step_s;
+    char hex[CS_SHA256_HEX];
+    cs_sha256_bytes(text, strlen(text), hex);
+    if (strcmp(hex, sha256) != 0)
+        return sh_err_set(err, log, 0, "RUN_INFO's %s text does not match its sha256: the log is "
+                          "corrupt " CS_LOG_FIX, what);
+    return 0;
+}
+
+/* The FMU RUN_INFO names (relative to the top of a checkout): in the
+ * checkout that holds the log, else in the working directory's, else in
+ * the one of this sim_host binary, else relative to the working directory.
+ * 0 and its path in out, or -1. */
+static int find_fmu(const char *log, const char *recorded, char *out, size_t n)
+{
+    const char *from[] = {log, ".", "/proc/self/exe"};
+    char root[4096];
+    for (int i = 0; i < 3; i++)
+        if (recorded[0] != '/' && cs_path_root(from[i], root, sizeof root) == 0 &&
+            snprintf(out, n, "%s/%s", root, recorded) < (int)n && access(out, R_OK) == 0)
+            return 0;
+    snprintf(out, n, "%s", recorded);
+    return access(out, R_OK) == 0 ? 0 : -1;
+}
+
+/* The FMU: --fmu's (its hash compared and the difference noted), or the
+ * run's own, found from its recorded path and refused unless its sha256 is
+ * the log's. */
+static int open_fmu(const cs_replay_opts *o, const gaitlearn_run_info_t *info, fi_fmu **fmu,
+                    cs_replay_result *r, sh_err *err)
+{
+    char path[4096], sha[CS_SHA256_HEX];
+    if (!o->fmu && find_fmu(o->log, info->fmu, path, sizeof path))
+        return sh_err_set(err, o->log, 0, "the run's FMU %s (the path RUN_INFO records, relative "
+                          "to the top of the checkout) is not in the checkout that holds the log, "
+                          "the working directory's or sim_host's (fix: pass --fmu FILE.fmu; its "
+                          "sha256 is checked against the log's)", info->fmu);
+    const char *use = o->fmu ? o->fmu : path;
+    if (cs_sha256_file(use, sha, err) || !(*fmu = fi_fmu_open(use, err)))
+        return o->fmu ? -1 : from_log(err, o->log, "FMU");
+    bool same = strcmp(sha, info->fmu_sha256) == 0;
+    if (!o->fmu && !same)
+        return sh_err_set(err, use, 0, "sha256 %.12s... differs from the log's %.12s...: this is not "
+                          "the FMU the run used (its path comes from the log) (fix: rebuild it as "
+                          "sim_host %s did, or pass --fmu FILE.fmu to replay against another build "
+                          "on purpose)", sha, info->fmu_sha256, info->sim_host);
+    if (!same)
+        snprintf(r->note, sizeof r->note, "%.400s is not the run's FMU (sha256 %.12s..., the log's "
+                 "%.12s...): replaying against another build", use, sha, info->fmu_sha256);
+    snprintf(r->sources, sizeof r->sources, "robot %.300s and experiment %.300s %s; FMU %.300s%s",
+             info->robot, o->experiment ? o->experiment : info->experiment,
+             o->experiment ? "(--experiment; the robot from the log's text)"
+                           : "from the log's texts (--experiment overrides)",
+             use, o->fmu ? " (--fmu)" : " (the log's path, sha256 checked; --fmu overrides)");
+    return 0;
+}
+
+static int apply_sets(const cs_replay_opts *o, cs_experiment *e, sh_err *err)
+{
     for (int k = 0; k < o->n_set; k++) {
         int i = 0;
         while (i < e->n_params && strcmp(e->params[i].name, o->set[k].name) != 0)
@@ -334,17 +397,32 @@ static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_e
             return sh_err_set(err, o->log, 0, "too many controller parameters");
         e->params[i] = o->set[k];
     }
-    if (rb_model_load(info->robot, model, err))
+    return 0;
+}
+
+static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_experiment *e,
+                             rb_model **model, fi_fmu **fmu, cs_controller **ctl,
+                             cs_replay_result *r, sh_err *err)
+{
+    const gaitlearn_run_info_t *info = &rec->info;
+    if (check_text(o->log, "robot", info->robot_text, info->robot_sha256, err) ||
+        check_text(o->log, "experiment", info->experiment_text, info->experiment_sha256, err))
+        return -1;
+    if (o->experiment ? cs_experiment_load(o->experiment, e, err)
+                      : cs_experiment_load_text(info->experiment, info->experiment_text, e, err))
+        return o->experiment ? -1 : from_log(err, o->log, "experiment");
+    e->period = info->period_s;
+    e->comm_step = info->comm_step_s;
+    if (apply_sets(o, e, err))
+        return -1;
+    if (rb_model_load_text(info->robot, info->robot_text, model, err))
         return from_log(err, o->log, "robot");
     if ((*model)->n_mod != info->n_modules)
-        return sh_err_set(err, info->robot, 0, "the robot has %d modules; the log has %d",
-                          (*model)->n_mod, info->n_modules);
-    if (!(*fmu = fi_fmu_open(o->fmu ? o->fmu : info->fmu, err)))
-        return o->fmu ? -1 : from_log(err, o->log, "FMU");
-    if (!o->fmu && strcmp(fi_fmu_guid(*fmu), info->guid) != 0)
-        return sh_err_set(err, info->fmu, 0, "GUID %s differs from the log's %s: this is not the "
-                          "FMU the run used (fix: pass --fmu to replay against another build on "
-                          "purpose)", fi_fmu_guid(*fmu), info->guid);
+        return sh_err_set(err, o->log, 0, "the robot RUN_INFO records has %d modules; the log "
+                          "has %d: the log is corrupt " CS_LOG_FIX, (*model)->n_mod,
+                          info->n_modules);
+    if (open_fmu(o, info, fmu, r, err))
+        return -1;
     if (!(*ctl = calloc((size_t)info->n_modules, sizeof **ctl)))
         return sh_err_set(err, o->log, 0, "out of memory");
     for (int i = 0; i < info->n_modules; i++) {
@@ -367,7 +445,7 @@ int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err)
     cs_controller *ctl = NULL;
     int rc = read_log(o->log, &rec, err);
     if (rc == 0)
-        rc = setup_controllers(o, &rec, &e, &model, &fmu, &ctl, err);
+        rc = setup_controllers(o, &rec, &e, &model, &fmu, &ctl, r, err);
     if (rc == 0) {
         int n = rec.info.n_modules;
         double h = rec.info.comm_step_s;

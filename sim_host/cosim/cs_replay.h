@@ -32,6 +32,8 @@ typedef struct {
     char variable[64];
     char detail[256];          /* "replay X, log Y" */
     long steps, states_checked, messages_checked;
+    char sources[1200];        /* where the robot, experiment and FMU came from */
+    char note[600];            /* "" or: --fmu is not the run's FMU */
 } cs_replay_result;
 
 int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err);

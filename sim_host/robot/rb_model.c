@@ -85,7 +85,7 @@ static void rb_place_on_ground(rb_model *m)
         sh_v3_add(m->mod[i].pos, m->mod[i].pos, shift);
 }
 
-int rb_model_load(const char *file, rb_model **out, sh_err *err)
+static int rb_model_build(const char *file, const char *text, rb_model **out, sh_err *err)
 {
     *out = NULL;
     rb_model *m = calloc(1, sizeof *m);
@@ -93,7 +93,7 @@ int rb_model_load(const char *file, rb_model **out, sh_err *err)
         return sh_err_set(err, file, 0, "out of memory (fix: free memory)");
     snprintf(m->file, sizeof m->file, "%s", file);
     rb_build_polys(m);
-    if (rb_parse(file, m, err)) {
+    if (rb_parse(m->file, text, m, err)) {
         free(m);
         return -1;
     }
@@ -104,6 +104,16 @@ int rb_model_load(const char *file, rb_model **out, sh_err *err)
     }
     *out = m;
     return 0;
+}
+
+int rb_model_load(const char *file, rb_model **out, sh_err *err)
+{
+    return rb_model_build(file, NULL, out, err);
+}
+
+int rb_model_load_text(const char *name, const char *text, rb_model **out, sh_err *err)
+{
+    return rb_model_build(name, text, out, err);
 }
 
 void rb_model_free(rb_model *m)

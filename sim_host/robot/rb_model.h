@@ -50,6 +50,9 @@ typedef struct {
 /* Reads, places, validates and compiles a robot file. On error returns -1
  * with "file:line: what (fix: ...)" in err and *out == NULL. */
 int rb_model_load(const char *file, rb_model **out, sh_err *err);
+/* The same from a robot file's text (one recorded in a run log); `name`
+ * stands for the file in messages. */
+int rb_model_load_text(const char *name, const char *text, rb_model **out, sh_err *err);
 void rb_model_free(rb_model *m);
 
 /* Module index by name, or -1. */
@@ -64,7 +67,7 @@ void rb_model_conn_world(const rb_model *m, int mod, int con, double pos[3],
 double rb_model_mass(const rb_model *m);
 
 /* Internal steps of rb_model_load, one file each. */
-int rb_parse(const char *file, rb_model *m, sh_err *err);
+int rb_parse(const char *file, const char *text, rb_model *m, sh_err *err); /* text NULL: read file */
 int rb_check(rb_model *m, sh_err *err);
 /* Deepest interpenetration (m) between two modules' shapes, 0 if apart. */
 double rb_overlap_depth(const rb_model *m, int a, int b);

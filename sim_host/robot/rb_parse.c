@@ -230,13 +230,13 @@ static int rb_parse_lists(sh_yaml *y, yaml_node_t *root, rb_model *m, sh_err *er
     return rb_parse_params(y, sh_yaml_get(y, root, "parameters"), m, err);
 }
 
-int rb_parse(const char *file, rb_model *m, sh_err *err)
+int rb_parse(const char *file, const char *text, rb_model *m, sh_err *err)
 {
     static const char *const keys[] = {"name", "description", "lattice",
                                        "modules", "connections", "parameters",
                                        NULL};
     sh_yaml y;
-    if (sh_yaml_load(&y, file, err))
+    if (text ? sh_yaml_load_text(&y, file, text, err) : sh_yaml_load(&y, file, err))
         return -1;
     yaml_node_t *root = sh_yaml_root(&y);
     const char *name = "";
