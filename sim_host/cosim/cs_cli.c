@@ -91,6 +91,27 @@ static int run_take(void *ctx, int id, const char *v)
     return 0;
 }
 
+/* A run is whole iterations of T: a --duration that is not a multiple of
+ * T is refused rather than silently lengthened. */
+static int duration_iterations(const run_args *a, cs_experiment *e)
+{
+    double n = a->duration / e->period;
+    long whole = lround(n);
+    if (whole >= 1 && fabs(n - (double)whole) <= 1e-9 * n) {
+        e->iterations = (int)whole;
+        return 0;
+    }
+    long lo = (long)floor(n), hi = lo + 1;
+    char lower[96] = "";
+    if (lo >= 1)
+        snprintf(lower, sizeof lower, "--duration %g (%ld iterations) or ", (double)lo * e->period,
+                 lo);
+    sh_cli_bad("--duration %g s is not a whole number of iterations of T = %g s (fix: give %s"
+               "--duration %g (%ld iterations), or --iterations N)", a->duration, e->period, lower,
+               (double)hi * e->period, hi);
+    return -1;
+}
+
 /* The command line, then the experiment it names with its overrides:
  * SH_CLI_GO, or the exit code. */
 static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
@@ -118,8 +139,8 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
         e->fmu_line = 0;
     if (a->iterations)
         e->iterations = (int)a->iterations;
-    if (a->duration > 0)
-        e->iterations = (int)ceil(a->duration / e->period);
+    if (a->duration > 0 && duration_iterations(a, e))
+        return 2;
     if (!e->robot[0] || !e->fmu[0]) {
         fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
                 "%s)\n", a->experiment, e->robot[0] ? "FMU" : "robot", e->robot[0] ? "fmu" : "robot",

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cs_path.h"
 #include "sh_yaml.h"
@@ -88,10 +89,11 @@ static int path_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, 
     return 0;
 }
 
-int cs_experiment_blame(const cs_experiment *e, int line, const char *what, sh_err *err)
+int cs_experiment_blame(const cs_experiment *e, int line, const char *path, const char *what,
+                        sh_err *err)
 {
-    if (line <= 0)
-        return -1;
+    if (line <= 0 || access(path, F_OK) == 0)
+        return -1; /* a fault inside the file: its own message names it */
     sh_err inner = *err;
     return sh_err_set(err, e->file, line, "%s (paths are relative to the experiment file's "
                       "folder): %s", what, inner.msg);

@@ -60,9 +60,11 @@ void cs_experiment_defaults(cs_experiment *e);
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err);
 /* The same from the file's text (text NULL: read the file). */
 int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err);
-/* A file the experiment names at `line` (0: the command line's) failed to
- * load with *err: the message then starts with the experiment's file:line,
- * so the user sees which line named it.  Returns -1. */
-int cs_experiment_blame(const cs_experiment *e, int line, const char *what, sh_err *err);
+/* The file `path` the experiment names at `line` (0: the command line's)
+ * failed to load with *err: if it is missing, the message then starts with
+ * the experiment's file:line, so the user sees which line named it.
+ * Returns -1. */
+int cs_experiment_blame(const cs_experiment *e, int line, const char *path, const char *what,
+                        sh_err *err);
 
 #endif

@@ -373,9 +373,9 @@ static int open_fmu(const cs_replay_opts *o, const gaitlearn_run_info_t *info, f
     bool same = strcmp(sha, info->fmu_sha256) == 0;
     if (!o->fmu && !same)
         return sh_err_set(err, use, 0, "sha256 %.12s... differs from the log's %.12s...: this is not "
-                          "the FMU the run used (its path comes from the log) (fix: rebuild it as "
-                          "sim_host %s did, or pass --fmu FILE.fmu to replay against another build "
-                          "on purpose)", sha, info->fmu_sha256, info->sim_host);
+                          "the FMU the run used (its path comes from the log) (fix: rebuild it from the "
+                          "run's sources, or pass --fmu FILE.fmu to replay against another build "
+                          "on purpose)", sha, info->fmu_sha256);
     if (!same)
         snprintf(r->note, sizeof r->note, "%.400s is not the run's FMU (sha256 %.12s..., the log's "
                  "%.12s...): replaying against another build", use, sha, info->fmu_sha256);

@@ -114,7 +114,7 @@ static int load_target(run *r, int k, sh_err *err)
     const cs_event *ev = &r->exp->events[k];
     rb_model *t;
     if (rb_model_load(ev->robot, &t, err))
-        return cs_experiment_blame(r->exp, ev->line, "the robot file it names", err);
+        return cs_experiment_blame(r->exp, ev->line, ev->robot, "the robot file it names", err);
     r->targets[k] = t;
     bool same = t->n_mod == r->model->n_mod;
     for (int i = 0; same && i < t->n_mod; i++)
@@ -209,7 +209,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
     if (rb_model_load(e->robot, &r->model, err))
-        return cs_experiment_blame(e, e->robot_line, "the robot file it names", err);
+        return cs_experiment_blame(e, e->robot_line, e->robot, "the robot file it names", err);
     r->n = r->model->n_mod;
     if (check_events(r, err) || !(r->profile = profile_for(e, r->model, err)))
         return -1;
@@ -221,7 +221,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
     if (!(r->fmu = fi_fmu_open(e->fmu, err)))
-        return cs_experiment_blame(e, e->fmu_line, "the FMU it names", err);
+        return cs_experiment_blame(e, e->fmu_line, e->fmu, "the FMU it names", err);
     if (record_inputs(r, err))
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);

@@ -189,8 +189,12 @@ def _time_back(raw, src):
 
 
 def _after_end(raw, src):
+    """The last event (END) at a simulated time far past the run's end: replay
+    goes by the time inside the messages (the event timestamps may be a
+    re-recording's wall-clock times)."""
     k = len(src) - 1
-    return pack(src[:k] + [src[k][:1] + (1 << 62,) + src[k][2:]]), {"event": k, "channel": src[k][2]}
+    late = _decoded(gaitlearn.event_t, sim_utime=1 << 62)(src[k][3])
+    return _replace(src, k, late), {"event": k, "channel": src[k][2]}
 
 
 def _header(at: int, value: int):
@@ -216,7 +220,7 @@ LOG_RECIPES = {
     "run-info-nan-period": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, period_s=float("nan"))),
     "run-info-inf-step": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, comm_step_s=float("inf"))),
     "run-info-huge-module-count": _change("RUN_INFO", _count(_names_count_at, 0x40000001)),
-    "run-info-missing-robot": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot="robots/no-such-robot.yaml")),
+    "run-info-robot-tampered": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot_text="name: other\n")),
     "run-info-missing-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/no-such.fmu")),
     "run-info-other-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/atron_gait_table.fmu")),
     "joints-huge-count": _change("JOINTS", _count(lambda d: 16, 0x40000001)),

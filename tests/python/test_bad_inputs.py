@@ -4,6 +4,7 @@ archive, and every bad command line, gets exactly its expected error from the
 real sim_host, a non-zero exit, and leaves no result file behind."""
 from __future__ import annotations
 
+import hashlib
 import re
 import subprocess
 import tomllib
@@ -44,11 +45,15 @@ def assert_refused(r, case, message, out: Path | None = None):
         assert not out.exists() or not any(out.iterdir()), f"results written: {list(out.iterdir())}"
 
 
+def sha256_12(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()[:12]
+
+
 def cosim(tmp_path: Path, robot: str, fmu: str):
     exp = tmp_path / "exp.yaml"
-    exp.write_text(f"robot: {robot}\nfmu: {fmu}\niterations: 2\n")
+    exp.write_text("iterations: 2\n")  # paths in it would be relative to tmp_path
     out = tmp_path / "out"
-    return run("--experiment", exp, "--out", out, "--quiet"), out
+    return run("--experiment", exp, "--robot", robot, "--fmu", fmu, "--out", out, "--quiet"), out
 
 
 def ids(kind):
@@ -86,7 +91,7 @@ def base_log(tmp_path_factory) -> Path:
     """A real two-iteration crawler run: the source of the damaged logs."""
     tmp = tmp_path_factory.mktemp("base")
     exp = tmp / "exp.yaml"
-    exp.write_text("robot: robots/atron-crawler.yaml\nfmu: build/fmus/atron_basic.fmu\n"
+    exp.write_text(f"robot: {ROOT / 'robots/atron-crawler.yaml'}\nfmu: {ROOT / 'build/fmus/atron_basic.fmu'}\n"
                    "iterations: 2\nposes_every: 0\n")
     r = run("--experiment", exp, "--out", tmp / "run", "--quiet")
     assert r.returncode == 0, r.stderr
@@ -99,7 +104,9 @@ def test_bad_log(tmp_path, base_log, case):
     log = tmp_path / f"{case['recipe']}.lcmlog"
     log.write_bytes(data)
     fields.update(file=log, guid=guid(ROOT / "build/fmus/atron_basic.fmu"),
-                  other_guid=guid(ROOT / "build/fmus/atron_gait_table.fmu"))
+                  other_guid=guid(ROOT / "build/fmus/atron_gait_table.fmu"), root=ROOT,
+                  sha=sha256_12(ROOT / "build/fmus/atron_basic.fmu"),
+                  other_sha=sha256_12(ROOT / "build/fmus/atron_gait_table.fmu"))
     r = run("--replay", log)
     assert_refused(r, case, f"sim_host: error: {expected(case, **fields)}")
     assert [p.name for p in tmp_path.iterdir()] == [log.name], "replay wrote files"

@@ -1,2 +1,2 @@
-robot: tests/bad_inputs/robots/overlapping.yaml
+robot: ../robots/overlapping.yaml
 fmu: ../../../build/fmus/atron_basic.fmu
