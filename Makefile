@@ -18,7 +18,9 @@ ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) $(SAN)
 C_TESTS :=
 
 .PHONY: all help deps fmus test test-c test-py test-asan run synthetic bench clean
-all: fmus sim_host
+# Everything the README's next commands need (tools/lcm_log.py reads the
+# generated Python types).
+all: fmus sim_host lcm-types
 
 help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"

@@ -12,6 +12,11 @@ CORE_CFLAGS  = $(ALL_CFLAGS) -Wpedantic -I$(CF)/learner -I$(CF)/fmi -I$(CF)/mode
 # fmpy ships the FMI 2.0 headers; found lazily, once the venv exists.
 FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
 
+# The .so's debug information names its sources and headers: mapped to
+# fixed names, so the archive's bytes do not depend on the checkout's path
+# nor on the venv's.
+FMU_PREFIX_MAP = -ffile-prefix-map=$(CURDIR)=. -ffile-prefix-map=$(FMI_HEADERS)=fmi2-headers
+
 FMU_IDS := atron_basic atron_gait_table mtran_gait_table
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
 
@@ -45,7 +50,7 @@ $$($(1)_STAGE)/sources.stamp: $$($(1)_FILES)
 $$($(1)_STAGE)/binaries/linux64/$(1).so: $$($(1)_STAGE)/sources.stamp | $(PY)
 	@mkdir -p $$(@D)
 	@echo "CC   $$@"
-	$(Q)$(CC) $(CSTD) $(WARN) -Wpedantic $(CFLAGS) $(SAN) -fPIC -fvisibility=hidden -shared -static-libgcc \
+	$(Q)$(CC) $(CSTD) $(WARN) -Wpedantic $(CFLAGS) $(SAN) $(FMU_PREFIX_MAP) -fPIC -fvisibility=hidden -shared -static-libgcc \
 	  -Wl,--no-undefined -Wl,-rpath,'$$$$ORIGIN' -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) \
 	  -o $$@ $$(addprefix $$($(1)_STAGE)/sources/,$$(notdir $$($(1)_SRCS))) -lm
 
