@@ -29,6 +29,7 @@ except ImportError:  # pragma: no cover - a message, not a crash
 
 CHANNEL_TYPES = {
     "RUN_INFO": gaitlearn.run_info_t,
+    "GEOMETRY": gaitlearn.geometry_t,
     "EVENT": gaitlearn.event_t,
     "REWARD": gaitlearn.reward_t,
     "NEIGHBOUR": gaitlearn.neighbour_msg_t,

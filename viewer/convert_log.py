@@ -31,19 +31,10 @@ ATRON_ACTIONS = ["HomeStop", "RightRotate", "LeftRotate"]
 STATUS_OF_EVENT = {"FAULT": "fault", "REACTIVATION": "live", "FMU_FAILURE": "failed"}
 
 
-def resolve_robot(name: str, log: Path) -> Path:
-    """The robot file RUN_INFO names, as the run saw it (cwd, repo or log folder)."""
-    p = Path(name)
-    for base in ([Path()] if p.is_absolute() else [Path.cwd(), ROOT, log.parent]):
-        if (base / p).is_file():
-            return base / p
-    raise LogError(f"{log}: RUN_INFO names the robot file {name!r}, which is not there "
-                   "(fix: pass --robot FILE with the robot file of the run)")
-
-
 def controller_layout(fmu: str, learner: dict, n_joints: list[int]) -> dict:
     """How to read LEARNER: one action per module, or a gait table per module."""
-    if _has_variable(Path(fmu), "action") or (not Path(fmu).is_file() and Path(fmu).stem == "atron_basic"):
+    path = ROOT / fmu  # RUN_INFO names it relative to the top of the checkout
+    if _has_variable(path, "action") or (not path.is_file() and Path(fmu).stem == "atron_basic"):
         return {"kind": "actions", "options": ATRON_ACTIONS, "rows": 1}
     first = next((recs[0] for recs in learner.values() if recs), None)
     if first is None:
@@ -103,15 +94,20 @@ def pack(arrays: dict) -> tuple[bytes, dict]:
 
 
 def convert(log: Path, out: Path, rate: float | None, robot: Path | None, host: Path) -> dict:
+    """The viewer's data for a log: shapes from its GEOMETRY (no robot file
+    nor sim_host needed), or from `sim_host --dump-geometry robot` when a
+    robot file is given."""
     run = run_data.read(log, on_cut=lambda why: print(f"convert_log: warning: {why}", file=sys.stderr))
     info = run.info
     names = [n for n in info.module_names]
-    robot = robot or resolve_robot(info.robot, log)
-    shapes = geometry.shapes_for(geometry.dump(host, robot), names)
+    if robot is None:
+        shapes = geometry.from_log(run.geometry, names, info.robot)
+    else:
+        shapes = geometry.shapes_for(geometry.dump(host, robot), names)
     parts = [len(p) for p in shapes["module_parts"]]
     if parts != run.poses.n_parts:
-        raise LogError(f"{log}: the log's modules have {run.poses.n_parts} parts but {robot} builds {parts} "
-                       "(fix: pass --robot FILE with the robot file of the run)")
+        raise LogError(f"{log}: the log's modules have {run.poses.n_parts} parts but {robot or 'its GEOMETRY'} "
+                       f"builds {parts} (fix: view the log without --robot, or with the robot file it was made with)")
     events = run_data.event_rows(run.events)
     complete = any(e["kind"] == "END" for e in events)
     if not complete:
@@ -158,7 +154,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="folder for run.json and data.bin")
     ap.add_argument("--rate", type=float, help="frames per second (default: the log's POSES rate, "
                     f"at most {MAX_DEFAULT_RATE:g})")
-    ap.add_argument("--robot", type=Path, help="robot file (default: the one RUN_INFO names)")
+    ap.add_argument("--robot", type=Path, help="draw with this robot file's geometry (through sim_host) "
+                    "instead of the log's GEOMETRY")
     ap.add_argument("--host", type=Path, default=ROOT / "build" / "bin" / "sim_host")
     a = ap.parse_args(argv)
     if a.rate is not None and not 0 < a.rate <= 1000:

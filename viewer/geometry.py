@@ -1,5 +1,9 @@
 """Module shapes for the viewer, from the simulation's own geometry.
 
+A run log carries it (channel GEOMETRY: the convex shapes of every part and
+the connectors of each module type, in part frames, as ODE simulates them);
+`from_log` turns that into what the page draws, with nothing else needed.
+For another robot file (`convert_log.py --robot FILE`),
 `sim_host --dump-geometry ROBOT` prints every collision shape of the built
 world in world coordinates, with the pose of the part that carries it. We
 move the faces back into the part's frame, so the page can place them with
@@ -116,6 +120,36 @@ def _parts_world(geo: dict, names: list[str]) -> dict:
         for part in mod.values():
             part["pts"] = np.array(part["pts"], dtype=float)
     return parts
+
+
+def _faces_of(shape) -> list[list[list[float]]]:
+    """A GEOMETRY shape's faces as point lists (index: count, then vertices)."""
+    faces, at, idx = [], 0, list(shape.index)
+    while at < len(idx):
+        n = idx[at]
+        faces.append([[round(float(v), 6) for v in shape.point[k]] for k in idx[at + 1:at + 1 + n]])
+        at += 1 + n
+    return faces
+
+
+def from_log(geo, names: list[str], robot_file: str) -> dict:
+    """What the page draws, from a log's GEOMETRY message: one shape kind
+    per (module type, part), which kind each module's parts use, and every
+    module's connectors in its parts' frames."""
+    if len(geo.module_type) != len(names):
+        raise GeometryError(f"GEOMETRY has {len(geo.module_type)} modules but RUN_INFO {len(names)}: "
+                            "the log is corrupt (fix: use an intact copy of the log)")
+    kinds, first = [], []
+    for t in geo.types:
+        first.append(len(kinds))
+        for p in range(t.n_parts):
+            kinds.append([_faces_of(s) for s in t.shapes if s.part == p])
+    module_parts = [[first[k] + p for p in range(geo.types[k].n_parts)] for k in geo.module_type]
+    connectors = [{"module": m, "part": c.part, "index": c.index, "male": bool(c.male),
+                   "pos": [round(float(v), 6) for v in c.position]}
+                  for m, k in enumerate(geo.module_type) for c in geo.types[k].connectors]
+    return {"robot": geo.robot, "file": robot_file, "kinds": kinds, "module_parts": module_parts,
+            "connectors": connectors}
 
 
 def shapes_for(geo: dict, names: list[str]) -> dict:

@@ -1,6 +1,6 @@
 """A run's LCM log as the arrays the viewer draws from.
 
-Reads the channels a viewer needs (RUN_INFO, EVENT, POSES, LEARNER, REWARD)
+Reads the channels a viewer needs (RUN_INFO, GEOMETRY, EVENT, POSES, LEARNER, REWARD)
 through tools/lcm_log.py, which checks the whole log and leaves the rest
 undecoded, and resamples the part poses onto a fixed frame rate. A reconfiguration
 rebuilds the world, so poses are never blended across one: the frame after
@@ -19,7 +19,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 import lcm_log  # noqa: E402
 from lcm_log import EVENT_KINDS, LogError  # noqa: E402
 
-WANTED = {"RUN_INFO", "EVENT", "POSES", "LEARNER", "REWARD"}
+WANTED = {"RUN_INFO", "GEOMETRY", "EVENT", "POSES", "LEARNER", "REWARD"}
 US = 1e-6
 
 
@@ -37,6 +37,7 @@ class Poses:
 @dataclass
 class RunData:
     info: object
+    geometry: object       # the GEOMETRY message
     events: list
     poses: Poses
     learner: dict          # module -> list of (t, iteration, choices, q)
@@ -64,10 +65,12 @@ def read(path: Path, on_cut=None) -> RunData:
     """Every message the viewer uses, decoded; LogError names what is wrong.
     lcm_log.events checks the whole log (numbering, channels) and decodes
     only the wanted channels; a last event cut off goes to on_cut."""
-    info, events, poses, learner, rewards = None, [], Poses(), {}, []
+    info, geometry, events, poses, learner, rewards = None, None, [], Poses(), {}, []
     for _, channel, msg in lcm_log.events(path, WANTED, on_cut):
         if channel == "RUN_INFO":
             info = msg
+        elif channel == "GEOMETRY":
+            geometry = msg
         elif channel == "EVENT":
             events.append(msg)
         elif channel == "POSES":
@@ -79,10 +82,12 @@ def read(path: Path, on_cut=None) -> RunData:
             rewards.append((msg.sim_utime * US, msg.iteration, msg.reward))
     if info is None:
         raise LogError(f"{path}: the log has no RUN_INFO (fix: is this a sim_host run log?)")
+    if geometry is None:
+        raise LogError(f"{path}: the log has no GEOMETRY (fix: is this a sim_host run log?)")
     if len(poses.t) < 2:
         raise LogError(f"{path}: the log holds {len(poses.t)} POSES samples, a viewer needs at least 2 "
                        "(fix: re-run the trial with `poses_every` > 0 in the experiment file)")
-    return RunData(info, events, poses, learner, rewards)
+    return RunData(info, geometry, events, poses, learner, rewards)
 
 
 def event_rows(events: list) -> list[dict]:

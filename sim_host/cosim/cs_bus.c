@@ -296,16 +296,28 @@ void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t r
     PUBLISH(b, "INPUT", gaitlearn_module_input_t, &m);
 }
 
+/* Once per run, a message of any size (the recorded texts may exceed the
+ * scratch buffer). */
+#define PUBLISH_ONCE(b, channel, type, msg)                                        \
+    do {                                                                           \
+        int n_ = type##_encoded_size(msg);                                         \
+        uint8_t *buf_ = n_ > 0 ? malloc((size_t)n_) : NULL;                        \
+        if (!buf_ || type##_encode(buf_, 0, n_, (msg)) < 0 ||                      \
+            lcm_publish((b)->lc, (channel), buf_, (unsigned)n_) < 0)               \
+            (b)->failed = 1;                                                       \
+        free(buf_);                                                                \
+    } while (0)
+
 void cs_bus_run_info(cs_bus *b, const gaitlearn_run_info_t *info)
 {
     b->now = 0;
-    /* The robot and experiment texts may exceed the scratch buffer. */
-    int n = gaitlearn_run_info_t_encoded_size(info);
-    uint8_t *buf = n > 0 ? malloc((size_t)n) : NULL;
-    if (!buf || gaitlearn_run_info_t_encode(buf, 0, n, info) < 0 ||
-        lcm_publish(b->lc, "RUN_INFO", buf, (unsigned)n) < 0)
-        b->failed = 1;
-    free(buf);
+    PUBLISH_ONCE(b, "RUN_INFO", gaitlearn_run_info_t, info);
+}
+
+void cs_bus_geometry(cs_bus *b, const gaitlearn_geometry_t *geometry)
+{
+    b->now = 0;
+    PUBLISH_ONCE(b, "GEOMETRY", gaitlearn_geometry_t, geometry);
 }
 
 /* ---- delivery ---------------------------------------------------------- */

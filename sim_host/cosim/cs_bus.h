@@ -17,6 +17,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "gaitlearn_geometry_t.h"
 #include "gaitlearn_run_info_t.h"
 #include "sh_err.h"
 
@@ -59,6 +60,8 @@ void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t r
                   double reward, const int32_t *msg_in);
 /* The first message of a log: what the run is made of. */
 void cs_bus_run_info(cs_bus *b, const gaitlearn_run_info_t *info);
+/* The second: what the robot looks like. */
+void cs_bus_geometry(cs_bus *b, const gaitlearn_geometry_t *geometry);
 /* Poses: n modules, each with n_parts parts (position, quaternion w x y z)
  * and n_joints joint angles, packed module after module. */
 void cs_bus_poses(cs_bus *b, int64_t now, const double com[3], int n, const int8_t *n_parts,

@@ -102,6 +102,7 @@ static const struct {
 } layouts[] = {
     {"RUN_INFO", "run_info_t", "SSSSllliN(S)SSSlSSSS"},
     {"EVENT", "event_t", "lbiS"},
+    {"GEOMETRY", "geometry_t", "lSc(Sbc(bn(lll)n(s))c(bbblll))N(b)"},
     {"JOINTS", "joints_t", "lN(i)"},
     {"LEARNER", "learner_state_t", "liin(s)n(l)"},
     {"INPUT", "module_input_t", "libiliiiiiiii"},

@@ -11,6 +11,7 @@
 
 #include "cs_bus.h"
 #include "cs_controller.h"
+#include "cs_geometry.h"
 #include "cs_path.h"
 #include "cs_record.h"
 #include "fi_fmu.h"
@@ -590,6 +591,8 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     int settled = ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
     log_run_info(r, o->seed);
+    if (cs_geometry_log(r->bus, r->model, err))
+        return CS_OUTCOME_INTERRUPTED;
     cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, r->robot_rec.path);
     if (settled != 0)
         return physics_failure(r, 0, res);

@@ -223,15 +223,27 @@ def test_log_without_poses_is_refused(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_missing_robot_file_is_refused(tmp_path):
+def test_no_robot_file_nor_sim_host_needed(fault_run, tmp_path):
+    """The shapes come from the log's GEOMETRY: with the robot file gone and
+    no sim_host, the log converts to what the robot file gives through
+    sim_host --dump-geometry."""
     robot = tmp_path / "copy.yaml"
     shutil.copyfile(ROOT / "robots" / "atron-crawler.yaml", robot)
     log = run_trial(tmp_path, "moved", robot=robot, iterations=2)
     robot.unlink()
-    r = cli(log, "--out", tmp_path / "o")
-    assert r.returncode == 1 and "copy.yaml" in r.stderr and "fix: pass --robot FILE" in r.stderr
-    r = cli(log, "--out", tmp_path / "o", "--robot", ROOT / "robots" / "atron-crawler.yaml")
+    r = cli(log, "--out", tmp_path / "o", "--host", tmp_path / "no-sim-host")
     assert r.returncode == 0, r.stderr
+    from_log = json.loads((tmp_path / "o" / "run.json").read_text())["shapes"]
+    dumped = convert_log.convert(log, tmp_path / "d", None, ROOT / "robots" / "atron-crawler.yaml", SIM_HOST)["shapes"]
+    assert from_log["module_parts"] == dumped["module_parts"] and from_log["robot"] == dumped["robot"]
+    assert len(from_log["connectors"]) == len(dumped["connectors"]) == 64
+    for a, b in zip(from_log["connectors"], dumped["connectors"]):
+        assert (a["module"], a["index"], a["part"], a["male"]) == (b["module"], b["index"], b["part"], b["male"])
+        assert np.abs(np.array(a["pos"]) - b["pos"]).max() < 1e-4
+    for ka, kb in zip(from_log["kinds"], dumped["kinds"]):
+        fa = [np.array(f) for shape in ka for f in shape]
+        fb = [np.array(f) for shape in kb for f in shape]
+        assert len(fa) == len(fb) and max(np.abs(x - y).max() for x, y in zip(fa, fb)) < 1e-4
 
 
 def cut_inside_an_event(data: bytes, near: int) -> int:

@@ -1,0 +1,15 @@
+/* cs_geometry: the robot's looks for the log (channel GEOMETRY): the
+ * convex shapes of every part and the connectors of each module type in
+ * the robot, in part frames, and each module's type.  With the part poses
+ * of POSES this is all a viewer needs. */
+#ifndef CS_GEOMETRY_H
+#define CS_GEOMETRY_H
+
+#include "cs_bus.h"
+#include "rb_model.h"
+#include "sh_err.h"
+
+/* Publishes the GEOMETRY message of model m (once, at the start). */
+int cs_geometry_log(cs_bus *b, const rb_model *m, sh_err *err);
+
+#endif
