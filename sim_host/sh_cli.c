@@ -17,7 +17,8 @@
 void sh_cli_usage(FILE *f)
 {
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
-          "                [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]\n"
+          "                [--iterations N | --duration S] [--poses-every S] [--out DIR [--overwrite]]\n"
+          "                [--quiet]\n"
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
           "                [--set NAME=VALUE]...\n"
           "       sim_host --check-fmu F.fmu...\n"

@@ -57,7 +57,7 @@ static void print_iteration(void *ctx, int iteration, double sim_s, double veloc
 typedef struct {
     const char *experiment, *robot, *fmu, *out;
     long seed, iterations;
-    double duration;
+    double duration, poses_every; /* poses_every < 0: the experiment's */
     int quiet, overwrite;
 } run_args;
 
@@ -69,6 +69,7 @@ static const sh_cli_opt run_opts[] = {
     {"iterations", 'i', "an integer in [1, 10000000]", "250"},
     {"duration", 'd', "a positive number of seconds", "1750"},
     {"out", 'o', "a folder", "runs/crawler"},
+    {"poses-every", 'p', "a number of seconds >= 0", "1"},
     {"overwrite", 'w', NULL, NULL},
     {"quiet", 'q', NULL, NULL},
     {NULL, 0, NULL, NULL},
@@ -86,6 +87,7 @@ static int run_take(void *ctx, int id, const char *v)
     case 'q': a->quiet = 1; break;
     case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
     case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
+    case 'p': return sh_cli_double(v, &a->poses_every) || a->poses_every < 0 || a->poses_every > 1e4 ? -1 : 0;
     default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
     }
     return 0;
@@ -139,6 +141,8 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
         e->fmu_line = 0;
     if (a->iterations)
         e->iterations = (int)a->iterations;
+    if (a->poses_every >= 0)
+        e->poses_every = a->poses_every;
     if (a->duration > 0 && duration_iterations(a, e))
         return 2;
     if (!e->robot[0] || !e->fmu[0]) {
@@ -174,7 +178,7 @@ static int run_report(const cs_result *r, const run_args *a)
 
 int cs_cli_run(int argc, char **argv)
 {
-    run_args a = {.out = "runs/latest", .seed = 1};
+    run_args a = {.out = "runs/latest", .seed = 1, .poses_every = -1};
     cs_experiment e;
     int rc = run_setup(argc, argv, &a, &e);
     if (rc != SH_CLI_GO)

@@ -6,6 +6,7 @@ FMUs; a log replays from anywhere with its robot and experiment files
 moved away, and so do its re-recordings by lcm-logplayer and lcm-logger."""
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -101,3 +102,54 @@ def test_rerecorded_logs_replay(clones, runs, tmp_path):
     for copy in (played, logged):
         assert copy.stat().st_size == log.stat().st_size and copy.read_bytes() != log.read_bytes()
         replay(a / "build/bin/sim_host", copy, tmp_path)
+
+
+SWEEP_TRIAL = """
+import json, sys
+from pathlib import Path
+from sweep import runner, spec, trial
+sweep = spec.load(sys.argv[1], quick=True)
+root = Path(sys.argv[2])
+group = runner.groups_of(sweep, root, True)[0]
+rec = trial.run_trial(group.task(root, 0, True))
+print(json.dumps({"folder": str(group.folder(root, 0)), "outcome": rec["outcome"]}))
+"""
+
+
+def sweep_trial(clone: Path, sweep_file: Path) -> Path:
+    r = sh([VENV / "bin/python", "-c", SWEEP_TRIAL, sweep_file, clone / "results-test"], clone,
+           env={**os.environ, "PYTHONPATH": str(clone / "tools")})
+    return Path(json.loads(r.stdout.splitlines()[-1])["folder"]) / "run.lcmlog"
+
+
+def test_a_sweep_trial_is_the_same_at_two_checkouts_and_viewable(clones, tmp_path):
+    """A trial of the paper's fig3 sweep (shortened to 4 iterations, the
+    reconfiguration at 1) gives byte-identical logs in both clones, carries
+    low-rate poses, and converts for the viewer with its robot files gone
+    and no sim_host."""
+    a, b = clones
+    sweep_file = tmp_path / "short.yaml"
+    sweep_file.write_text("name: short\nanalysis: fig3\nconditions:\n"
+                          "  - {label: learning, experiment: tools/experiments/fig3-learning.yaml,\n"
+                          "     robots: [robots/atron-crawler.yaml], trials: 1}\n"
+                          "quick: {trials: 1, iterations: 4}\n")
+    log_a, log_b = sweep_trial(a, sweep_file), sweep_trial(b, sweep_file)
+    assert log_a.read_bytes() == log_b.read_bytes()
+    assert str(a).encode() not in log_a.read_bytes()
+    view = tmp_path / "view"
+    moved = [a / "robots/atron-crawler.yaml", a / "robots/atron-quadruped.yaml"]
+    for f in moved:
+        f.rename(tmp_path / f.name)
+    try:
+        r = subprocess.run([str(VENV / "bin/python"), str(a / "viewer/convert_log.py"), str(log_a),
+                            "--out", str(view), "--host", str(tmp_path / "no-sim-host")],
+                           capture_output=True, text=True, timeout=300)
+    finally:
+        for f in moved:
+            (tmp_path / f.name).rename(f)
+    assert r.returncode == 0, r.stderr
+    meta = json.loads((view / "run.json").read_text())
+    assert meta["frames"]["rate"] == 1.0 and meta["frames"]["frames"] >= 28
+    assert meta["experiment"] == "results-test/short-quick/experiments/learning.yaml"
+    assert any(e["kind"] == "RECONFIGURATION" and e["detail"] == "robots/atron-quadruped.yaml"
+               for e in meta["events"])

@@ -9,8 +9,8 @@
 # - reconfiguration: the world is rebuilt as robots/atron-quadruped.yaml with
 #   every controller kept (sim_host/cosim/README.md; the motion is not
 #   simulated).
-# - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
-#   hold everything the analysis reads.
+# - poses_every 0: run alone, no poses; tools/sweep runs every trial with
+#   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig3-random
 robot: ../../robots/atron-crawler.yaml
 fmu: ../../build/fmus/atron_basic.fmu

@@ -9,7 +9,8 @@
 #   and then to diverge.
 # - convergence and divergence are computed from the LEARNER channel by
 #   tools/sweep/sweep_analysis.py (definitions in results/REPORT.md).
-# - poses_every 0: small logs; the analysis reads LEARNER and REWARD only.
+# - poses_every 0: run alone, no poses; tools/sweep runs every trial with
+#   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig4-millipede
 robot: ../../robots/atron-millipede-L04.yaml
 fmu: ../../build/fmus/atron_basic.fmu

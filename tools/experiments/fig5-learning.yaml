@@ -8,7 +8,8 @@
 #   of the authors' gait-table code (ussr-models.md section 4: "7x520 = 3640 s").
 # - initial pose: every module at 0 deg (the robot files' default), the middle
 #   of the +-90 deg range, so every set-point is reachable.
-# - poses_every 0: small logs.
+# - poses_every 0: run alone, no poses; tools/sweep runs every trial with
+#   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig5-learning
 robot: ../../robots/atron-millipede3.yaml
 fmu: ../../build/fmus/atron_gait_table.fmu

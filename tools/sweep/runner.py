@@ -51,6 +51,7 @@ class Group:
             "experiment_file": os.path.relpath(self.exp_file, sp.ROOT), "folder": str(self.folder(root, trial)),
             "spec_hash": sp.spec_hash(self.exp_text, self.robot, seed),
             "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
+            "poses_every": sp.poses_every(self.cond),
         }
 
     def selected(self) -> tuple[list[dict], bool]:

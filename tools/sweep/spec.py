@@ -20,6 +20,11 @@ SWEEP_KEYS = {"name", "title", "analysis", "conditions", "quick"}
 CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials"}
 QUICK_KEYS = {"trials", "iterations", "robots", "until_completed", "max_trials"}
 ANALYSES = {"fig3", "fig4", "fig5", "fig6"}
+# Every trial's log carries the part poses at least this often (s), so any
+# trial of a sweep can be viewed (`make view LOG=...`); an experiment that
+# samples more often keeps its rate.  Poses change no result: the spec hash
+# does not cover them.
+SWEEP_POSES_EVERY = 1.0
 
 
 class SpecError(ValueError):
@@ -145,6 +150,11 @@ def _paths_from(doc: dict, folder: Path, to: Path) -> dict:
         doc["events"] = [{**ev, "reconfigure": move(ev["reconfigure"])} if "reconfigure" in ev else ev
                          for ev in doc["events"]]
     return doc
+
+
+def poses_every(cond: Condition) -> float:
+    own = cond.experiment_doc.get("poses_every", 0) or 0
+    return own if 0 < own < SWEEP_POSES_EVERY else SWEEP_POSES_EVERY
 
 
 def seed_of(experiment_name: str, robot: str, trial: int) -> int:

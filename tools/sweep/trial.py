@@ -76,7 +76,8 @@ def run_trial(task: dict) -> dict:
     # Without trial.json the folder holds at most an unfinished attempt:
     # sim_host may replace it.
     cmd = [str(SIM_HOST), "--experiment", task["experiment_file"], "--robot", task["robot"],
-           "--seed", str(task["seed"]), "--out", str(folder), "--overwrite", "--quiet"]
+           "--seed", str(task["seed"]), "--poses-every", str(task["poses_every"]), "--out", str(folder),
+           "--overwrite", "--quiet"]
     t0 = time.monotonic()
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, preexec_fn=_die_with_parent)
     wall = time.monotonic() - t0
