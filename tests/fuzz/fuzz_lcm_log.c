@@ -9,6 +9,7 @@
 #include "cs_log.h"
 #include "fz_file.h"
 #include "gaitlearn_event_t.h"
+#include "gaitlearn_geometry_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
 #include "gaitlearn_module_input_t.h"
@@ -29,6 +30,7 @@ static void decode(const lcm_eventlog_event_t *ev)
     const char *c = ev->channel;
     if (strcmp(c, "RUN_INFO") == 0) DECODE(gaitlearn_run_info_t, ev);
     else if (strcmp(c, "EVENT") == 0) DECODE(gaitlearn_event_t, ev);
+    else if (strcmp(c, "GEOMETRY") == 0) DECODE(gaitlearn_geometry_t, ev);
     else if (strcmp(c, "JOINTS") == 0) DECODE(gaitlearn_joints_t, ev);
     else if (strcmp(c, "LEARNER") == 0) DECODE(gaitlearn_learner_state_t, ev);
     else if (strcmp(c, "INPUT") == 0) DECODE(gaitlearn_module_input_t, ev);

@@ -13,7 +13,7 @@ public class DecodeLog {
     static final Class<?>[] TYPES = {
         gaitlearn.run_info_t.class, gaitlearn.event_t.class, gaitlearn.reward_t.class,
         gaitlearn.neighbour_msg_t.class, gaitlearn.module_input_t.class, gaitlearn.joints_t.class,
-        gaitlearn.learner_state_t.class, gaitlearn.poses_t.class,
+        gaitlearn.learner_state_t.class, gaitlearn.poses_t.class, gaitlearn.geometry_t.class,
     };
 
     public static void main(String[] args) throws Exception {
