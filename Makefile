@@ -75,7 +75,7 @@ test-asan: deps fmus $(TEST_FMUS) lcm-types
 # replaced by each `make run` (RUN_OUT=DIR keeps them elsewhere).
 RUN_OUT ?= runs/crawler
 run: deps
-	@$(MAKE) --no-print-directory fmus sim_host
+	@$(MAKE) --no-print-directory all
 	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT) --overwrite
 
 # The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.
