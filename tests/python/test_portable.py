@@ -66,6 +66,10 @@ def test_logs_and_summaries_are_byte_identical(clones, runs):
         assert data == (rb / name).read_bytes(), name
         assert b"/tmp" not in data and str(ROOT).encode() not in data, name
     assert b'"robot": "robots/atron-crawler.yaml"' in (ra / "summary.json").read_bytes()
+    # `make` built the Python LCM types too: the log reader works at once.
+    a = clones[0]
+    table = sh([VENV / "bin/python", a / "tools/lcm_log.py", ra / "run.lcmlog", "--table", "REWARD"], a)
+    assert len(table.stdout.splitlines()) == 4  # the header and 3 iterations
 
 
 def replay(host, log, cwd):
