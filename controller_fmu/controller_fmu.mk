@@ -17,6 +17,10 @@ FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dir
 # nor on the venv's.
 FMU_PREFIX_MAP = -ffile-prefix-map=$(CURDIR)=. -ffile-prefix-map=$(FMI_HEADERS)=fmi2-headers
 
+# The FMUs' version attribute: raise it when their behaviour changes (the
+# GUID already changes with the interface).
+FMU_VERSION := 1.1
+
 FMU_IDS := atron_basic atron_gait_table mtran_gait_table
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
 
@@ -54,24 +58,31 @@ $$($(1)_STAGE)/binaries/linux64/$(1).so: $$($(1)_STAGE)/sources.stamp | $(PY)
 	  -Wl,--no-undefined -Wl,-rpath,'$$$$ORIGIN' -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) \
 	  -o $$@ $$(addprefix $$($(1)_STAGE)/sources/,$$(notdir $$($(1)_SRCS))) -lm
 
-$(BUILD)/tools/fmu_xml_$(1): $$($(1)_STAGE)/sources.stamp $(CF)/fmi/fmu_xml.c
+$(BUILD)/tools/fmu_xml_$(1): $$($(1)_STAGE)/sources.stamp $(CF)/fmi/fmu_xml.c $(CF)/fmi/fmu_deps.c $(CF)/fmi/fmu_deps.h
 	@mkdir -p $$(@D)
 	@echo "CC   $$@"
-	$(Q)$(CC) $(CSTD) $(WARN) $(CFLAGS) -I$$($(1)_STAGE)/sources -o $$@ $(CF)/fmi/fmu_xml.c \
+	$(Q)$(CC) $(CSTD) $(WARN) $(CFLAGS) -DFMU_VERSION='"$(FMU_VERSION)"' -I$$($(1)_STAGE)/sources \
+	  -I$(CF)/fmi -o $$@ $(CF)/fmi/fmu_xml.c $(CF)/fmi/fmu_deps.c \
 	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) -lm
 
 $$($(1)_STAGE)/modelDescription.xml: $(BUILD)/tools/fmu_xml_$(1)
 	@echo "GEN  $$@"
 	$(Q)$$< $$(notdir $$($(1)_SRCS)) > $$@.tmp && mv $$@.tmp $$@
 
+$$($(1)_STAGE)/documentation/index.html: $(BUILD)/tools/fmu_xml_$(1)
+	@mkdir -p $$(@D)
+	$(Q)$$< --html > $$@.tmp && mv $$@.tmp $$@
+
 # Zipped from a copy with fixed timestamps and no extra attributes, so the
 # same sources give the same .fmu bytes.
-$(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so
+$(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so \
+	  $$($(1)_STAGE)/documentation/index.html
 	@echo "ZIP  $$@"
 	@mkdir -p $$(@D) && rm -rf $$@.tmp $(BUILD)/zip/$(1) && mkdir -p $(BUILD)/zip/$(1)
-	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources $(BUILD)/zip/$(1)/ && \
+	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources \
+	  $$($(1)_STAGE)/documentation $(BUILD)/zip/$(1)/ && \
 	  cd $(BUILD)/zip/$(1) && find . -exec touch -h -d '2000-01-01 00:00:00 UTC' {} + && \
-	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources
+	  TZ=UTC zip -q -X -r $$(abspath $$@.tmp) modelDescription.xml binaries sources documentation
 	@mv $$@.tmp $$@
 endef
 $(foreach f,$(FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/fmus)))
@@ -86,10 +97,36 @@ $(BUILD)/tests/test_fmi: tests/unit/test_fmi.c $(FMUS) $(LEARNER_HDR)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< -ldl -lcriterion
 
+# The tampered-state corpus, once per shipped FMU: linked with the FMU's
+# variable table (to know where each variable sits in a state), it loads
+# the FMU's own binary.
+define STATE_CORPUS_RULE
+C_TESTS += $(BUILD)/tests/test_state_corpus_$(1)
+$(BUILD)/tests/test_state_corpus_$(1): tests/unit/fmu_state_corpus.c $$($(1)_STAGE)/sources.stamp \
+	  $$($(1)_STAGE)/binaries/linux64/$(1).so
+	@mkdir -p $$(@D)
+	@echo "CC   $$@"
+	$(Q)$(CC) $(CORE_CFLAGS) -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) -DFMU_ID='"$(1)"' \
+	  -DBUILD_DIR='"$(abspath $(BUILD))"' -o $$@ $$< \
+	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) \
+	  -ldl -lcriterion -lm
+endef
+$(foreach f,$(FMU_IDS),$(eval $(call STATE_CORPUS_RULE,$(f))))
+
 $(BUILD)/tests/test_%: tests/unit/test_%.c $(LEARNER_SRC) $(LEARNER_HDR)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CORE_CFLAGS) -o $@ $< $(LEARNER_SRC) -lcriterion -lm
+
+# ---- a robot's controller network as an SSP 1.0 package ----
+# make ssp ROBOT=robots/atron-crawler.yaml [FMU=...] [SEED=7] [SSP_ARGS=...]
+# writes $(BUILD)/ssp/<robot>.ssp (tools/ssp/make_ssp.py).
+ROBOT ?= robots/atron-crawler.yaml
+SEED  ?= 7
+.PHONY: ssp
+ssp: fmus sim_host | $(PY)
+	$(PY) tools/ssp/make_ssp.py --robot $(ROBOT) --seed $(SEED) $(if $(FMU),--fmu $(FMU)) \
+	  $(SSP_ARGS) --out $(BUILD)/ssp/$(basename $(notdir $(ROBOT))).ssp
 
 # ---- the core on a module-class microcontroller ----
 embedded-size:
