@@ -18,7 +18,9 @@ ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) $(SAN)
 C_TESTS :=
 
 .PHONY: all help deps fmus test test-c test-py test-asan run synthetic bench clean
-all: fmus sim_host
+# Everything the README's next commands need (tools/lcm_log.py reads the
+# generated Python types).
+all: fmus sim_host lcm-types
 
 help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"
@@ -75,7 +77,7 @@ test-asan: deps fmus $(TEST_FMUS) lcm-types
 # replaced by each `make run` (RUN_OUT=DIR keeps them elsewhere).
 RUN_OUT ?= runs/crawler
 run: deps
-	@$(MAKE) --no-print-directory fmus sim_host
+	@$(MAKE) --no-print-directory all
 	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT) --overwrite
 
 # The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.

@@ -5,7 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "cs_path.h"
 #include "sh_yaml.h"
 
 void cs_experiment_defaults(cs_experiment *e)
@@ -69,6 +71,32 @@ static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, s
                           "shorten it)", key, len - 1);
     strcpy(out, s);
     return 0;
+}
+
+/* A path key: resolved against the experiment file's folder. */
+static int path_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, size_t len,
+                      int *line, sh_err *err)
+{
+    yaml_node_t *n = sh_yaml_get(y, map, key);
+    char given[512] = "";
+    if (!n || str_field(y, map, key, given, sizeof given, err))
+        return n ? -1 : 0;
+    if (line)
+        *line = sh_yaml_line(n);
+    if (cs_path_resolve(y->file, given, out, len))
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s: the path is too long (fix: shorten "
+                          "it)", key);
+    return 0;
+}
+
+int cs_experiment_blame(const cs_experiment *e, int line, const char *path, const char *what,
+                        sh_err *err)
+{
+    if (line <= 0 || access(path, F_OK) == 0)
+        return -1; /* a fault inside the file: its own message names it */
+    sh_err inner = *err;
+    return sh_err_set(err, e->file, line, "%s (paths are relative to the experiment file's "
+                      "folder): %s", what, inner.msg);
 }
 
 static int read_links(sh_yaml *y, yaml_node_t *map, cs_links *l, sh_err *err)
@@ -150,7 +178,7 @@ static int read_event(sh_yaml *y, yaml_node_t *map, cs_experiment *e, sh_err *er
                           "both at the same iteration if need be)");
     if (reconf) {
         ev->kind = CS_EV_RECONFIGURE;
-        if (str_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, err))
+        if (path_field(y, map, "reconfigure", ev->robot, sizeof ev->robot, NULL, err))
             return -1;
     } else if (conn || disc) {
         ev->kind = conn ? CS_EV_CONNECT : CS_EV_DISCONNECT;
@@ -201,8 +229,8 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
         return -1;
     int iterations = e->iterations;
     if (str_field(y, root, "name", e->name, sizeof e->name, err) ||
-        str_field(y, root, "robot", e->robot, sizeof e->robot, err) ||
-        str_field(y, root, "fmu", e->fmu, sizeof e->fmu, err) ||
+        path_field(y, root, "robot", e->robot, sizeof e->robot, &e->robot_line, err) ||
+        path_field(y, root, "fmu", e->fmu, sizeof e->fmu, &e->fmu_line, err) ||
         str_field(y, root, "profile", e->profile, sizeof e->profile, err) ||
         num_field(y, root, "period", 0.01, 1e4, &e->period, err) ||
         num_field(y, root, "comm_step", 1e-4, 10, &e->comm_step, err) ||
@@ -247,10 +275,15 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
 
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
 {
+    return cs_experiment_load_text(file, NULL, e, err);
+}
+
+int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err)
+{
     cs_experiment_defaults(e);
     snprintf(e->file, sizeof e->file, "%s", file);
     sh_yaml y;
-    if (sh_yaml_load(&y, file, err))
+    if (text ? sh_yaml_load_text(&y, e->file, text, err) : sh_yaml_load(&y, e->file, err))
         return -1;
     int rc = read_root(&y, sh_yaml_root(&y), e, err);
     sh_yaml_free(&y);

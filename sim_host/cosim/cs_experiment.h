@@ -40,7 +40,10 @@ typedef enum { CS_STOP_NONE, CS_STOP_TILT, CS_STOP_AUTHORS } cs_stop;
 typedef struct {
     char file[512];
     char name[CS_NAME_MAX];
+    /* Paths as the host opens them: relative to the experiment file's
+     * folder when given in it (cs_path.h), as given on the command line. */
     char robot[512], fmu[512], profile[CS_NAME_MAX];
+    int robot_line, fmu_line;  /* where the experiment names them, or 0 */
     double period;         /* T, s */
     double comm_step;      /* s, a whole number of physics steps */
     int comm_step_line, profile_line; /* where they were given, or 0 */
@@ -59,5 +62,13 @@ typedef struct {
  * iterations, horizontal reward, perfect links, no events. */
 void cs_experiment_defaults(cs_experiment *e);
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err);
+/* The same from the file's text (text NULL: read the file). */
+int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err);
+/* The file `path` the experiment names at `line` (0: the command line's)
+ * failed to load with *err: if it is missing, the message then starts with
+ * the experiment's file:line, so the user sees which line named it.
+ * Returns -1. */
+int cs_experiment_blame(const cs_experiment *e, int line, const char *path, const char *what,
+                        sh_err *err);
 
 #endif

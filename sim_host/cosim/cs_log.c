@@ -100,8 +100,9 @@ int cs_log_check(const char *path, sh_err *err)
 static const struct {
     const char *channel, *type, *layout;
 } layouts[] = {
-    {"RUN_INFO", "run_info_t", "SSSSllliN(S)"},
+    {"RUN_INFO", "run_info_t", "SSSSllliN(S)SSSlSSSS"},
     {"EVENT", "event_t", "lbiS"},
+    {"GEOMETRY", "geometry_t", "lSc(Sbc(bn(lll)n(s))c(bbblll))N(b)"},
     {"JOINTS", "joints_t", "lN(i)"},
     {"LEARNER", "learner_state_t", "liin(s)n(l)"},
     {"INPUT", "module_input_t", "libiliiiiiiii"},
@@ -172,6 +173,19 @@ static int walk(const char *s, const char *e, const uint8_t *d, int len, int *po
         s = ge + 1;
     }
     return 0;
+}
+
+int cs_log_is_project_channel(const char *channel)
+{
+    for (size_t i = 0; i < sizeof layouts / sizeof *layouts; i++)
+        if (strcmp(channel, layouts[i].channel) == 0)
+            return 1;
+    return 0;
+}
+
+int64_t cs_log_sim_utime(const uint8_t *data)
+{
+    return (int64_t)be(data + 8, 8);
 }
 
 int cs_log_message_ok(const char *path, int64_t eventnum, const char *channel, const uint8_t *data,

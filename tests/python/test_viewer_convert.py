@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -222,22 +223,48 @@ def test_log_without_poses_is_refused(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_missing_robot_file_is_refused(tmp_path):
+def test_no_robot_file_nor_sim_host_needed(fault_run, tmp_path):
+    """The shapes come from the log's GEOMETRY: with the robot file gone and
+    no sim_host, the log converts to what the robot file gives through
+    sim_host --dump-geometry."""
     robot = tmp_path / "copy.yaml"
     shutil.copyfile(ROOT / "robots" / "atron-crawler.yaml", robot)
     log = run_trial(tmp_path, "moved", robot=robot, iterations=2)
     robot.unlink()
-    r = cli(log, "--out", tmp_path / "o")
-    assert r.returncode == 1 and "copy.yaml" in r.stderr and "fix: pass --robot FILE" in r.stderr
-    r = cli(log, "--out", tmp_path / "o", "--robot", ROOT / "robots" / "atron-crawler.yaml")
+    r = cli(log, "--out", tmp_path / "o", "--host", tmp_path / "no-sim-host")
     assert r.returncode == 0, r.stderr
+    from_log = json.loads((tmp_path / "o" / "run.json").read_text())["shapes"]
+    dumped = convert_log.convert(log, tmp_path / "d", None, ROOT / "robots" / "atron-crawler.yaml", SIM_HOST)["shapes"]
+    assert from_log["module_parts"] == dumped["module_parts"] and from_log["robot"] == dumped["robot"]
+    assert len(from_log["connectors"]) == len(dumped["connectors"]) == 64
+    for a, b in zip(from_log["connectors"], dumped["connectors"]):
+        assert (a["module"], a["index"], a["part"], a["male"]) == (b["module"], b["index"], b["part"], b["male"])
+        assert np.abs(np.array(a["pos"]) - b["pos"]).max() < 1e-4
+    for ka, kb in zip(from_log["kinds"], dumped["kinds"]):
+        fa = [np.array(f) for shape in ka for f in shape]
+        fb = [np.array(f) for shape in kb for f in shape]
+        assert len(fa) == len(fb) and max(np.abs(x - y).max() for x, y in zip(fa, fb)) < 1e-4
+
+
+def cut_inside_an_event(data: bytes, near: int) -> int:
+    """A byte offset inside the data of the event that holds byte `near`,
+    found by walking the event headers: where a cut lands must not depend on
+    the log's size (its recorded paths, say)."""
+    pos = 0
+    while True:
+        chan_len, data_len = struct.unpack(">ii", data[pos + 20:pos + 28])
+        end = pos + 28 + chan_len + data_len
+        if end > near:
+            return pos + 28 + chan_len + max(1, data_len // 2)
+        pos = end
 
 
 def test_incomplete_log_is_marked(fault_run, tmp_path):
     """An interrupted run's log (no END event) converts with a warning and says so."""
     log, _, _ = fault_run
     cut = tmp_path / "cut.lcmlog"
-    cut.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
+    data = log.read_bytes()
+    cut.write_bytes(data[: cut_inside_an_event(data, len(data) // 2)])
     r = cli(cut, "--out", tmp_path / "o")
     assert r.returncode == 0 and "has no END event" in r.stderr and "the last event is cut off" in r.stderr
     meta = json.loads((tmp_path / "o" / "run.json").read_text())

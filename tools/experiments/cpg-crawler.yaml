@@ -3,8 +3,8 @@
 # +-1.047 rad/s, so a learned offset turns it round) for the crawler phase of
 # Fig. 3, 250 iterations of T = 7 s (tools/experiments/crawler-learning.yaml).
 name: cpg-crawler
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_cpg_continuous.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_cpg_continuous.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05

@@ -6,8 +6,8 @@
 # iteration (the FMU's defaults, controller_fmu/README.md); strategy 0 is
 # hill climbing, the sweep sets 1 (SPSA) for its second condition.
 name: cpg-fig5
-robot: robots/atron-millipede3.yaml
-fmu: build/fmus/atron_cpg_limited.fmu
+robot: ../../robots/atron-millipede3.yaml
+fmu: ../../build/fmus/atron_cpg_limited.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05

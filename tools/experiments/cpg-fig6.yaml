@@ -9,8 +9,8 @@
 #   is about 300 MB rather than 1.4 GB; the coupling extrapolates a received
 #   phase between words (controller_fmu/README.md).
 name: cpg-fig6
-robot: robots/mtran-caterpillar.yaml
-fmu: build/fmus/mtran_cpg.fmu
+robot: ../../robots/mtran-caterpillar.yaml
+fmu: ../../build/fmus/mtran_cpg.fmu
 profile: ussr-mtran
 period: 1.5
 comm_step: 0.01

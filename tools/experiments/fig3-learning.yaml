@@ -19,11 +19,11 @@
 # - reconfiguration: the world is rebuilt as robots/atron-quadruped.yaml with
 #   every controller kept (sim_host/cosim/README.md; the motion is not
 #   simulated).
-# - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
-#   hold everything the analysis reads.
+# - poses_every 0: run alone, no poses; tools/sweep runs every trial with
+#   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig3-learning
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 profile: ussr-asran   # USSR as the authors ran it (sim_host/README.md, "USSR as it ran")
 period: 7.0
 comm_step: 0.05
@@ -35,6 +35,6 @@ controller:
   epsilon: 0.2
   strategy: 0
 events:
-  - {iteration: 250, reconfigure: robots/atron-quadruped.yaml}
+  - {iteration: 250, reconfigure: ../../robots/atron-quadruped.yaml}
   - {iteration: 500, fault: y3, angle_deg: 90}
   - {iteration: 750, reactivate: y3}

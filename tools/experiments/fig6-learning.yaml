@@ -21,8 +21,8 @@
 # - comm_step 0.01 s: two physics steps of the ussr-mtran profile, the FMU's
 #   default step for M-TRAN.
 name: fig6-learning
-robot: robots/mtran-caterpillar.yaml
-fmu: build/fmus/mtran_gait_table.fmu
+robot: ../../robots/mtran-caterpillar.yaml
+fmu: ../../build/fmus/mtran_gait_table.fmu
 profile: ussr-mtran-asran   # USSR as the authors ran it: quickstep with USSR's masses holds
                             # the walker's pose (sim_host/README.md, "USSR as it ran")
 period: 1.5
