@@ -18,7 +18,9 @@ ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) $(SAN)
 C_TESTS :=
 
 .PHONY: all help deps fmus test test-c test-py test-asan run synthetic bench clean
-all: fmus sim_host
+# Everything the README's next commands need (tools/lcm_log.py reads the
+# generated Python types).
+all: fmus sim_host lcm-types
 
 help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"
@@ -30,7 +32,8 @@ help:
 	@echo "make test-leaks 1000 life cycles of every FMU under LeakSanitizer"
 	@echo "make fuzz      every fuzz target for FUZZ_SECONDS (default 60) each"
 	@echo "make synthetic the standalone FMU sweep on the synthetic millipede, with plot"
-	@echo "make bench     physics and co-simulation timings"
+	@echo "make bench     physics and co-simulation timings, first us/step before (legacy) and after"
+	@echo "make bench-speed  only the before/after table (8, 30, 50, 90 modules, M-TRAN walker)"
 	@echo "make robot-images  a PNG of every robot in build/robot-images"
 	@echo "make sequences  plan the self-reconfiguration sequences (robots/sequences); check-sequences: fail if stale"
 	@echo "make lcm-java  Java classes of the LCM types, for lcm-spy"
@@ -76,15 +79,16 @@ test-asan: deps fmus $(TEST_FMUS) lcm-types
 # replaced by each `make run` (RUN_OUT=DIR keeps them elsewhere).
 RUN_OUT ?= runs/crawler
 run: deps
-	@$(MAKE) --no-print-directory fmus sim_host
+	@$(MAKE) --no-print-directory all
 	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --out $(RUN_OUT) --overwrite
 
 # The full synthetic sweep: 4..36 legs, 10 trials each, table, fit and PNG.
 synthetic: deps fmus
 	$(PY) tools/synthetic_millipede.py --out $(BUILD)/synthetic
 
-# Timings: physics alone per robot and per module count, then the cost of
-# the co-simulation against the physics in the same runs.
+# Timings: microseconds per step before (the -legacy profiles) and after,
+# physics alone per robot and per module count, then the cost of the
+# co-simulation against the physics in the same runs.
 bench: deps
 	@$(MAKE) --no-print-directory fmus sim_host
 	@$(MAKE) --no-print-directory bench-physics

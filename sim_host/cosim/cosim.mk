@@ -17,8 +17,8 @@ LCM_C_SRC := $(patsubst lcm_types/%.lcm,$(LCM_C)/gaitlearn_%.c,$(LCM_TYPES))
 LCM_C_OBJ := $(patsubst $(LCM_C)/%.c,$(BUILD)/obj/lcm/%.o,$(LCM_C_SRC))
 
 CO_CFLAGS  = $(ALL_CFLAGS) $(SH_INC) -I$(CO_DIR) -I$(LCM_C) -I$(FMI_HEADERS) \
-             $(shell pkg-config --cflags libzip expat yaml-0.1 ode)
-CO_LIBS   := $(shell pkg-config --libs libzip expat) -llcm -ldl
+             $(shell pkg-config --cflags libzip expat yaml-0.1 ode glib-2.0)
+CO_LIBS   := $(shell pkg-config --libs libzip expat glib-2.0) -llcm -ldl
 CO_TESTS  := $(patsubst tests/cosim/%.c,$(BUILD)/tests/%,$(wildcard tests/cosim/test_*.c))
 C_TESTS   += $(CO_TESTS)
 
@@ -84,3 +84,11 @@ $(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
 
 $(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
 	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<
+
+# The fall watch on real worlds; shares the physics tests' helpers.
+$(BUILD)/tests/test_falls: tests/cosim/test_falls.c tests/physics/tp_util.c $(CO_LIBA) \
+                           $(BUILD)/lib/libsimhost.a $(LCM_C_OBJ)
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -o $@ $< tests/physics/tp_util.c $(CO_LIBA) \
+	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion

@@ -306,18 +306,28 @@ void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t r
     PUBLISH(b, "INPUT", gaitlearn_module_input_t, &m);
 }
 
-void cs_bus_run_info(cs_bus *b, const char *robot, const char *fmu, const char *guid,
-                     const char *experiment, int64_t seed, double period, double comm_step,
-                     int32_t iterations, int n_modules, char **module_names)
+/* Once per run, a message of any size (the recorded texts may exceed the
+ * scratch buffer). */
+#define PUBLISH_ONCE(b, channel, type, msg)                                        \
+    do {                                                                           \
+        int n_ = type##_encoded_size(msg);                                         \
+        uint8_t *buf_ = n_ > 0 ? malloc((size_t)n_) : NULL;                        \
+        if (!buf_ || type##_encode(buf_, 0, n_, (msg)) < 0 ||                      \
+            lcm_publish((b)->lc, (channel), buf_, (unsigned)n_) < 0)               \
+            (b)->failed = 1;                                                       \
+        free(buf_);                                                                \
+    } while (0)
+
+void cs_bus_run_info(cs_bus *b, const gaitlearn_run_info_t *info)
 {
     b->now = 0;
-    gaitlearn_run_info_t m = {
-        .robot = (char *)robot, .fmu = (char *)fmu, .guid = (char *)guid,
-        .experiment = (char *)experiment, .seed = seed, .period_s = period,
-        .comm_step_s = comm_step, .iterations = iterations, .n_modules = n_modules,
-        .module_names = module_names,
-    };
-    PUBLISH(b, "RUN_INFO", gaitlearn_run_info_t, &m);
+    PUBLISH_ONCE(b, "RUN_INFO", gaitlearn_run_info_t, info);
+}
+
+void cs_bus_geometry(cs_bus *b, const gaitlearn_geometry_t *geometry)
+{
+    b->now = 0;
+    PUBLISH_ONCE(b, "GEOMETRY", gaitlearn_geometry_t, geometry);
 }
 
 /* ---- delivery ---------------------------------------------------------- */

@@ -57,7 +57,7 @@ static void print_iteration(void *ctx, int iteration, double sim_s, double veloc
 typedef struct {
     const char *experiment, *robot, *fmu, *out;
     long seed, iterations;
-    double duration;
+    double duration, poses_every; /* poses_every < 0: the experiment's */
     int quiet, overwrite;
 } run_args;
 
@@ -69,6 +69,7 @@ static const sh_cli_opt run_opts[] = {
     {"iterations", 'i', "an integer in [1, 10000000]", "250"},
     {"duration", 'd', "a positive number of seconds", "1750"},
     {"out", 'o', "a folder", "runs/crawler"},
+    {"poses-every", 'p', "a number of seconds >= 0", "1"},
     {"overwrite", 'w', NULL, NULL},
     {"quiet", 'q', NULL, NULL},
     {NULL, 0, NULL, NULL},
@@ -86,9 +87,31 @@ static int run_take(void *ctx, int id, const char *v)
     case 'q': a->quiet = 1; break;
     case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
     case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
+    case 'p': return sh_cli_double(v, &a->poses_every) || a->poses_every < 0 || a->poses_every > 1e4 ? -1 : 0;
     default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
     }
     return 0;
+}
+
+/* A run is whole iterations of T: a --duration that is not a multiple of
+ * T is refused rather than silently lengthened. */
+static int duration_iterations(const run_args *a, cs_experiment *e)
+{
+    double n = a->duration / e->period;
+    long whole = lround(n);
+    if (whole >= 1 && fabs(n - (double)whole) <= 1e-9 * n) {
+        e->iterations = (int)whole;
+        return 0;
+    }
+    long lo = (long)floor(n), hi = lo + 1;
+    char lower[96] = "";
+    if (lo >= 1)
+        snprintf(lower, sizeof lower, "--duration %g (%ld iterations) or ", (double)lo * e->period,
+                 lo);
+    sh_cli_bad("--duration %g s is not a whole number of iterations of T = %g s (fix: give %s"
+               "--duration %g (%ld iterations), or --iterations N)", a->duration, e->period, lower,
+               (double)hi * e->period, hi);
+    return -1;
 }
 
 /* The command line, then the experiment it names with its overrides:
@@ -112,10 +135,16 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
         (a->fmu && set_path(e->fmu, sizeof e->fmu, a->fmu)))
         return sh_cli_bad("--robot or --fmu: the path is longer than %zu characters (fix: give a "
                           "shorter one)", sizeof e->robot - 1);
+    if (a->robot)
+        e->robot_line = 0;
+    if (a->fmu)
+        e->fmu_line = 0;
     if (a->iterations)
         e->iterations = (int)a->iterations;
-    if (a->duration > 0)
-        e->iterations = (int)ceil(a->duration / e->period);
+    if (a->poses_every >= 0)
+        e->poses_every = a->poses_every;
+    if (a->duration > 0 && duration_iterations(a, e))
+        return 2;
     if (!e->robot[0] || !e->fmu[0]) {
         fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
                 "%s)\n", a->experiment, e->robot[0] ? "FMU" : "robot", e->robot[0] ? "fmu" : "robot",
@@ -149,7 +178,7 @@ static int run_report(const cs_result *r, const run_args *a)
 
 int cs_cli_run(int argc, char **argv)
 {
-    run_args a = {.out = "runs/latest", .seed = 1};
+    run_args a = {.out = "runs/latest", .seed = 1, .poses_every = -1};
     cs_experiment e;
     int rc = run_setup(argc, argv, &a, &e);
     if (rc != SH_CLI_GO)
@@ -221,6 +250,9 @@ int cs_cli_replay(int argc, char **argv)
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
+    printf("replay: %s\n", r.sources);
+    if (r.note[0])
+        printf("replay: note: %s\n", r.note);
     if (r.diverged) {
         printf("replay: first divergence at t = %.3f s, module %s (%d), variable %s: %s\n", r.time,
                r.module_name, r.module, r.variable, r.detail);

@@ -11,12 +11,17 @@
 
 #include "cs_bus.h"
 #include "cs_controller.h"
+#include "cs_falls.h"
+#include "cs_geometry.h"
+#include "cs_path.h"
+#include "cs_record.h"
 #include "fi_fmu.h"
 #include "gaitlearn_event_t.h"
 #include "ph_profile.h"
 #include "ph_world.h"
 #include "rb_model.h"
 #include "rc_exec.h"
+#include "sh_cli.h"
 
 /* Mutable data of a run; the model, profile, FMU and experiment are the
  * immutable inputs it is built from. */
@@ -44,8 +49,12 @@ typedef struct {
     struct { int iteration; rc_status end; double duration_s; } reconfs[CS_MAX_EVENTS];
     double com_prev[3];
     int64_t h_us;
+    int64_t now_us;        /* the end of the last communication step */
+    cs_falls falls;
     int substeps;
     char log_path[600], summary_path[600];
+    cs_file_record robot_rec, exp_rec;  /* what the log records of the inputs */
+    char fmu_rec[512], fmu_sha256[CS_SHA256_HEX];
 } run;
 
 const char *cs_outcome_name(cs_outcome o)
@@ -116,7 +125,7 @@ static int load_target(run *r, int k, sh_err *err)
     const cs_event *ev = &r->exp->events[k];
     rb_model *t;
     if (rb_model_load(ev->robot, &t, err))
-        return -1;
+        return cs_experiment_blame(r->exp, ev->line, ev->robot, "the robot file it names", err);
     r->targets[k] = t;
     bool same = t->n_mod == r->model->n_mod;
     for (int i = 0; same && i < t->n_mod; i++)
@@ -190,14 +199,45 @@ static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
                       "--out, or pass --overwrite to replace it)", found);
 }
 
+/* The log describes the run by itself: the robot and experiment files'
+ * texts and hashes, the FMU's hash, each path as cs_path_record names it. */
+static int record_inputs(run *r, sh_err *err)
+{
+    const cs_experiment *e = r->exp;
+    cs_path_record(e->fmu, r->fmu_rec, sizeof r->fmu_rec);
+    return cs_record_file(e->robot, &r->robot_rec, err) || cs_record_file(e->file, &r->exp_rec, err) ||
+                   cs_sha256_file(e->fmu, r->fmu_sha256, err)
+               ? -1
+               : 0;
+}
+
+static void log_run_info(run *r, uint64_t seed)
+{
+    const cs_experiment *e = r->exp;
+    char *names[RB_MAX_MODULES];
+    for (int i = 0; i < r->n; i++)
+        names[i] = r->model->mod[i].name;
+    gaitlearn_run_info_t m = {
+        .robot = r->robot_rec.path, .fmu = r->fmu_rec, .guid = (char *)fi_fmu_guid(r->fmu),
+        .experiment = r->exp_rec.path, .seed = (int64_t)seed, .period_s = e->period,
+        .comm_step_s = e->comm_step, .iterations = e->iterations, .n_modules = r->n,
+        .module_names = names, .fmu_sha256 = r->fmu_sha256, .profile = (char *)r->profile->name,
+        .sim_host = (char *)sh_cli_version(), .poses_every_s = e->poses_every,
+        .robot_sha256 = r->robot_rec.sha256, .robot_text = r->robot_rec.text,
+        .experiment_sha256 = r->exp_rec.sha256, .experiment_text = r->exp_rec.text,
+    };
+    cs_bus_run_info(r->bus, &m);
+}
+
 static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
     if (rb_model_load(e->robot, &r->model, err))
-        return -1;
+        return cs_experiment_blame(e, e->robot_line, e->robot, "the robot file it names", err);
     r->n = r->model->n_mod;
     if (check_events(r, err) || !(r->profile = profile_for(e, r->model, err)))
         return -1;
+    cs_falls_init(&r->falls, r->model);
     double steps = e->comm_step / r->profile->dt;
     r->substeps = (int)lround(steps);
     if (r->substeps < 1 || fabs(steps - r->substeps) > 1e-6)
@@ -206,6 +246,8 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
     if (!(r->fmu = fi_fmu_open(e->fmu, err)))
+        return cs_experiment_blame(e, e->fmu_line, e->fmu, "the FMU it names", err);
+    if (record_inputs(r, err))
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
     r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
@@ -248,6 +290,8 @@ static void teardown(run *r)
         ph_world_destroy(r->world);
     fi_fmu_close(r->fmu);
     rb_model_free(r->model);
+    cs_record_free(&r->robot_rec);
+    cs_record_free(&r->exp_rec);
     for (int k = 0; k < CS_MAX_EVENTS; k++) {
         rb_model_free(r->targets[k]);
         free(r->seqs[k]);
@@ -415,7 +459,9 @@ static int reconfigure(run *r, int k, int64_t now, sh_err *err)
         if (r->faulted[i])
             ph_world_set_command(r->world, i, 0, PH_MODE_POSITION, r->fault_angle[i]);
     ph_world_com(r->world, r->com_prev);
-    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, r->exp->events[k].robot);
+    char target[512];
+    cs_path_record(r->exp->events[k].robot, target, sizeof target);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONFIGURATION, -1, target);
     return 0;
 }
 
@@ -607,6 +653,11 @@ static void write_reconfs(FILE *f, const run *r)
     fprintf(f, "],\n");
 }
 
+static const char *stop_name(cs_stop s)
+{
+    return s == CS_STOP_TILT ? "true" : s == CS_STOP_AUTHORS ? "authors" : "false";
+}
+
 static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
 {
     char part[620];
@@ -614,16 +665,18 @@ static int write_summary(const run *r, const cs_opts *o, const cs_result *res, s
     FILE *f = fopen(part, "w");
     if (!f)
         return sh_err_set(err, r->summary_path, 0, "cannot write the summary");
-    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->exp->robot,
-            r->exp->fmu, fi_fmu_guid(r->fmu));
+    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->robot_rec.path,
+            r->fmu_rec, fi_fmu_guid(r->fmu));
     fprintf(f, "  \"experiment\": \"%s\",\n  \"seed\": %llu,\n  \"profile\": \"%s\",\n",
-            r->exp->file, (unsigned long long)o->seed, r->profile->name);
+            r->exp_rec.path, (unsigned long long)o->seed, r->profile->name);
     fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
             r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
     fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
             res->iterations, res->failed_modules, res->physics_glitches);
     write_reconfs(f, r);
-    fprintf(f, "  \"velocity_mps\": [");
+    fprintf(f, "  \"stop_on_fall\": \"%s\"", stop_name(r->exp->stop_on_fall));
+    cs_falls_summary(&r->falls, r->now_us, f);
+    fprintf(f, ",\n  \"velocity_mps\": [");
     for (int i = 0; i < res->iterations; i++)
         fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
     fprintf(f, "]\n}\n");
@@ -661,6 +714,26 @@ static cs_outcome physics_failure(run *r, int64_t now, cs_result *res)
     return CS_OUTCOME_PHYSICS_FAILURE;
 }
 
+/* Every fall test watches every run; the experiment's stop_on_fall says
+ * which, if any, ends the trial.  Only robots that can fall over (M-TRAN
+ * walkers) should stop on the tilt test: an ATRON crawler's body module
+ * rolls in its normal gait. */
+static bool fall_ends_trial(run *r, int health, int64_t now, cs_result *res)
+{
+    cs_stop stop = r->exp->stop_on_fall;
+    int authors = cs_falls_watch(&r->falls, r->world, health, r->bus, now, stop == CS_STOP_AUTHORS);
+    if (stop == CS_STOP_TILT && (health & PH_HEALTH_FALLEN)) {
+        cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
+        snprintf(res->detail, sizeof res->detail, "the robot fell over");
+        return true;
+    }
+    if (stop == CS_STOP_AUTHORS && authors) {
+        snprintf(res->detail, sizeof res->detail, "the robot fell over (the authors' fall test)");
+        return true;
+    }
+    return false;
+}
+
 static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
 {
     const cs_experiment *e = r->exp;
@@ -671,12 +744,10 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
     /* The robot settles onto the ground holding its pose before time 0. */
     int settled = ph_world_step(r->world, (int)lround(r->model->settle / r->profile->dt));
     ph_world_com(r->world, r->com_prev);
-    char *names[RB_MAX_MODULES];
-    for (int i = 0; i < r->n; i++)
-        names[i] = r->model->mod[i].name;
-    cs_bus_run_info(r->bus, e->robot, e->fmu, fi_fmu_guid(r->fmu), e->file, (int64_t)o->seed,
-                    e->period, e->comm_step, e->iterations, r->n, names);
-    cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, e->robot);
+    log_run_info(r, o->seed);
+    if (cs_geometry_log(r->bus, r->model, err))
+        return CS_OUTCOME_INTERRUPTED;
+    cs_bus_event(r->bus, 0, GAITLEARN_EVENT_T_START, -1, r->robot_rec.path);
     if (settled != 0)
         return physics_failure(r, 0, res);
     for (int64_t s = 0; it < e->iterations; s++) {
@@ -694,14 +765,10 @@ static cs_outcome loop(run *r, const cs_opts *o, cs_result *res, sh_err *err)
         int health = ph_world_health(r->world);
         if (health & PH_HEALTH_FAILED)
             return physics_failure(r, next, res);
-        /* Only robots that can fall over (M-TRAN walkers) watch for it: an
-         * ATRON crawler's body module rolls in its normal gait. */
         tick_sequence(r, next);
-        if (e->stop_on_fall && (health & PH_HEALTH_FALLEN)) {
-            cs_bus_event(r->bus, next, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
-            snprintf(res->detail, sizeof res->detail, "the robot fell over");
+        r->now_us = next;
+        if (fall_ends_trial(r, health, next, res))
             return CS_OUTCOME_FELL;
-        }
         if (next >= next_boundary) {
             double com[3];
             ph_world_com(r->world, com);

@@ -5,6 +5,9 @@
 
 #include "mt_types.h"
 
+/* ODE's broad phase (sim_host/README.md, "Speed": measured per robot). */
+typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE } ph_space_kind;
+
 typedef struct {
     const char *name;
     double dt;               /* s per physics step */
@@ -24,13 +27,26 @@ typedef struct {
     double mu_ground[MT_COUNT]; /* module-ground Coulomb friction */
     double mu_module;        /* module-module friction */
     int max_contacts;        /* per colliding geom pair */
+    int contact_spread;      /* 1: of all the pair's contacts (up to 16) keep
+                                max_contacts spread over the patch; 0: ODE's
+                                first max_contacts (its vertex order) */
+    int space;               /* ph_space_kind; 0 = hash */
     double explode_speed;    /* m/s (and 10x rad/s) counted as exploded */
+    /* USSR's quirks, each a switch (sim_host/README.md, "USSR as it ran"). */
+    double guard_torque[MT_COUNT]; /* overshoot guard: when a hinge turns
+                                faster than commanded or the wrong way, zero
+                                speed at this torque (N m); 0 = off */
+    int bang_bang;           /* limited joints' set-points: full speed toward
+                                the target every step, no dead band */
+    int box_inertia;         /* ATRON parts with USSR's inertia (mt_part) */
+    int mtran_masses;        /* M-TRAN parts with USSR's masses and inertias */
 } ph_profile;
 
 /* Profile by name, or NULL. */
 const ph_profile *ph_profile_find(const char *name);
 const char *ph_profile_names(void);
-/* The profile a robot of this module type uses unless told otherwise. */
+/* The profile a robot of this module type uses unless told otherwise: the
+ * as-ran profiles, ussr-asran and ussr-mtran-asran. */
 const ph_profile *ph_profile_default(mt_id type);
 
 #endif

@@ -2,10 +2,19 @@
 # fig3-learning.yaml, every module moving randomly (strategy 2: a uniformly
 # random action each iteration, the paper's 1 - epsilon = 0).
 # Choices as in fig3-learning.yaml:
-# - faulty module: x3 (module ID 2, the hip of leg y3), as in the authors'
-#   SRFAULT code (ussr-models.md section 4: "Module ID 2 fails").
-# - its non-home position: 90 deg, a quarter turn, the farthest a swinging hip
-#   can be from home without being home again after half a turn.
+# - faulty module: y3, a leg. The paper (V-A) stops "a leg module in a
+#   non-home position" and on reactivation the robot "learns again to use its
+#   leg"; in Fig. 1(b)'s quadruped (robots/atron-quadruped.yaml) the legs are
+#   y1-y4 and x1-x4 the body. The authors' SRFAULT code fails module ID 2,
+#   which in WALKER1 order is x3, a body module (ussr-models.md section 7);
+#   y3 is the leg x3 carries: the paper's kind of module at the authors'
+#   place. (Until issue 12 this was x3 itself, which made our quadruped
+#   faster.) Measured (this file, seeds 1-4; the other legs with the two
+#   events' module changed, seeds 1-2): with y3 held the quadruped turned
+#   over onto its back in 2 of 4 trials (summary.json upside_down_s), with y2
+#   in 2 of 2, with y1 and y4 in none.
+# - its non-home position: 90 deg, a quarter turn, the farthest a turning
+#   module can be from home without being home again after half a turn.
 # - reconfiguration: carried out as motion in the physics, the sequence
 #   robots/sequences/crawler-to-quadruped.yaml planned by tools/reconf/plan.py
 #   (the authors' script with its roles assigned to the crawler's modules:
@@ -13,12 +22,12 @@
 #   robot tips onto the four legs y1..y4).  Its modules are driven by it and
 #   do not learn while it runs (about 9.4 s, within iteration 250).  The
 #   rebuild-the-world path is fig3-random-rebuild.yaml.
-# - poses_every 0: the sweep keeps logs small; the LEARNER and REWARD channels
-#   hold everything the analysis reads.
+# - poses_every 0: run alone, no poses; tools/sweep runs every trial with
+#   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig3-random
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
-profile: ussr
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
+profile: ussr-asran   # USSR as the authors ran it (sim_host/README.md, "USSR as it ran")
 period: 7.0
 comm_step: 0.05
 iterations: 1000
@@ -29,6 +38,6 @@ controller:
   epsilon: 0.2
   strategy: 2          # random movement: the paper's 1 - epsilon = 0
 events:
-  - {iteration: 250, sequence: robots/sequences/crawler-to-quadruped.yaml}
-  - {iteration: 500, fault: x3, angle_deg: 90}
-  - {iteration: 750, reactivate: x3}
+  - {iteration: 250, sequence: ../../robots/sequences/crawler-to-quadruped.yaml}
+  - {iteration: 500, fault: y3, angle_deg: 90}
+  - {iteration: 750, reactivate: y3}

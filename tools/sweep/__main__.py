@@ -3,6 +3,7 @@
     run fig3 [fig4 ...] [--quick]   run what is missing, then results, figures, report
     report [--quick]                results, figures and report from the trials on disk
     bench                           sweep throughput with 1 and 2 workers
+    snapshot SOURCE                 keep today's numbers as results/previous.json
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from pathlib import Path
 
 from . import analysis, figures, report, runner
 from . import spec as sp
-from .trial import TrialError, write_json_atomic
+from .trial import TrialError, reference_record, write_json_atomic
 
 
 def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
@@ -25,11 +26,11 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     return res
 
 
-def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str]):
+def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str], reference: dict):
     path = folder / "sessions.json"
     sessions = json.loads(path.read_text()) if path.is_file() else []
     sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
-                     "sweeps_run_together": together,
+                     "sweeps_run_together": together, "reference": reference,
                      "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
     write_json_atomic(path, sessions)
 
@@ -38,6 +39,7 @@ def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
+    reference = reference_record()  # this machine's speed, measured once per session
     t0 = time.monotonic()
     try:
         groups, interrupted = runner.run(sweeps, root, args.workers, not args.no_logs), False
@@ -47,7 +49,8 @@ def cmd_run(args) -> int:
     for s in sweeps:
         n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
         if n_new:
-            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps])
+            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps],
+                         reference)
     if interrupted:
         return 130
     for s in sweeps:
@@ -60,12 +63,18 @@ def cmd_run(args) -> int:
 
 def cmd_report(args) -> int:
     root = sp.results_root()
-    for name in report.NAMES:
+    for name in report.NAMES + list(report.EXTRA):
         s = sp.load(name, args.quick)
         groups = runner.groups_of(s, root, True)
         if any(g.records for g in groups):
             finish(s, groups, root)
     print(f"report: {report.write(root, args.quick)}")
+    return 0
+
+
+def cmd_snapshot(args) -> int:
+    from .compare import snapshot
+    print(f"snapshot: {snapshot(sp.results_root(), args.source)}")
     return 0
 
 
@@ -84,7 +93,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="sweep", description="the paper's experiments as resumable Dask sweeps")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run what is missing of the named sweeps")
-    r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6 or a sweep file")
+    r.add_argument("sweeps", nargs="+", help="fig3, fig4, fig5, fig6, cpg, links or a sweep file")
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
     r.add_argument("--workers", type=whole_number, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
@@ -92,12 +101,15 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
     b.add_argument("--trials", type=whole_number, default=8)
+    n = sub.add_parser("snapshot", help="keep today's numbers as results/previous.json, for the "
+                       "report after a rerun")
+    n.add_argument("source", help="what they are, e.g. 'results at commit 721fb90'")
     args = ap.parse_args(argv)
     try:
         if args.cmd == "bench":
             from .bench import main as bench_main
             return bench_main(args.trials)
-        return {"run": cmd_run, "report": cmd_report}[args.cmd](args)
+        return {"run": cmd_run, "report": cmd_report, "snapshot": cmd_snapshot}[args.cmd](args)
     except (sp.SpecError, TrialError) as exc:
         print(f"sweep: {exc}", file=sys.stderr)
         return 1

@@ -11,20 +11,25 @@ from pathlib import Path
 from . import spec as sp
 
 NAMES = ["fig3", "fig4", "fig5", "fig6"]
+# Beyond the paper (issue 18): their own section, after the paper's.
+EXTRA = {"cpg": "fig-cpg", "links": "fig-links"}
 CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
-| Fig. 3 faulty module and its position | x3 (ID 2) held at 90 deg | the authors' SRFAULT code fails module ID 2; a quarter turn is far from home |
+| Fig. 3 faulty module and its position | leg y3 held at 90 deg | the paper stops "a leg module"; the authors' SRFAULT code fails ID 2, in WALKER1 order x3, the body module that carries y3; a quarter turn is far from home (tools/experiments/fig3-learning.yaml) |
 | Fig. 3 self-reconfiguration | world rebuilt as `robots/atron-quadruped.yaml`, controllers kept | the authors' script forms no new connection in simulation (robots/README.md) |
 | Fig. 4 trial length | 1030 iterations (7210 s) | the authors' older ATRON runs (7 x 1030 s); 1.5 x the paper fit's 4862 s for 90 modules |
 | Fig. 4 contributing leg | its greedy action (unique largest Q) is the rotation of the best-known gait for its side, for the better of the two walking directions | the paper's "learned to contribute"; the played action also carries 20 % exploration |
 | Fig. 4 convergence | first iteration with >= 85 % of legs contributing | paper V-B |
 | Fig. 4 divergence | after convergence, contributing legs fall below 50 %; counted again only after returning to 85 % | "a major drop": half the legs lost |
 | Fig. 5 trial length | 520 iterations (3640 s) | "typically learned within one hour"; the authors' 7 x 520 s runs |
-| Fig. 5 blind random search | best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper; the basic strategy's exploration rate |
+| Fig. 5 blind random search | **ours**: best whole table replayed, a fresh random table with probability 0.2 | no parameter in the paper, none in the authors' code (below); the basic strategy's exploration rate |
+| units | every velocity in cm/s and cm per iteration (x T) | the paper's "cm/sec" is most likely the authors' distance per iteration ("Units" below) |
 | Fig. 5/6 velocity after learning | mean over the last 10 % of iterations | the paper gives no window |
-| Fig. 6 trial length, falls | 4800 iterations (7200 s); a fall ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
-| Fig. 6 fall | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose | the paper gives no test; a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
+| Fig. 6 trial length, falls | 4800 iterations (7200 s); the authors' fall test ends the trial; trials run until 10 completed | "two hour trials", "censored away" |
+| Fig. 6 fall, the authors' test | walker: module o1 (ID 6) below 5 cm; mini walker: x1 (ID 0) banked past 0; sampled every 0.5 s; fallen after more than 25 counts; caterpillar: none (robot files, `falls:`) | `MTRANLearningSimulation.java:84-104` |
+| Fig. 6 fall, our tilt test | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose; recorded, not ending the trial | a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
+| upside down (every robot) | the robot's best-fit rotation since the build turns its up axis past 120 deg for 3 s; time and episodes recorded, never ending a trial | sim_host/cosim/README.md, "Falls" |
 | M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | softens the walkers' closed rings: fewer solver glitches (sim_host/README.md, "Closed loops") |
 | exploding | a body over 20 m/s or 200 rad/s for 0.05 s; shorter spikes are counted glitches | ODE's exact solver spins an M-TRAN block for a step or two and recovers (sim_host/README.md, "Solver glitches") |
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
@@ -88,35 +93,39 @@ def _status(res: dict) -> str:
 
 
 def _groups_table(res: dict) -> list[str]:
-    out = ["| condition | robot | trials done / wanted | outcomes | final velocity (cm/s) |", "|---|---|---|---|---|"]
+    out = ["| condition | robot | trials done / wanted | outcomes | final velocity (cm/s) | per iteration (cm) | "
+           "trials upside down |", "|---|---|---|---|---|---|---|"]
     for g in res["groups"]:
         oc = {}
         for t in g["trials"]:
             oc[t["outcome"]] = oc.get(t["outcome"], 0) + 1
         wanted = f"{g['trials_wanted']} completed" if g["dynamic"] else str(g["trials_wanted"])
         out.append(f"| {g['condition']} | {g['robot']} | {g['trials_done']} / {wanted} | "
-                   f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} |")
+                   f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} | "
+                   f"{_ms(g.get('final_distance_cm_per_iteration'), 1)} | {g.get('upside_down_trials', 'not recorded')} |")
     return out
 
 
-def _fig3(res):
-    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
-    ph = {p["phase"]: p for p in res["metrics"]["phases"]}
+def _phases(res):
+    return {p["phase"]: p for p in res["metrics"]["phases"]}
 
-    def late(name, c="learning"):
-        return ph.get(name, {}).get(c, {}).get("late_cms", {})
 
-    def early(name, c="learning"):
-        return ph.get(name, {}).get(c, {}).get("early_cms", {})
-    for name in ph:
-        rows.append(f"| learning, end of {name} phase (last 20 %), cm/s | not stated | {_ms(late(name), 2)} | - |")
-        rows.append(f"| random, end of {name} phase, cm/s | not stated | {_ms(late(name, 'random'), 2)} | - |")
+def _phase(res, name, c="learning", when="late_cms"):
+    return _phases(res).get(name, {}).get(c, {}).get(when, {})
+
+
+def fig3_claims(res) -> list[tuple[str, str, str, dict, dict]]:
+    """The paper's qualitative points on Fig. 3 (V-A) as (text, paper, got,
+    a, b): got is "yes" when mean a < mean b."""
+    ph = _phases(res)
+    out = []
 
     def claim(text, a, b, paper="yes"):
         ok = a.get("mean") is not None and b.get("mean") is not None
         got = ("yes" if a["mean"] < b["mean"] else "no") if ok else "-"
-        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)}) | "
-                    f"{'same' if got == paper else 'differs' if ok else '-'} |")
+        out.append((text, paper, got, a, b))
+    early = lambda n: _phase(res, n, when="early_cms")  # noqa: E731
+    late = lambda n, c="learning": _phase(res, n, c)  # noqa: E731
     if {"crawler", "quadruped"} <= ph.keys():
         claim("velocity drops after self-reconfiguration (first 10 % of quadruped < end of crawler)",
               early("quadruped"), late("crawler"))
@@ -130,6 +139,21 @@ def _fig3(res):
         claim("velocity rises again after reactivation", late("fault"), late("reactivated"))
     for name in ph:
         claim(f"learning beats random movement, end of {name}", late(name, "random"), late(name))
+    return out
+
+
+def _fig3(res):
+    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
+    T = res["groups"][0].get("period_s") if res["groups"] else None
+    for name in _phases(res):
+        for c in ("learning", "random"):
+            ms = _phase(res, name, c)
+            per_it = f" = {_ms({k: v * T if v is not None else None for k, v in ms.items() if k != 'n'}, 1)} cm per iteration" \
+                if T and ms.get("mean") is not None else ""
+            rows.append(f"| {c}, end of {name} phase (last 20 %) | not stated | {_ms(ms, 2)} cm/s{per_it} | - |")
+    for text, paper, got, a, b in fig3_claims(res):
+        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)} cm/s) | "
+                    f"{'same' if got == paper else 'differs' if got != '-' else '-'} |")
     return rows + _fig3_reconf(res["metrics"].get("reconfiguration") or {})
 
 
@@ -191,48 +215,167 @@ def _fig4(res):
 
 
 def _fig5(res):
-    fv = res["metrics"]["final_velocity_cms"]
-    rows = ["| robot | learning (cm/s) | random | blind random search | paper |", "|---|---|---|---|---|"]
+    m = res["metrics"]
+    fv, per_it = m["final_velocity_cms"], m.get("final_distance_cm_per_iteration", {})
+    rows = ["| robot | learning, cm/s (cm per iteration) | random | blind random search (ours) | paper |",
+            "|---|---|---|---|---|"]
     for robot, c in fv.items():
-        paper = "learning 13.3, blind 9.9" if robot == "atron-millipede3" else "not stated (better than random)"
-        rows.append(f"| {robot} | {_ms(c.get('learning'), 2)} | {_ms(c.get('random'), 2)} | {_ms(c.get('blind'), 2)} | {paper} |")
-    good = res["metrics"].get("learning_above_random", {})
+        paper = ("learning 13.3, blind 9.9 \"cm/sec\" (most likely cm per iteration)"
+                 if robot == "atron-millipede3" else "not stated (better than random)")
+        cells = [f"{_ms(c.get(k), 2)} ({_ms(per_it.get(robot, {}).get(k), 1)})" for k in ("learning", "random", "blind")]
+        rows.append(f"| {robot} | {' | '.join(cells)} | {paper} |")
+    good = m.get("learning_above_random", {})
     total = [sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())]
     each = ", ".join(f"{r}: {v['above']}/{v['of']}" for r, v in good.items())
     rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
              f"| learning trials ending above random movement (mean + 2 sd) | 40 of 40 | {total[0]} of {total[1]} "
              f"({each}) | {total[0] - total[1]} |"]
-    m3 = fv.get("atron-millipede3", {})
     for cond, paper in (("learning", 13.3), ("blind", 9.9)):
-        got = (m3.get(cond) or {}).get("mean")
-        rows.append(f"| millipede-3, {cond}, cm/s | {paper} | {_fmt(got, 2)} | {_diff(got, paper, 2)} |")
+        got = ((per_it.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        v = ((fv.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        name = cond if cond == "learning" else "blind random search (ours)"
+        rows.append(f"| millipede-3, {name}, cm per 7-s iteration (hypothesis: the paper's \"cm/sec\") | {paper} | "
+                    f"{_fmt(got, 1)} | {_diff(got, paper, 1)} |")
+        rows.append(f"| millipede-3, {name}, cm/s (the paper's unit taken literally) | {paper} | {_fmt(v, 2)} | "
+                    f"{_diff(v, paper, 2)} |")
     return rows
+
+
+def _pct(rate):
+    return "-" if rate is None else f"{rate * 100:.0f} %"
 
 
 def _fig6(res):
-    rows = ["| robot | fall-over rate, paper | measured (fell / trials run) | difference | learning (cm/s) | random (cm/s) |",
-            "|---|---|---|---|---|---|"]
+    rows = ["| robot | fall-over rate, paper | ended by a fall (fell / trials run) | tilt test | authors' test | "
+            "learning, cm/s (cm per 1.5-s iteration) | random |",
+            "|---|---|---|---|---|---|---|"]
     for robot, c in res["metrics"]["robots"].items():
-        lr = c.get("learning", {})
-        rate, paper = lr.get("fall_rate"), lr.get("paper_fall_rate")
-        rows.append(f"| {robot} | {_fmt(paper and paper * 100, 0)} % | {_fmt(rate and rate * 100, 0)} % "
-                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | "
-                    f"{_diff(rate and rate * 100, paper and paper * 100, 0)} points | "
-                    f"{_ms(lr.get('final_velocity_cms'), 2)} | {_ms((c.get('random') or {}).get('final_velocity_cms'), 2)} |")
+        lr, rn = c.get("learning", {}), c.get("random") or {}
+        auth = (f"{_pct(lr.get('fall_rate_authors'))} ({lr.get('authors_fell')} / {lr.get('authors_known')})"
+                if lr.get("authors_known") else "not recorded" if robot != "mtran-caterpillar" else "none (the authors' code has none)")
+        rows.append(f"| {robot} | {_pct(lr.get('paper_fall_rate'))} | {_pct(lr.get('fall_rate'))} "
+                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | {_pct(lr.get('fall_rate_tilt'))} | {auth} | "
+                    f"{_ms(lr.get('final_velocity_cms'), 2)} ({_ms(lr.get('final_distance_cm_per_iteration'), 1)}) | "
+                    f"{_ms(rn.get('final_velocity_cms'), 2)} ({_ms(rn.get('final_distance_cm_per_iteration'), 1)}) |")
     return rows
 
 
-TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6}
+def _st(row: dict | None, key: str, nd=1) -> str:
+    return _ms(row[key], nd) if row else "-"
 
 
-def estimate(root: Path, workers: int) -> list[str]:
+def _falls(row: dict | None) -> str:
+    return f"{row['fell']}/{row['trials']}" if row else "-"
+
+
+def _cpg(res):
+    rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
+            "time to 90 % (s): paper / hill / SPSA | fell/trials: paper, hill, SPSA | "
+            "hill vs paper (velocity; time) | SPSA vs paper (velocity; time) |",
+            "|---|---|---|---|---|---|---|"]
+    for robot, r in res["metrics"]["robots"].items():
+        p, h, sp_ = r.get("paper"), r.get("hill"), r.get("spsa")
+
+        def vs(fam):
+            v = r.get(f"{fam}_vs_paper")
+            return f"{v['final_velocity']}; {v['t90']}" if v else "no paper results on disk"
+        src = f" (from {r['paper_source']})" if r.get("paper_source") else ""
+        rows.append(f"| {robot} | {r['iterations']} | {_st(p, 'final_velocity_cms', 2)}{src} / "
+                    f"{_st(h, 'final_velocity_cms', 2)} / {_st(sp_, 'final_velocity_cms', 2)} | "
+                    f"{_st(p, 't90_s', 0)} / {_st(h, 't90_s', 0)} / {_st(sp_, 't90_s', 0)} | "
+                    f"{_falls(p)}, {_falls(h)}, {_falls(sp_)} | {vs('hill')} | {vs('spsa')} |")
+    rows += ["", "Better or worse: the means differ by more than twice the standard error of their "
+             "difference (completed trials); a shorter time to 90 % is better. The paper's strategy is "
+             "its figure's trials on disk, cut to the same number of iterations."]
+    return rows
+
+
+def _links(res):
+    rows = ["| robot | strategy | message loss | reward loss | final velocity (cm/s) | time to 90 % (s) | "
+            "fell / trials | completed |", "|---|---|---|---|---|---|---|---|"]
+    for robot, fams in res["metrics"]["robots"].items():
+        for fam, settings in fams.items():
+            base = next((x for x in settings if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
+            for x in settings:
+                rel = ""
+                if base and base["final_velocity_cms"]["mean"] and x["final_velocity_cms"]["mean"] is not None \
+                        and x is not base:
+                    rel = f" ({100 * x['final_velocity_cms']['mean'] / base['final_velocity_cms']['mean']:.0f} % of no loss)"
+                rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
+                            f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
+                            f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
+                            f"{x['fell']} / {x['trials']} | {x['completed']} |")
+    rows += ["", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
+             "broadcast is missed): with every reward received, message loss cannot change it, so its "
+             "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
+             "every message."]
+    return rows
+
+
+TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6, "cpg": _cpg, "links": _links}
+
+
+def reference_here(repeats: int = 3) -> float | None:
+    """This machine's speed now: the trials' reference (trial.REFERENCE),
+    best of a few runs, so a busy moment counts least."""
+    from . import trial
+    runs = []
+    for _ in range(repeats):
+        trial.reference_us_per_step.cache_clear()
+        runs.append(trial.reference_us_per_step())
+    runs = [r for r in runs if r]
+    return min(runs) if runs else None
+
+
+def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
+    """A trial's wall time, scaled to this machine's speed (ref, us per
+    reference step) by the reference measured in the trial's own session;
+    as measured if it has none (counted in seen)."""
+    t = json.loads(p.read_text())
+    theirs = (t.get("reference") or {}).get("us_per_step")
+    if ref and theirs:
+        seen["normalised"] += 1
+        return t["wall_s"] * ref / theirs
+    seen["raw"] += 1
+    return t["wall_s"]
+
+
+def last_full_run(root: Path) -> str:
+    """The wall time of the latest session that ran all four sweeps together
+    (`make reproduce`), from the sweeps' sessions.json; a full run if it ran
+    every trial the sweeps now hold, else a resumption, said so."""
+    sessions, held = {}, 0
+    for name in NAMES:
+        path = root / name / "sessions.json"
+        if (root / name / "results.json").is_file():
+            held += json.loads((root / name / "results.json").read_text())["trials_done"]
+        for s in json.loads(path.read_text()) if path.is_file() else []:
+            if set(NAMES) <= set(s.get("sweeps_run_together", [])):
+                sessions.setdefault(s["started_utc"], []).append(s)
+    if not sessions:
+        return ("Wall time of the last full run: not recorded (no session ran all four sweeps together; "
+                "the sweeps ran in sessions of their own, listed per sweep above).")
+    start = max(sessions)
+    last = sessions[start]
+    ran = sum(s["new_trials"] for s in last)
+    workers = last[0]["workers"]
+    workers = f"{workers} workers" if isinstance(workers, int) else str(workers)
+    what = "the last full run" if ran >= held else f"the last `make reproduce` session ({ran} of the {held} trials; a resumption, not a full run)"
+    return f"Wall time of {what}, started {start} on {workers}: {last[0]['elapsed_s'] / 3600:.2f} h."
+
+
+def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
     """Full-reproduction wall time from measured per-trial times: each
     group's mean, or, where a group has no trial yet, its cost (module x
-    steps) at the sweep's measured seconds per unit of cost."""
+    steps) at the sweep's measured seconds per unit of cost.  Trial times
+    are first scaled to this machine by the speed reference (ref, us per
+    step of trial.REFERENCE measured here) against the one measured in the
+    trial's session (_trial_wall)."""
     from .runner import groups_of
     rows, total = [], 0.0
     rate_all = []
     per = {}
+    seen = {"normalised": 0, "raw": 0}
     for name in NAMES:
         sweep = sp.load(name, quick=False)
         gs = groups_of(sweep, root, keep_logs=True)
@@ -241,12 +384,12 @@ def estimate(root: Path, workers: int) -> list[str]:
             for t in g.records:
                 p = g.folder(root, t) / "timing.json"
                 if p.is_file():
-                    rate_all.append(json.loads(p.read_text())["wall_s"] / g.cost)
+                    rate_all.append(_trial_wall(p, ref, {"normalised": 0, "raw": 0}) / g.cost)
     rate = sum(rate_all) / len(rate_all) if rate_all else None
     for name, gs in per.items():
         secs, measured = 0.0, 0
         for g in gs:
-            walls = [json.loads((g.folder(root, t) / "timing.json").read_text())["wall_s"]
+            walls = [_trial_wall(g.folder(root, t) / "timing.json", ref, seen)
                      for t in g.records if (g.folder(root, t) / "timing.json").is_file()]
             n = g.cond.trials
             if g.dynamic:
@@ -261,7 +404,48 @@ def estimate(root: Path, workers: int) -> list[str]:
         rows.append(f"| {name} | {secs / 3600:.2f} h | {secs / workers / 3600:.2f} h | {measured} |")
     return (["| sweep | trial time (one worker) | wall time on %d workers | trials measured |" % workers,
              "|---|---|---|---|"] + rows +
-            [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |"])
+            [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |", "",
+             _normalised_note(ref, seen)])
+
+
+def _normalised_note(ref: float | None, seen: dict) -> str:
+    from .trial import REFERENCE
+    robot, profile, steps = REFERENCE
+    what = f"`sim_host --bench-step {robot} --profile {profile} --steps {steps}`"
+    if not ref:
+        return f"Trial times as measured: the speed reference {what} could not be measured here."
+    return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (best of 3). "
+            f"{seen['normalised']} trial times are scaled to it by the reference measured in their own session; "
+            f"{seen['raw']} trials ran before sessions recorded a reference and count as measured.")
+
+
+def extra_sections(root: Path, quick: bool) -> list[str]:
+    """Issue 18's sweeps, beyond the paper: each marked complete, PARTIAL,
+    QUICK or not run, like the paper's."""
+    out = ["# Beyond the paper: CPG learners, and learning when the links fail (issue 18)", ""]
+    for name, target in EXTRA.items():
+        tag = f"{name}-quick" if quick else name
+        path = root / tag / "results.json"
+        cmd = f"make {target}{' QUICK=1' if quick else ''}"
+        if not path.is_file():
+            out += [f"## {name}", "", f"Not run {'yet' if quick else 'in full yet'} (`{cmd}`).", ""]
+            smoke = root / f"{name}-quick" / "results.json"
+            if not quick and smoke.is_file():
+                res = json.loads(smoke.read_text())
+                out += [f"**QUICK smoke test only** (`make {target} QUICK=1`, {res['trials_done']} trials, "
+                        "reduced trials and iterations; its files are not committed): it shows the sweep "
+                        "runs end to end. These numbers are not a result.", ""] + TABLES[name](res) + [""]
+            continue
+        res = json.loads(path.read_text())
+        t = timings(root / tag)
+        mark = " **QUICK: reduced trials and iterations, a smoke test, not a result.**" if quick else ""
+        out += [f"## {res['title']}", "", f"Status: {_status(res)}.{mark} Command: `{cmd}`. Trial time "
+                f"{t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); code of the "
+                f"trials: {_versions(t['versions'])}.", ""]
+        out += TABLES[name](res) + [""]
+        figs = sorted(p.name for p in (root / tag).glob("*.png"))
+        out += ["Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    return out
 
 
 def write(root: Path, quick: bool, workers: int = 2) -> Path:
@@ -299,9 +483,13 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += TABLES[name](res) + [""] + _groups_table(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
+    from .compare import blind_note, table, units  # compare imports this module
+    out += units(root, quick) + [blind_note(), ""] + table(root, quick)
     out += _fig3_compare(root, quick)
+    out += extra_sections(root, quick)
     if not quick:
-        out += ["## Estimated wall time of the full reproduction", ""] + estimate(root, workers) + [""]
+        out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here())
+                + ["", last_full_run(root), ""])
     out += ["## Choices where the paper is silent", "", CHOICES]
     notes = root / "DISCUSSION.md"
     if notes.is_file() and not quick:

@@ -68,6 +68,29 @@ def sim_host_version() -> str:
     return out[1] if len(out) == 2 else "unknown"
 
 
+# The machine-speed reference: microseconds per physics step of a fixed
+# robot with frozen settings (ussr-legacy never changes), measured once per
+# process, so trial times from machines of different speed normalise to one
+# figure (report.estimate).
+REFERENCE = ("robots/atron-millipede-L08.yaml", "ussr-legacy", 2000)
+
+
+@functools.cache
+def reference_us_per_step() -> float | None:
+    robot, profile, steps = REFERENCE
+    out = subprocess.run([str(SIM_HOST), "--bench-step", robot, "--profile", profile, "--steps", str(steps)],
+                         cwd=ROOT, capture_output=True, text=True).stdout
+    for word, value in zip(out.split(), out.split()[1:]):
+        if word == "us_per_step":
+            return float(value)
+    return None
+
+
+def reference_record() -> dict:
+    robot, profile, steps = REFERENCE
+    return {"us_per_step": reference_us_per_step(), "robot": robot, "profile": profile, "steps": steps}
+
+
 def run_trial(task: dict) -> dict:
     folder = Path(task["folder"])
     folder.mkdir(parents=True, exist_ok=True)
@@ -76,7 +99,8 @@ def run_trial(task: dict) -> dict:
     # Without trial.json the folder holds at most an unfinished attempt:
     # sim_host may replace it.
     cmd = [str(SIM_HOST), "--experiment", task["experiment_file"], "--robot", task["robot"],
-           "--seed", str(task["seed"]), "--out", str(folder), "--overwrite", "--quiet"]
+           "--seed", str(task["seed"]), "--poses-every", str(task["poses_every"]), "--out", str(folder),
+           "--overwrite", "--quiet"]
     t0 = time.monotonic()
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, preexec_fn=_die_with_parent)
     wall = time.monotonic() - t0
@@ -89,11 +113,15 @@ def run_trial(task: dict) -> dict:
     if task.get("legs"):
         rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
     write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname(),
-                                               "sim_host": sim_host_version()})
+                                               "sim_host": sim_host_version(), "reference": reference_record()})
     write_json_atomic(folder / "trial.json", rec)
     if not task.get("keep_logs", True):
         (folder / "run.lcmlog").unlink(missing_ok=True)
     return rec
+
+
+FALL_KEYS = ("stop_on_fall", "authors_fall_count", "authors_fell", "tilt_fell_at_s", "upside_down_s",
+             "upside_down_episodes")
 
 
 def _record(task: dict, summary: dict) -> dict:
@@ -107,6 +135,8 @@ def _record(task: dict, summary: dict) -> dict:
         "period_s": summary["period_s"], "failed_modules": summary["failed_modules"],
         "velocity_mps": summary["velocity_mps"],
         "reconfigurations": summary.get("reconfigurations", []),
+        # the fall watch (sim_host/cosim/cs_falls.h); absent from older summaries
+        **{k: summary.get(k) for k in FALL_KEYS},
     }
 
 

@@ -4,8 +4,8 @@
 # learns on as the quadruped; poses every 0.05 s so the turns and the latch
 # show smoothly.
 name: crawler-reconfiguration
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../robots/atron-crawler.yaml
+fmu: ../../build/fmus/atron_basic.fmu
 profile: ussr
 period: 7.0
 comm_step: 0.05
@@ -16,4 +16,4 @@ controller:
   epsilon: 0.2
   strategy: 0
 events:
-  - {iteration: 1, sequence: robots/sequences/crawler-to-quadruped.yaml}
+  - {iteration: 1, sequence: ../../robots/sequences/crawler-to-quadruped.yaml}
