@@ -170,7 +170,7 @@ def _paths_from(doc: dict, folder: Path, to: Path) -> dict:
         return p if Path(p).is_absolute() else os.path.relpath(os.path.normpath(folder / p), to)
     doc = {**doc, **{k: move(doc[k]) for k in PATH_KEYS if k in doc}}
     if "events" in doc:
-        doc["events"] = [{**ev, "reconfigure": move(ev["reconfigure"])} if "reconfigure" in ev else ev
+        doc["events"] = [{**ev, **{k: move(ev[k]) for k in ("reconfigure", "sequence") if k in ev}}
                          for ev in doc["events"]]
     return doc
 
