@@ -18,8 +18,9 @@ void sh_cli_usage(FILE *f)
 {
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
           "                [--iterations N | --duration S] [--out DIR [--overwrite]] [--quiet]\n"
+          "                [--fmu-timeout S]\n"
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
-          "                [--set NAME=VALUE]...\n"
+          "                [--set NAME=VALUE]... [--fmu-timeout S]\n"
           "       sim_host --check-fmu F.fmu...\n"
           "       sim_host --check ROBOT.yaml...\n"
           "       sim_host --physics-only --robot R.yaml --gait G.yaml --duration S\n"

@@ -204,6 +204,8 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
         report(cb, name, "instanceName must be a non-empty string", NULL);
         return NULL;
     }
+    if (M->instantiating)
+        M->instantiating(name);
     if (type != fmi2CoSimulation) {
         report(cb, name, "this FMU supports only fmi2CoSimulation", NULL);
         return NULL;

@@ -49,6 +49,10 @@ typedef struct {
      * FMU_STEP_DISCARD with the reason (fmi2Discard: the step was not
      * completed; the instance is then in state StepFailed). */
     int (*step)(void *data, double time, double h, char *msg, size_t len);
+    /* Optional (NULL for the controllers): told the instance name at the
+     * start of fmi2Instantiate, before anything is allocated; the fault
+     * injector (tests/fmus) uses it to hang there on purpose. */
+    void (*instantiating)(const char *instance_name);
 } fmu_model;
 
 /* Each FMU defines exactly one model (a constant, not mutable state). */

@@ -146,6 +146,18 @@ cs_bus *cs_bus_create(int n_modules, const cs_links *links, uint64_t seed,
     return b;
 }
 
+const char *cs_bus_log_part(const cs_bus *b)
+{
+    return b->log ? b->part_path : NULL;
+}
+
+void cs_bus_flush_log(void *bus)
+{
+    cs_bus *b = bus;
+    if (b->log)
+        fflush(b->log->f);
+}
+
 int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err)
 {
     int rc = 0;

@@ -41,6 +41,11 @@ typedef enum {
     CS_LOG_DISCARD  /* never started: removed */
 } cs_log_fate;
 
+/* The log being written (log_path.part), or NULL; and a flush of it for
+ * the watchdog (cs_watchdog.h), which ends a run from another thread. */
+const char *cs_bus_log_part(const cs_bus *b);
+void cs_bus_flush_log(void *bus);
+
 /* Closes the log as `fate` says and frees b. */
 int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err);
 void cs_bus_set_links(cs_bus *b, const cs_links *links);

@@ -11,6 +11,7 @@
 #include "cs_replay.h"
 #include "fi_fmu.h"
 #include "cs_run.h"
+#include "cs_watchdog.h"
 #include "sh_cli.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
@@ -57,7 +58,7 @@ static void print_iteration(void *ctx, int iteration, double sim_s, double veloc
 typedef struct {
     const char *experiment, *robot, *fmu, *out;
     long seed, iterations;
-    double duration;
+    double duration, fmu_timeout;
     int quiet, overwrite;
 } run_args;
 
@@ -71,8 +72,26 @@ static const sh_cli_opt run_opts[] = {
     {"out", 'o', "a folder", "runs/crawler"},
     {"overwrite", 'w', NULL, NULL},
     {"quiet", 'q', NULL, NULL},
+    {"fmu-timeout", 'T', "seconds in (0, 86400]", "60"},
     {NULL, 0, NULL, NULL},
 };
+
+/* --fmu-timeout: how long one FMU call may take before the run is ended. */
+static int take_timeout(const char *v, double *out)
+{
+    return sh_cli_double(v, out) || !(*out > 0 && *out <= CS_FMU_TIMEOUT_MAX) ? -1 : 0;
+}
+
+/* The watchdog of every FMU call (cs_watchdog.h), for the run or replay. */
+static int start_watchdog(double timeout_s, const char *fmu)
+{
+    cs_watchdog_opts w = {timeout_s, &interrupted, fmu, NULL, NULL, NULL};
+    if (cs_watchdog_start(&w) == 0)
+        return 0;
+    fprintf(stderr, "sim_host: error: cannot start the FMU watchdog thread (fix: raise the "
+            "process or thread limit)\n");
+    return 1;
+}
 
 static int run_take(void *ctx, int id, const char *v)
 {
@@ -86,6 +105,7 @@ static int run_take(void *ctx, int id, const char *v)
     case 'q': a->quiet = 1; break;
     case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
     case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
+    case 'T': return take_timeout(v, &a->fmu_timeout);
     default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
     }
     return 0;
@@ -149,7 +169,7 @@ static int run_report(const cs_result *r, const run_args *a)
 
 int cs_cli_run(int argc, char **argv)
 {
-    run_args a = {.out = "runs/latest", .seed = 1};
+    run_args a = {.out = "runs/latest", .seed = 1, .fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
     cs_experiment e;
     int rc = run_setup(argc, argv, &a, &e);
     if (rc != SH_CLI_GO)
@@ -168,7 +188,11 @@ int cs_cli_run(int argc, char **argv)
         printf("sim_host: %s on %s, %d iterations of %.3g s, seed %ld -> %s/\n", e.fmu, e.robot,
                e.iterations, e.period, a.seed, a.out);
     fflush(stdout);
-    if (cs_run(&o, &r, &err)) {
+    if (start_watchdog(a.fmu_timeout, e.fmu))
+        return 1;
+    rc = cs_run(&o, &r, &err);
+    cs_watchdog_stop();
+    if (rc) {
         fprintf(stderr, "%ssim_host: error: %s\n", o.progress ? "\n" : "", err.msg);
         return 1;
     }
@@ -190,13 +214,21 @@ static const sh_cli_opt replay_opts[] = {
     {"fmu", 'f', "an FMU", EXAMPLE_FMU},
     {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
     {"set", 's', "NAME=NUMBER", "alpha=0.2"},
+    {"fmu-timeout", 'T', "seconds in (0, 86400]", "60"},
     {NULL, 0, NULL, NULL},
 };
 
+typedef struct {
+    cs_replay_opts o;
+    double fmu_timeout;
+} replay_args;
+
 static int replay_take(void *ctx, int id, const char *v)
 {
-    cs_replay_opts *o = ctx;
+    replay_args *a = ctx;
+    cs_replay_opts *o = &a->o;
     switch (id) {
+    case 'T': return take_timeout(v, &a->fmu_timeout);
     case 'l': o->log = v; break;
     case 'f': o->fmu = v; break;
     case 'e': o->experiment = v; break;
@@ -211,13 +243,18 @@ static int replay_take(void *ctx, int id, const char *v)
 
 int cs_cli_replay(int argc, char **argv)
 {
-    cs_replay_opts o = {0};
-    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &o, 0);
+    replay_args a = {.fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
+    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &a, 0);
     if (rc != SH_CLI_GO)
         return rc;
+    const cs_replay_opts o = a.o;
     cs_replay_result r;
     sh_err err = {0};
-    if (cs_replay(&o, &r, &err)) {
+    if (start_watchdog(a.fmu_timeout, o.fmu ? o.fmu : "the log's FMU"))
+        return 1;
+    rc = cs_replay(&o, &r, &err);
+    cs_watchdog_stop();
+    if (rc) {
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }

@@ -1,10 +1,21 @@
 /* cs_controller: binding a controller FMU instance to a module. */
 #include "cs_controller.h"
 
+#include "cs_watchdog.h"
+
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
+
+/* Every call into the FMU runs under the watchdog (cs_watchdog.h): the
+ * comma sequences enter before the call, and left() runs after it. */
+static fmi2Status left(fmi2Status s)
+{
+    cs_watchdog_leave();
+    return s;
+}
+#define GUARD(c, what, call) (cs_watchdog_enter(what, (c)->name, (c)->module), left(call))
 
 /* fmi2Status values are ordered by severity. */
 static fmi2Status worst(fmi2Status a, fmi2Status b)
@@ -43,7 +54,7 @@ static int set_int(cs_controller *c, const fi_fmu *f, const char *name, long val
     if (vr_of(f, name, FI_INTEGER, "parameter", &vr, err))
         return -1;
     fmi2Integer v = (fmi2Integer)value;
-    if (c->api->SetInteger(c->c, &vr, 1, &v) != fmi2OK)
+    if (GUARD(c, "fmi2SetInteger", c->api->SetInteger(c->c, &vr, 1, &v)) != fmi2OK)
         return fail_call(c, f, name, err);
     return 0;
 }
@@ -53,7 +64,7 @@ static int set_real(cs_controller *c, const fi_fmu *f, const char *name, double 
     fmi2ValueReference vr;
     if (vr_of(f, name, FI_REAL, "parameter", &vr, err))
         return -1;
-    if (c->api->SetReal(c->c, &vr, 1, &value) != fmi2OK)
+    if (GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &vr, 1, &value)) != fmi2OK)
         return fail_call(c, f, name, err);
     return 0;
 }
@@ -72,9 +83,11 @@ static int set_experiment_params(cs_controller *c, const fi_fmu *f, const cs_exp
         /* Integers only when whole and in range: a cast would be undefined. */
         bool whole = p->value == floor(p->value) && fabs(p->value) <= 2147483647.0;
         fmi2Integer k = whole ? (fmi2Integer)p->value : 0;
-        fmi2Status st = v->type == FI_REAL      ? c->api->SetReal(c->c, &v->vr, 1, &p->value)
-                      : v->type == FI_INTEGER && whole ? c->api->SetInteger(c->c, &v->vr, 1, &k)
-                                                       : fmi2Error;
+        fmi2Status st =
+            v->type == FI_REAL ? GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &v->vr, 1, &p->value))
+            : v->type == FI_INTEGER && whole
+                ? GUARD(c, "fmi2SetInteger", c->api->SetInteger(c->c, &v->vr, 1, &k))
+                : fmi2Error;
         if (st != fmi2OK)
             return sh_err_set(err, e->file, p->line, "controller parameter %s = %g is refused by %s: %s "
                               "(fix: use a value the FMU allows)",
@@ -123,7 +136,7 @@ static int get_param_int(cs_controller *c, const fi_fmu *f, const char *name, in
     fmi2Integer v;
     if (vr_of(f, name, FI_INTEGER, "parameter", &vr, err))
         return -1;
-    if (c->api->GetInteger(c->c, &vr, 1, &v) != fmi2OK)
+    if (GUARD(c, "fmi2GetInteger", c->api->GetInteger(c->c, &vr, 1, &v)) != fmi2OK)
         return fail_call(c, f, name, err);
     *out = v;
     return 0;
@@ -190,7 +203,9 @@ static int set_identity(cs_controller *c, const fi_fmu *f, const cs_controller_s
 int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
                        const cs_controller_setup *s, sh_err *err)
 {
-    *c = (cs_controller){.api = fi_fmu_api(f), .n_conn = s->n_conn, .iteration = -1};
+    *c = (cs_controller){.api = fi_fmu_api(f), .n_conn = s->n_conn, .iteration = -1,
+                         .module = s->module_id};
+    snprintf(c->name, sizeof c->name, "%s", name);
     c->reads_angle = find(f, "angle") != NULL;
     c->n_act = c->reads_angle ? 1 : s->n_joint;
     if (!c->reads_angle && !find(f, "actuators"))
@@ -199,23 +214,29 @@ int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
     if (c->n_act > CS_MAX_JOINTS || s->n_conn > CS_MAX_CONNECTORS)
         return sh_err_set(err, fi_fmu_path(f), 0, "module has more joints or connectors than the "
                           "controller interface carries");
-    if (!(c->inst = fi_inst_new(f, name, err)))
+    cs_watchdog_enter("fmi2Instantiate", c->name, c->module);
+    c->inst = fi_inst_new(f, name, err);
+    cs_watchdog_leave();
+    if (!c->inst)
         return -1;
     c->c = fi_inst_component(c->inst);
-    if (c->api->SetupExperiment(c->c, fmi2False, 0, 0, fmi2False, 0) != fmi2OK ||
-        c->api->EnterInitializationMode(c->c) != fmi2OK)
+    if (GUARD(c, "fmi2SetupExperiment",
+              c->api->SetupExperiment(c->c, fmi2False, 0, 0, fmi2False, 0)) != fmi2OK ||
+        GUARD(c, "fmi2EnterInitializationMode", c->api->EnterInitializationMode(c->c)) != fmi2OK)
         return fail_call(c, f, "initialisation", err);
     if (set_identity(c, f, s, err) || set_experiment_params(c, f, s->exp, err) ||
         bind_signals(c, f, err))
         return -1;
-    if (c->api->ExitInitializationMode(c->c) != fmi2OK)
+    if (GUARD(c, "fmi2ExitInitializationMode", c->api->ExitInitializationMode(c->c)) != fmi2OK)
         return fail_call(c, f, "fmi2ExitInitializationMode", err);
     return bind_state(c, f, err);
 }
 
 void cs_controller_close(cs_controller *c)
 {
+    cs_watchdog_enter("fmi2FreeInstance", c->name, c->module);
     fi_inst_free(c->inst);
+    cs_watchdog_leave();
     c->inst = NULL;
 }
 
@@ -225,28 +246,32 @@ fmi2Status cs_controller_inputs(cs_controller *c, const int32_t *reward_iteratio
     fmi2Status s = fmi2OK;
     if (reward_iteration) {
         fmi2Integer it = *reward_iteration;
-        s = worst(s, c->api->SetReal(c->c, &c->vr_reward, 1, reward));
-        s = worst(s, c->api->SetInteger(c->c, &c->vr_reward_iteration, 1, &it));
+        s = worst(s, GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &c->vr_reward, 1, reward)));
+        s = worst(s, GUARD(c, "fmi2SetInteger",
+                           c->api->SetInteger(c->c, &c->vr_reward_iteration, 1, &it)));
     }
     if (c->reads_angle)
-        s = worst(s, c->api->SetReal(c->c, &c->vr_angle, 1, &angle));
-    s = worst(s, c->api->SetInteger(c->c, c->vr_msg_in, CS_MAX_CONNECTORS, messages));
+        s = worst(s, GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &c->vr_angle, 1, &angle)));
+    s = worst(s, GUARD(c, "fmi2SetInteger",
+                       c->api->SetInteger(c->c, c->vr_msg_in, CS_MAX_CONNECTORS, messages)));
     return s;
 }
 
 fmi2Status cs_controller_step(cs_controller *c, double t, double h)
 {
-    return c->api->DoStep(c->c, t, h, fmi2True);
+    return GUARD(c, "fmi2DoStep", c->api->DoStep(c->c, t, h, fmi2True));
 }
 
 fmi2Status cs_controller_outputs(cs_controller *c, fmi2Integer *mode, fmi2Real *command,
                                  fmi2Integer *msg_out)
 {
     fmi2Integer it;
-    fmi2Status s = c->api->GetInteger(c->c, c->vr_mode, (size_t)c->n_act, mode);
-    s = worst(s, c->api->GetReal(c->c, c->vr_command, (size_t)c->n_act, command));
-    s = worst(s, c->api->GetInteger(c->c, c->vr_msg_out, CS_MAX_CONNECTORS, msg_out));
-    s = worst(s, c->api->GetInteger(c->c, &c->vr_iteration, 1, &it));
+    size_t n = (size_t)c->n_act;
+    fmi2Status s = GUARD(c, "fmi2GetInteger", c->api->GetInteger(c->c, c->vr_mode, n, mode));
+    s = worst(s, GUARD(c, "fmi2GetReal", c->api->GetReal(c->c, c->vr_command, n, command)));
+    s = worst(s, GUARD(c, "fmi2GetInteger",
+                       c->api->GetInteger(c->c, c->vr_msg_out, CS_MAX_CONNECTORS, msg_out)));
+    s = worst(s, GUARD(c, "fmi2GetInteger", c->api->GetInteger(c->c, &c->vr_iteration, 1, &it)));
     c->iteration = it;
     return s;
 }
@@ -254,8 +279,9 @@ fmi2Status cs_controller_outputs(cs_controller *c, fmi2Integer *mode, fmi2Real *
 fmi2Status cs_controller_state(cs_controller *c, int16_t *choices, double *q)
 {
     fmi2Integer ch[CS_MAX_CHOICES];
-    fmi2Status s = c->api->GetInteger(c->c, c->vr_choice, (size_t)c->n_choice, ch);
-    s = worst(s, c->api->GetReal(c->c, c->vr_q, (size_t)c->n_q, q));
+    fmi2Status s = GUARD(c, "fmi2GetInteger",
+                         c->api->GetInteger(c->c, c->vr_choice, (size_t)c->n_choice, ch));
+    s = worst(s, GUARD(c, "fmi2GetReal", c->api->GetReal(c->c, c->vr_q, (size_t)c->n_q, q)));
     for (int i = 0; i < c->n_choice; i++)
         choices[i] = (int16_t)ch[i];
     return s;

@@ -20,6 +20,8 @@
 #define CS_MAX_Q 256
 
 typedef struct {
+    char name[32]; /* the module's (RB_NAME_MAX), for the watchdog's messages */
+    int module;
     fi_inst *inst;
     const fi_api *api;
     fmi2Component c;

@@ -11,6 +11,7 @@
 
 #include "cs_bus.h"
 #include "cs_controller.h"
+#include "cs_watchdog.h"
 #include "fi_fmu.h"
 #include "gaitlearn_event_t.h"
 #include "ph_profile.h"
@@ -185,7 +186,10 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           "physics steps of %g s (profile %s) (fix: a multiple of %g s, e.g. 0.05)",
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
     r->h_us = llround(e->comm_step * 1e6);
-    if (!(r->fmu = fi_fmu_open(e->fmu, err)))
+    cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
+    r->fmu = fi_fmu_open(e->fmu, err);
+    cs_watchdog_leave();
+    if (!r->fmu)
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
     r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
@@ -213,6 +217,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
         return -1;
     if (!(r->bus = cs_bus_create(r->n, &e->links, o->seed, r->log_path, err)))
         return -1;
+    cs_watchdog_set_log(cs_bus_log_part(r->bus), cs_bus_flush_log, r->bus);
     return open_controllers(r, o->seed, err);
 }
 
@@ -632,6 +637,7 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
                                     &bus_err);
         if (bus_rc)
             fate = CS_LOG_PARTIAL;
+        cs_watchdog_set_log(NULL, NULL, NULL);
         if (cs_bus_finish(r.bus, fate, bus_rc ? NULL : &bus_err) || bus_rc) {
             if (rc == 0)
                 *err = bus_err;
@@ -641,6 +647,7 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
         if (rc == 0 && fate == CS_LOG_KEEP)
             rc = write_summary(&r, o, res, err);
     } else if (r.bus) {
+        cs_watchdog_set_log(NULL, NULL, NULL);
         cs_bus_finish(r.bus, CS_LOG_DISCARD, NULL);
     }
     res->wall_s = wall_now() - wall0;

@@ -5,7 +5,9 @@ real sim_host, a non-zero exit, and leaves no result file behind."""
 from __future__ import annotations
 
 import re
+import signal
 import subprocess
+import time
 import tomllib
 import zipfile
 from pathlib import Path
@@ -141,3 +143,38 @@ def test_fuzzer_findings_are_refused_cleanly(log):
     and under the sanitiser build no leak or overflow."""
     r = run("--replay", log)
     assert r.returncode == 1 and r.stderr.startswith(f"sim_host: error: {log}: "), r.stderr
+
+
+FAULT_FMU = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
+
+
+def fault_experiment(tmp_path: Path, case: dict) -> Path:
+    """The crawler on the fault-injection FMU, failing as the case says."""
+    robot = ROOT / "robots" / "atron-crawler.yaml"
+    if case.get("rename_module"):
+        text = robot.read_text().replace("x4", case["rename_module"])
+        robot = tmp_path / "robot.yaml"
+        robot.write_text(text)
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(f"robot: {robot}\nfmu: {FAULT_FMU}\niterations: 4\nposes_every: 0\n"
+                   f"controller: {{fail_module: 3, fail_at: 10, fail_kind: {case.get('fail_kind', 0)}}}\n")
+    return exp
+
+
+@pytest.mark.parametrize("case", MANIFEST["fmu_fault"], ids=lambda c: c["name"])
+def test_fmu_fault(tmp_path, case):
+    """An FMU that crashes, hangs or calls exit ends the run with its own
+    message and exit code, never passes for a finished run, and leaves the
+    log as run.lcmlog.part; a signal is honoured while a call hangs."""
+    out = tmp_path / "out"
+    cmd = [str(SIM_HOST), "--experiment", str(fault_experiment(tmp_path, case)), "--out", str(out), "--quiet",
+           *case.get("args", [])]
+    p = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if case.get("signal"):
+        time.sleep(2.0)  # inside the hanging fmi2DoStep by then (t = 10 s is reached in well under 1 s)
+        p.send_signal(getattr(signal, case["signal"]))
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == case["exit"], stderr
+    last = stderr.strip().splitlines()[-1]
+    assert last == "sim_host: " + expected(case, fmu=FAULT_FMU, out=out)
+    assert sorted(x.name for x in out.iterdir()) == ["run.lcmlog.part"]

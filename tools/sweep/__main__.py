@@ -40,7 +40,9 @@ def cmd_run(args) -> int:
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
     t0 = time.monotonic()
     try:
-        groups, interrupted = runner.run(sweeps, root, args.workers, not args.no_logs), False
+        groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
+                            trial_timeout=args.trial_timeout)
+        interrupted = False
     except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
         groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
     elapsed = time.monotonic() - t0
@@ -53,7 +55,9 @@ def cmd_run(args) -> int:
     for s in sweeps:
         res = finish(s, [g for g in groups if g.sweep is s], root)
         state = "complete" if res["complete"] else "PARTIAL"
-        print(f"{s.tag}: {state}, {res['trials_done']} trials -> {root / s.tag}/results.json")
+        n_failed = sum(len(g["failed_trials"]) for g in res["groups"])
+        failed = f" ({n_failed} failed)" if n_failed else ""
+        print(f"{s.tag}: {state}, {res['trials_done']} trials{failed} -> {root / s.tag}/results.json")
     print(f"report: {report.write(root, args.quick)}")
     return 0
 
@@ -67,6 +71,17 @@ def cmd_report(args) -> int:
             finish(s, groups, root)
     print(f"report: {report.write(root, args.quick)}")
     return 0
+
+
+def seconds(text: str) -> float:
+    """argparse type of --trial-timeout: seconds > 0."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = 0.0
+    if not 0 < x < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds > 0 (fix: e.g. 600)")
+    return x
 
 
 def whole_number(text: str) -> int:
@@ -88,6 +103,10 @@ def main(argv=None) -> int:
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
     r.add_argument("--workers", type=whole_number, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
+    r.add_argument("--rerun-failed", action="store_true",
+                   help="run the trials recorded as crashed or timed_out again")
+    r.add_argument("--trial-timeout", type=seconds, metavar="S",
+                   help="wall-time limit of every trial (default: from its expected cost, runner.wall_limit)")
     p = sub.add_parser("report", help="results, figures and report from the trials on disk")
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")

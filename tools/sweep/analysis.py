@@ -36,7 +36,9 @@ def window_of(n_iter: int) -> int:
     return max(1, math.ceil(n_iter / 100))
 
 
-def final_velocity(v: list[float]) -> float:
+def final_velocity(v: list[float]) -> float | None:
+    if not v:  # a failed trial (crashed, timed out) has no velocity
+        return None
     n = max(1, len(v) // 10)
     return float(np.mean(v[-n:])) * 100
 
@@ -95,6 +97,8 @@ def group_result(g, n_iter: int) -> dict:
         "trials": [{"trial": r["trial"], "seed": r["seed"], "outcome": r["outcome"],
                     "iterations": r["iterations"],
                     "final_velocity_cms": _r(final_velocity(r["velocity_mps"]), 4)} for r in records],
+        "failed_trials": [{"trial": r["trial"], "outcome": r["outcome"], "reason": r["failure"]["reason"]}
+                          for r in records if "failure" in r],
         "final_velocity_cms": {"mean": mean, "std": std, "n": len(fin)},
         "series": series([r for r in records if r["outcome"] == "completed"], n_iter),
     }
@@ -106,6 +110,8 @@ def group_result(g, n_iter: int) -> dict:
 def _legs(records: list[dict]) -> dict:
     per = []
     for r in records:
+        if "legs" not in r:  # a failed trial
+            continue
         c = np.maximum(r["legs"]["forward"], r["legs"]["backward"])
         k = converged_at(c)
         hours = r["iterations"] * r["period_s"] / 3600

@@ -79,7 +79,20 @@ def _versions(versions: dict[str, int]) -> str:
     return ", ".join(f"{v} ({n})" for v, n in sorted(versions.items(), key=lambda kv: (-kv[1], kv[0])))
 
 
+def _failed(res: dict) -> list[str]:
+    """The trials that crashed or timed out (tools/sweep/trial.py), each with why."""
+    rows = [f"- {g['condition']} / {g['robot']} trial {f['trial']}: {f['outcome']}: {f['reason']}"
+            for g in res["groups"] for f in g.get("failed_trials", [])]
+    if not rows:
+        return []
+    return ["", f"Failed trials ({len(rows)}; counted as run, not in the velocities; "
+            "`python -m sweep run ... --rerun-failed` runs them again):", ""] + rows
+
+
 def _status(res: dict) -> str:
+    n_failed = sum(len(g.get("failed_trials", [])) for g in res["groups"])
+    if res["complete"] and n_failed:
+        return f"complete: {res['trials_done']} trials, {n_failed} of them failed (crashed or timed out)"
     if res["complete"]:
         return f"complete: {res['trials_done']} trials"
     wanted = sum(g["trials_wanted"] for g in res["groups"])
@@ -258,7 +271,7 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
                 f"wall time of the {len(t['sessions'])} session(s) that ran it: {t['elapsed_s']:.0f} s "
                 f"(a session that ran several sweeps together counts for each). Code of the trials "
                 f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
-        out += TABLES[name](res) + [""] + _groups_table(res)
+        out += TABLES[name](res) + [""] + _groups_table(res) + _failed(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     if not quick:

@@ -6,6 +6,10 @@ interruption runs exactly the missing trials.  By default the tasks run on a
 LocalCluster with one single-threaded worker process per core; with
 SCHEDULER=tcp://host:port they go to an existing cluster whose workers see
 this repository at the same path.
+
+A trial that crashes or runs past its wall-time limit is recorded as failed
+(trial.py) and the sweep goes on; failed trials are listed at the end and in
+results.json, and run again only with rerun_failed (`--rerun-failed`).
 """
 from __future__ import annotations
 
@@ -18,7 +22,20 @@ import yaml
 
 from . import spec as sp
 from .progress import Progress
-from .trial import TrialError, TrialInterrupted, read_record, run_trial
+from .trial import FAILED, TrialError, TrialInterrupted, read_record, run_trial
+
+# A trial's wall-time limit, from its expected cost (module-steps): one
+# module for one communication step costs 24-27 us of a trial on this
+# machine (sim_host/cosim/README.md, "Cost of the co-simulation"); the
+# factor covers a machine shared with other jobs, the floor start-up and
+# settling.  A hung trial is thus stopped, a slow one never.
+SECONDS_PER_MODULE_STEP = 30e-6
+LIMIT_FACTOR = 20
+LIMIT_FLOOR_S = 120.0
+
+
+def wall_limit(cost: float) -> float:
+    return round(LIMIT_FLOOR_S + LIMIT_FACTOR * SECONDS_PER_MODULE_STEP * cost, 1)
 
 
 @dataclass
@@ -32,6 +49,7 @@ class Group:
     records: dict = field(default_factory=dict)    # trial -> record
     running: set = field(default_factory=set)
     cost: float = 0.0
+    trial_timeout: float | None = None    # overrides wall_limit(cost)
 
     @property
     def dynamic(self) -> bool:
@@ -50,7 +68,13 @@ class Group:
             "experiment_file": str(self.exp_file), "folder": str(self.folder(root, trial)),
             "spec_hash": sp.spec_hash(self.exp_text, self.robot, seed),
             "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
+            "period_s": self.cond.experiment_doc["period"],
+            "limit_s": self.trial_timeout or wall_limit(self.cost),
         }
+
+    def failed(self) -> list[dict]:
+        """The failed trials among those that make the result."""
+        return [r for r in self.selected()[0] if r["outcome"] in FAILED]
 
     def selected(self) -> tuple[list[dict], bool]:
         """The records that make the result, in trial order, and whether the
@@ -93,7 +117,10 @@ def module_names(robot: str) -> list[str]:
     return [m["name"] for m in yaml.safe_load((sp.ROOT / robot).read_text())["modules"]]
 
 
-def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
+def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool, rerun_failed: bool = False,
+              trial_timeout: float | None = None) -> list[Group]:
+    """The sweep's groups with the records on disk; with rerun_failed, a
+    failed trial's record is left out, so the trial runs again."""
     exp_dir = root / sweep.tag / "experiments"
     exp_dir.mkdir(parents=True, exist_ok=True)
     out = []
@@ -104,12 +131,13 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool) -> list[Group]:
             exp_file.write_text(text)
         steps = cond.iterations * cond.experiment_doc["period"] / cond.experiment_doc["comm_step"]
         for robot in cond.robots:
-            g = Group(sweep, cond, robot, exp_file, text, cost=steps * len(module_names(robot)))
+            g = Group(sweep, cond, robot, exp_file, text, cost=steps * len(module_names(robot)),
+                      trial_timeout=trial_timeout)
             limit = cond.max_trials if g.dynamic else cond.trials
             for t in range(limit):
                 task = g.task(root, t, keep_logs)
                 rec = read_record(Path(task["folder"]), task["spec_hash"])
-                if rec is not None:
+                if rec is not None and not (rerun_failed and rec["outcome"] in FAILED):
                     g.records[t] = rec
             out.append(g)
     return out
@@ -155,18 +183,29 @@ def _running(client, pending: int) -> int:
         return pending
 
 
+def report_failed(groups: list[Group]) -> None:
+    """One line per failed trial that is part of the result."""
+    failed = [r for g in groups for r in g.failed()]
+    if not failed:
+        return
+    print(f"{len(failed)} failed trials (kept as failed; `--rerun-failed` runs them again):")
+    for r in failed:
+        print(f"  {r['id']}: {r['outcome']}: {r['failure']['reason']}")
+
+
 def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
-        client=None) -> list[Group]:
+        client=None, rerun_failed: bool = False, trial_timeout: float | None = None) -> list[Group]:
     """Runs what is missing of every sweep, low trial numbers first (in the
     order the sweeps are given), so a partial run covers every robot.  A
     given client is used and left open (the benchmark)."""
     from dask.distributed import wait
-    groups = [g for s in sweeps for g in groups_of(s, root, keep_logs)]
+    groups = [g for s in sweeps for g in groups_of(s, root, keep_logs, rerun_failed, trial_timeout)]
     todo = [(g, t) for g in groups for t in g.next_trials()]
     n_done = sum(len(g.records) for g in groups)
     label = "+".join(s.tag for s in sweeps)
     if not todo:
         print(f"{label}: all {n_done} trials already done")
+        report_failed(groups)
         return groups
     print(f"{label}: {n_done} trials already done, {len(todo)} to run")
     own = client is None
@@ -219,4 +258,5 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
             if cluster is not None:
                 cluster.close()
     prog.close()
+    report_failed(groups)
     return groups

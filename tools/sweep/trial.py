@@ -4,6 +4,13 @@ Runs on a Dask worker.  sim_host writes run.lcmlog and summary.json
 atomically; this function then writes timing.json and, last and atomically,
 trial.json, the file whose presence (with the right spec hash) makes the
 trial count.  Nothing here depends on which worker runs it.
+
+A trial whose sim_host crashes (a signal, or an FMU that ends the process)
+or runs past its wall-time limit (its process group is killed) is a failed
+trial, recorded as `crashed` or `timed_out` with the reason and the tail of
+its stderr; its run.lcmlog.part stays.  It counts as run: the sweep goes on
+and runs it again only when asked (`--rerun-failed`).  A trial stopped by
+SIGINT, SIGTERM or SIGHUP is interrupted instead: no record, it runs again.
 """
 from __future__ import annotations
 
@@ -23,6 +30,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
 ENDED = {0: "completed", 3: "ended early"}
+EXIT_FMU_HUNG, EXIT_FMU_EXITED = 4, 5          # sim_host/cosim/cs_watchdog.h
+FAILED = ("crashed", "timed_out")              # outcomes of a failed trial
+STOPPED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)  # an interruption, not a crash
+STDERR_TAIL = 2000                             # characters kept in the record
 HOME_STOP, RIGHT_ROTATE, LEFT_ROTATE = 0, 1, 2
 # The best-known millipede gait (robots/gaits/millipede-best.yaml): xleg
 # joints turn +60 deg/s (LeftRotate), yleg -60 deg/s (RightRotate).  Walking
@@ -78,22 +89,89 @@ def run_trial(task: dict) -> dict:
     cmd = [str(SIM_HOST), "--experiment", task["experiment_file"], "--robot", task["robot"],
            "--seed", str(task["seed"]), "--out", str(folder), "--overwrite", "--quiet"]
     t0 = time.monotonic()
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, preexec_fn=_die_with_parent)
+    rc, stderr, timed_out = _run_limited(cmd, task["limit_s"])
     wall = time.monotonic() - t0
-    if proc.returncode < 0 or proc.returncode == 130:
-        raise TrialInterrupted(f"{task['id']}: sim_host stopped by a signal")
-    if proc.returncode not in ENDED:
-        raise TrialError(f"{task['id']}: sim_host exit {proc.returncode}: {' '.join(cmd)}\n{proc.stderr.strip()}")
-    summary = json.loads((folder / "summary.json").read_text())
-    rec = _record(task, summary)
-    if task.get("legs"):
-        rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
+    failure = _failure(task, cmd, rc, stderr, timed_out, folder)
+    if failure:
+        rec = _failed_record(task, failure, wall)
+    else:
+        summary = json.loads((folder / "summary.json").read_text())
+        rec = _record(task, summary)
+        if task.get("legs"):
+            rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
     write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname(),
                                                "sim_host": sim_host_version()})
     write_json_atomic(folder / "trial.json", rec)
     if not task.get("keep_logs", True):
         (folder / "run.lcmlog").unlink(missing_ok=True)
     return rec
+
+
+def _run_limited(cmd: list[str], limit_s: float) -> tuple[int, str, bool]:
+    """sim_host in a process group of its own, so that a trial past its
+    limit is killed with everything it started; (exit, stderr, timed out)."""
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            errors="replace", preexec_fn=_die_with_parent, start_new_session=True)
+    timed_out = False
+    try:
+        _, stderr = proc.communicate(timeout=limit_s)
+    except subprocess.TimeoutExpired:
+        timed_out = True
+        _kill_group(proc.pid)
+        _, stderr = proc.communicate()
+    finally:
+        if proc.poll() is None:  # this worker is being stopped: take sim_host along
+            _kill_group(proc.pid)
+            proc.wait()
+    _kill_group(proc.pid)  # anything sim_host left behind in its group
+    return proc.returncode, stderr, timed_out
+
+
+def _kill_group(pgid: int) -> None:
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _tail(text: str) -> str:
+    text = text.strip()
+    return text if len(text) <= STDERR_TAIL else "..." + text[-STDERR_TAIL:]
+
+
+def _failure(task: dict, cmd: list[str], rc: int, stderr: str, timed_out: bool, folder: Path) -> dict | None:
+    """None for a trial that ran to its end (or ended early as a trial may);
+    the failure for a crashed or timed-out one; raises for an interruption
+    (no record) and for an error (a refused input ends the sweep)."""
+    base = {"exit": rc, "signal": None, "stderr_tail": _tail(stderr), "limit_s": task["limit_s"],
+            "partial_log": (folder / "run.lcmlog.part").is_file()}
+    if timed_out:
+        return {**base, "outcome": "timed_out",
+                "reason": f"still running after its wall-time limit of {task['limit_s']:g} s; its process group was killed"}
+    if rc == EXIT_FMU_HUNG:
+        return {**base, "outcome": "timed_out", "reason": "an FMU call did not return within sim_host's --fmu-timeout"}
+    if rc == EXIT_FMU_EXITED:
+        return {**base, "outcome": "crashed", "reason": "the FMU ended sim_host (exit) during the run"}
+    if rc == 130 or -rc in STOPPED:
+        raise TrialInterrupted(f"{task['id']}: sim_host stopped by a signal")
+    if rc < 0:
+        name = signal.Signals(-rc).name if -rc in signal.Signals._value2member_map_ else f"signal {-rc}"
+        return {**base, "outcome": "crashed", "signal": name, "reason": f"sim_host was killed by {name}"}
+    if rc not in ENDED:
+        raise TrialError(f"{task['id']}: sim_host exit {rc}: {' '.join(cmd)}\n{stderr.strip()}")
+    if not (folder / "summary.json").is_file():
+        return {**base, "outcome": "crashed", "reason": f"sim_host exited {rc} without writing summary.json"}
+    return None
+
+
+def _failed_record(task: dict, failure: dict, wall: float) -> dict:
+    return {
+        "id": task["id"], "sweep": task["sweep"], "condition": task["condition"],
+        "robot": task["robot"], "trial": task["trial"], "seed": task["seed"],
+        "quick": task["quick"], "spec_hash": task["spec_hash"],
+        "outcome": failure.pop("outcome"), "iterations": 0, "period_s": task["period_s"],
+        "failed_modules": 0, "velocity_mps": [], "failure": failure,
+    }
 
 
 def _record(task: dict, summary: dict) -> dict:

@@ -5,13 +5,23 @@
  * the module numbered `fail_module` fails as `fail_kind` says: 0 fmi2Error
  * from every step, 1 fmi2Discard from every step, 2 a NaN actuator
  * command, 3 a NaN in its learner state (q).  The host must then treat
- * that module as failed and go on. */
+ * that module as failed and go on.
+ *
+ * The kinds a host cannot survive in-process, which it must report rather
+ * than take for success or wait on forever: 4 a segmentation fault, 5
+ * abort(), 6 fmi2DoStep never returns, 7 exit(0) inside fmi2DoStep.  And
+ * an instance named `hang_in_instantiate` never returns from
+ * fmi2Instantiate (before any parameter can be set).  A hang sleeps, so it
+ * costs no CPU, and ignores the signals that end the sleep. */
 #include "fmu_model.h"
 #include "gl_config.h"
 #include "model_common.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 typedef struct {
     int32_t module_id, seed, connectors, fail_module, fail_kind;
@@ -32,7 +42,8 @@ static const fmu_var_group groups[] = {
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "unused"),
     PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "unused"),
     PARAM_INT("fail_module", OFF(fail_module), -1, -1, 65535, "module that fails; -1 = none"),
-    PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 3, "0 error, 1 discard, 2 NaN command, 3 NaN q"),
+    PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 7,
+              "0 error, 1 discard, 2 NaN command, 3 NaN q, 4 segfault, 5 abort, 6 hang, 7 exit(0)"),
     PARAM_REAL_OPEN("period", OFF(period), 7.0, 0, 1e6, "s", "learning iteration T"),
     PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
@@ -60,6 +71,27 @@ static void setup(void *p, double start_time)
     d->mode = 1;
 }
 
+static void hang(void)
+{
+    for (;;)
+        sleep(1);
+}
+
+static void instantiating(const char *instance_name)
+{
+    if (strcmp(instance_name, "hang_in_instantiate") == 0)
+        hang();
+}
+
+/* A real invalid write (not raise()): the host sees the fault as it would
+ * a bug in a controller.  The pointer is volatile so the compiler cannot
+ * see that it is null, nor drop the store (both are volatile). */
+static void crash(void)
+{
+    volatile int *volatile nowhere = NULL;
+    *nowhere = 1;
+}
+
 static int step(void *p, double time, double h, char *msg, size_t len)
 {
     fault_data *d = p;
@@ -74,6 +106,16 @@ static int step(void *p, double time, double h, char *msg, size_t len)
     case 3:
         d->q[0] = NAN;
         return 0;
+    case 4:
+        crash();
+        return 0;
+    case 5:
+        abort();
+    case 6:
+        hang();
+        return 0;
+    case 7:
+        exit(0);
     default:
         snprintf(msg, len, "injected %s of module %d", d->fail_kind ? "discard" : "failure",
                  (int)d->module_id);
@@ -92,4 +134,5 @@ const fmu_model fmu_the_model = {
     .check = check,
     .setup = setup,
     .step = step,
+    .instantiating = instantiating,
 };
