@@ -2,28 +2,124 @@
 #include "sh_yaml.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* A parser error: out of memory is said as such, not as a syntax error. */
+static int parse_error(const yaml_parser_t *p, const char *file, sh_err *err)
+{
+    if (p->error == YAML_MEMORY_ERROR)
+        return sh_err_set(err, file, 0, "out of memory while reading the YAML (fix: free "
+                          "memory, or check that this is the right file)");
+    return sh_err_set(err, file, (int)p->problem_mark.line + 1,
+                      "YAML syntax error: %s (fix: correct the YAML syntax)",
+                      p->problem ? p->problem : "unknown");
+}
+
+/* Opens a regular file of at most SH_YAML_MAX_BYTES.  O_NONBLOCK: opening
+ * a FIFO must not wait for a writer; fstat then refuses it. */
+static FILE *open_bounded(const char *file, sh_err *err)
+{
+    int fd = open(file, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)", strerror(errno));
+        return NULL;
+    }
+    struct stat st;
+    const char *bad = fstat(fd, &st) != 0 ? "cannot be examined"
+                    : S_ISDIR(st.st_mode) ? "is a directory"
+                    : !S_ISREG(st.st_mode) ? "is not a regular file (a FIFO, device or socket)"
+                                           : NULL;
+    if (bad) {
+        close(fd);
+        sh_err_set(err, file, 0, "%s (fix: give a YAML file)", bad);
+        return NULL;
+    }
+    if (st.st_size > SH_YAML_MAX_BYTES) {
+        close(fd);
+        sh_err_set(err, file, 0, "the file has %lld bytes, more than the %d a robot, experiment "
+                   "or gait file may have (fix: check that this is the right file)",
+                   (long long)st.st_size, SH_YAML_MAX_BYTES);
+        return NULL;
+    }
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        close(fd);
+        sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)", strerror(errno));
+    }
+    return f;
+}
+
+/* The first document's events, before libyaml builds it: nesting and node
+ * count are refused as soon as they pass their bounds, so a hostile file
+ * costs neither time (libyaml's simple-key bookkeeping is quadratic in the
+ * depth) nor memory (the document's nodes). */
+static int check_bounds(FILE *f, const char *file, sh_err *err)
+{
+    yaml_parser_t p;
+    yaml_parser_initialize(&p);
+    yaml_parser_set_input_file(&p, f);
+    int depth = 0, rc = 0;
+    long nodes = 0;
+    for (bool done = false; !done && rc == 0;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&p, &ev)) {
+            rc = parse_error(&p, file, err);
+            break;
+        }
+        int line = (int)ev.start_mark.line + 1;
+        bool opens = ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT;
+        bool node = opens || ev.type == YAML_SCALAR_EVENT || ev.type == YAML_ALIAS_EVENT;
+        if (opens && ++depth > SH_YAML_MAX_DEPTH)
+            rc = sh_err_set(err, file, line, "YAML nested more than %d levels deep (fix: robot "
+                            "and experiment files need a few levels; check the brackets)",
+                            SH_YAML_MAX_DEPTH);
+        else if (node && ++nodes > SH_YAML_MAX_NODES)
+            rc = sh_err_set(err, file, line, "more than %d YAML nodes (values, lists, mappings) "
+                            "(fix: the largest robot needs far fewer; check that this is the "
+                            "right file)", SH_YAML_MAX_NODES);
+        switch (ev.type) {
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT:
+            depth--;
+            break;
+        case YAML_DOCUMENT_END_EVENT: /* only the first document is read */
+        case YAML_STREAM_END_EVENT:
+            done = true;
+            break;
+        default:
+            break;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&p);
+    return rc;
+}
 
 int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err)
 {
     memset(y, 0, sizeof *y);
     y->file = file;
-    FILE *f = fopen(file, "rb");
+    FILE *f = open_bounded(file, err);
     if (!f)
-        return sh_err_set(err, file, 0, "cannot open: %s (fix: check the path)",
-                          strerror(errno));
+        return -1;
+    if (check_bounds(f, file, err)) {
+        fclose(f);
+        return -1;
+    }
+    rewind(f);
     yaml_parser_t p;
     yaml_parser_initialize(&p);
     yaml_parser_set_input_file(&p, f);
     int ok = yaml_parser_load(&p, &y->doc);
-    if (!ok) {
-        sh_err_set(err, file, (int)p.problem_mark.line + 1,
-                   "YAML syntax error: %s (fix: correct the YAML syntax)",
-                   p.problem ? p.problem : "unknown");
-    }
+    if (!ok)
+        parse_error(&p, file, err);
     yaml_parser_delete(&p);
     fclose(f);
     if (!ok)
@@ -177,7 +273,11 @@ int sh_yaml_int(sh_yaml *y, yaml_node_t *n, const char *what, int *out,
     double v;
     if (sh_yaml_num(y, n, what, &v, err))
         return -1;
-    if (v != floor(v) || fabs(v) > 1e9)
+    if (fabs(v) > 1e9)
+        return sh_err_set(err, y->file, sh_yaml_line(n),
+                          "%s %g is out of range (fix: a whole number within "
+                          "+-1e9)", what, v);
+    if (v != floor(v))
         return sh_err_set(err, y->file, sh_yaml_line(n),
                           "%s must be a whole number, got %g (fix: drop the "
                           "fraction)", what, v);

@@ -14,7 +14,15 @@ typedef struct {
     int loaded;
 } sh_yaml;
 
-/* Loads the first document of a file; the root must be a mapping. */
+/* Bounds of every file read through here (robots, experiments, gaits),
+ * checked while parsing: the largest robot file of the project (512
+ * modules at most) has about 10 KB and 2 000 nodes, and 5 levels. */
+#define SH_YAML_MAX_BYTES (4 * 1024 * 1024)
+#define SH_YAML_MAX_DEPTH 64
+#define SH_YAML_MAX_NODES 200000
+
+/* Loads the first document of a regular file within the bounds; the root
+ * must be a mapping. */
 int sh_yaml_load(sh_yaml *y, const char *file, sh_err *err);
 void sh_yaml_free(sh_yaml *y);
 

@@ -32,6 +32,12 @@ static int rb_parse_rot(sh_yaml *y, yaml_node_t *n, double R[9], sh_err *err)
             return sh_err_set(err, y->file, sh_yaml_line(e),
                               "unknown rotation axis '%s' (fix: use x, y or z)",
                               ax);
+        /* Beyond this, deg * pi overflows (1e308 -> inf -> a NaN matrix
+         * that ODE asserts on); no robot needs more than a turn. */
+        if (fabs(deg) > 360)
+            return sh_err_set(err, y->file, sh_yaml_line(e),
+                              "rot angle %g deg about %s is out of range (fix: "
+                              "an angle within +-360 deg)", deg, ax);
         sh_m3_axis(Ri, ax[0] - 'x', deg * SH_PI / 180.0);
         sh_m3_mul(R, Ri, R);
     }

@@ -226,3 +226,45 @@ LOG_RECIPES = {
     "learner-unknown-module": _change("LEARNER", _decoded(gaitlearn.learner_state_t, module=99)),
     "learner-truncated": _change("LEARNER", lambda d: d[:-3]),
 }
+
+
+# ---- YAML past its bounds (sim_host/common/sh_yaml.h) -----------------------
+# Files too big to commit, written at test time; each must be refused in
+# well under a second and a few MB, before the document is built.
+
+
+def _nested(path: Path) -> None:
+    path.write_text("name: deep\nmodules: " + "[" * 100_000 + "\n")
+
+
+def _many_nodes(path: Path) -> None:
+    path.write_text("name: many\nmodules: [" + "1," * 250_000 + "1]\n")
+
+
+def _big_file(path: Path) -> None:
+    path.write_text("name: big\nmodules: [" + "1," * 10_000_000 + "1]\n")  # 20 MB of small scalars
+
+
+def _million_modules(path: Path) -> None:
+    with path.open("w") as f:
+        f.write("name: million\nmodules:\n")
+        f.writelines(f"  - {{name: m{i}, type: atron, pos: [{i}, 0, 0]}}\n" for i in range(1_000_000))
+
+
+def _fifo(path: Path) -> None:
+    import os
+    os.mkfifo(path)
+
+
+def _directory(path: Path) -> None:
+    path.mkdir()
+
+
+YAML_RECIPES = {
+    "nested-100000": _nested,
+    "nodes-250000": _many_nodes,
+    "scalars-20MB": _big_file,
+    "modules-1000000": _million_modules,
+    "fifo": _fifo,
+    "directory": _directory,
+}

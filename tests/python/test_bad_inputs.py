@@ -178,3 +178,22 @@ def test_fmu_fault(tmp_path, case):
     last = stderr.strip().splitlines()[-1]
     assert last == "sim_host: " + expected(case, fmu=FAULT_FMU, out=out)
     assert sorted(x.name for x in out.iterdir()) == ["run.lcmlog.part"]
+
+
+@pytest.mark.parametrize("case", MANIFEST["yaml"], ids=lambda c: c["recipe"])
+def test_yaml_bounds(tmp_path, case):
+    """Past the YAML layer's bounds (depth, nodes, size) or not a file: refused
+    while parsing, fast and in little memory, by --check and by a run."""
+    robot = tmp_path / f"{case['recipe']}.yaml"
+    recipes.YAML_RECIPES[case["recipe"]](robot)
+    msg = f"sim_host: error: {expected(case, file=robot)}"
+    t0 = time.monotonic()
+    r = subprocess.run(["/usr/bin/time", "-f", "maxrss_kb %M", str(SIM_HOST), "--check", str(robot)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    took = time.monotonic() - t0
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 1 and lines[0] == msg, r.stderr
+    rss_kb = int(lines[-1].split()[-1])
+    assert took < 5 and rss_kb < 200_000, (took, rss_kb)
+    r2, out = cosim(tmp_path, robot, "build/fmus/atron_basic.fmu")
+    assert_refused(r2, case, msg, out)
