@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 APT_PACKAGES=(
   build-essential pkg-config zip unzip
   libode-dev libccd-dev liblcm-dev liblcm-bin libglib2.0-dev
-  libcriterion-dev libexpat1-dev libzip-dev libyaml-dev
+  libcriterion-dev libexpat1-dev libzip-dev libyaml-dev libjansson-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   clang libclang-rt-14-dev
   python3-venv

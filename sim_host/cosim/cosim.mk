@@ -17,8 +17,8 @@ LCM_C_SRC := $(patsubst lcm_types/%.lcm,$(LCM_C)/gaitlearn_%.c,$(LCM_TYPES))
 LCM_C_OBJ := $(patsubst $(LCM_C)/%.c,$(BUILD)/obj/lcm/%.o,$(LCM_C_SRC))
 
 CO_CFLAGS  = $(ALL_CFLAGS) $(SH_INC) -I$(CO_DIR) -I$(LCM_C) -I$(FMI_HEADERS) \
-             $(shell pkg-config --cflags libzip expat yaml-0.1 ode)
-CO_LIBS   := $(shell pkg-config --libs libzip expat) -llcm -ldl -pthread
+             $(shell pkg-config --cflags libzip expat yaml-0.1 ode jansson)
+CO_LIBS   := $(shell pkg-config --libs libzip expat jansson) -llcm -ldl -pthread
 CO_TESTS  := $(patsubst tests/cosim/%.c,$(BUILD)/tests/%,$(wildcard tests/cosim/test_*.c))
 C_TESTS   += $(CO_TESTS)
 

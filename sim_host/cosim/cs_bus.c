@@ -36,7 +36,7 @@ typedef struct {
 struct cs_bus {
     lcm_t *lc;
     lcm_eventlog_t *log;
-    char log_path[600], part_path[610];
+    char log_path[4096], part_path[4096 + 8]; /* cs_run bounds the folder (CS_PATH_MAX) */
     int64_t now;
     int n;
     cs_links links;
@@ -127,6 +127,11 @@ cs_bus *cs_bus_create(int n_modules, const cs_links *links, uint64_t seed,
     if (!b->lc) {
         cs_bus_finish(b, CS_LOG_DISCARD, NULL);
         sh_err_set(err, "sim_host", 0, "cannot create the LCM memq:// bus");
+        return NULL;
+    }
+    if (log_path && strlen(log_path) >= sizeof b->log_path) {
+        cs_bus_finish(b, CS_LOG_DISCARD, NULL);
+        sh_err_set(err, log_path, 0, "the log's path is too long (fix: give a shorter --out)");
         return NULL;
     }
     if (log_path) {

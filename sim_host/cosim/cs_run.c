@@ -1,13 +1,18 @@
 /* cs_run: the co-simulation loop of one trial. */
 #include "cs_run.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+#include <jansson.h>
 
 #include "cs_bus.h"
 #include "cs_controller.h"
@@ -40,7 +45,9 @@ typedef struct {
     double com_prev[3];
     int64_t h_us;
     int substeps;
-    char log_path[600], summary_path[600];
+    char log_path[CS_PATH_MAX + 32], summary_path[CS_PATH_MAX + 32]; /* out_dir + a file name */
+    int lock_fd;                /* the output folder, flock()ed; valid when locked */
+    bool locked;
 } run;
 
 const char *cs_outcome_name(cs_outcome o)
@@ -87,7 +94,7 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
 /* mkdir -p: creates the folder and any missing parents. */
 static int make_dirs(const char *path)
 {
-    char p[600];
+    char p[CS_PATH_MAX + 1];
     if (snprintf(p, sizeof p, "%s", path) >= (int)sizeof p)
         return -1;
     for (char *c = p + 1; *c; c++) {
@@ -156,11 +163,27 @@ static int check_events(run *r, sh_err *err)
     return 0;
 }
 
+/* One run at a time per folder: two runs into one --out would interleave
+ * their files (one's summary beside the other's log).  The lock goes with
+ * the process, however it ends. */
+static int lock_folder(run *r, const char *dir, sh_err *err)
+{
+    r->lock_fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (r->lock_fd < 0)
+        return sh_err_set(err, dir, 0, "cannot open the output folder: %s (fix: choose a "
+                          "readable --out)", strerror(errno));
+    r->locked = true;
+    if (flock(r->lock_fd, LOCK_EX | LOCK_NB) != 0)
+        return sh_err_set(err, dir, 0, "another sim_host is running into this folder (fix: wait "
+                          "for it to end, or choose another --out)");
+    return 0;
+}
+
 /* An earlier run's results in the output folder are kept unless the user
  * asked to replace them: a second run must not silently lose the first. */
 static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
 {
-    char part[620];
+    char part[CS_PATH_MAX + 64];
     snprintf(part, sizeof part, "%s.part", r->log_path);
     const char *found = access(r->summary_path, F_OK) == 0 ? "summary.json"
                         : access(r->log_path, F_OK) == 0 ? "run.lcmlog"
@@ -171,9 +194,30 @@ static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
                       "--out, or pass --overwrite to replace it)", found);
 }
 
+/* A string the summary cannot hold (jansson takes UTF-8 only) is refused
+ * before the run, not after it. */
+static int summary_strings_ok(const run *r, sh_err *err)
+{
+    const char *s[] = {r->exp->robot, r->exp->fmu, r->exp->file, fi_fmu_guid(r->fmu)};
+    const char *what[] = {"the robot path", "the FMU path", "the experiment path", "the FMU's GUID"};
+    for (int i = 0; i < 4; i++) {
+        json_t *j = json_string(s[i]);
+        if (!j)
+            return sh_err_set(err, r->exp->file, 0, "%s is not valid UTF-8, so summary.json "
+                              "cannot hold it (fix: rename the file, or correct the FMU)", what[i]);
+        json_decref(j);
+    }
+    return 0;
+}
+
 static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
+    /* Every file name below is the folder plus a short name: a bounded
+     * folder means no path is ever cut short. */
+    if (strlen(o->out_dir) > CS_PATH_MAX)
+        return sh_err_set(err, "--out", 0, "the folder's path has %zu characters, more than %d "
+                          "(fix: give a shorter --out)", strlen(o->out_dir), CS_PATH_MAX);
     if (rb_model_load(e->robot, &r->model, err))
         return -1;
     r->n = r->model->n_mod;
@@ -189,7 +233,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
     cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
     r->fmu = fi_fmu_open(e->fmu, err);
     cs_watchdog_leave();
-    if (!r->fmu)
+    if (!r->fmu || summary_strings_ok(r, err))
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
     r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
@@ -208,7 +252,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           "writable --out)");
     snprintf(r->log_path, sizeof r->log_path, "%s/run.lcmlog", o->out_dir);
     snprintf(r->summary_path, sizeof r->summary_path, "%s/summary.json", o->out_dir);
-    if (earlier_results(r, o, err))
+    if (lock_folder(r, o->out_dir, err) || earlier_results(r, o, err))
         return -1;
     /* Stale results of an earlier run must not pass for this one's. */
     unlink(r->log_path);
@@ -243,6 +287,8 @@ static void teardown(run *r)
     free(r->pose_joint);
     free(r->n_parts);
     free(r->n_joints);
+    if (r->locked)
+        close(r->lock_fd); /* releases the folder's lock */
 }
 
 /* ---- one communication step ------------------------------------------------ */
@@ -490,26 +536,34 @@ static double mean(const double *v, int from, int to)
     return to > from ? s / (to - from) : 0;
 }
 
+/* summary.json through jansson, so any path or GUID is escaped. */
+static json_t *summary_json(const run *r, const cs_opts *o, const cs_result *res)
+{
+    json_t *v = json_array();
+    for (int i = 0; v && i < res->iterations; i++)
+        json_array_append_new(v, json_real(r->velocity[i]));
+    return json_pack("{s:s, s:s, s:s, s:s, s:I, s:s, s:f, s:f, s:s, s:i, s:i, s:i, s:o?}",
+                     "robot", r->exp->robot, "fmu", r->exp->fmu, "guid", fi_fmu_guid(r->fmu),
+                     "experiment", r->exp->file, "seed", (json_int_t)o->seed,
+                     "profile", r->profile->name, "period_s", r->exp->period,
+                     "comm_step_s", r->exp->comm_step, "outcome", cs_outcome_name(res->outcome),
+                     "iterations", res->iterations, "failed_modules", res->failed_modules,
+                     "physics_glitches", res->physics_glitches, "velocity_mps", v);
+}
+
 static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
 {
-    char part[620];
+    char part[CS_PATH_MAX + 64];
     snprintf(part, sizeof part, "%s.part", r->summary_path);
-    FILE *f = fopen(part, "w");
-    if (!f)
+    json_t *j = summary_json(r, o, res);
+    FILE *f = j ? fopen(part, "w") : NULL;
+    if (!f) {
+        json_decref(j);
         return sh_err_set(err, r->summary_path, 0, "cannot write the summary");
-    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->exp->robot,
-            r->exp->fmu, fi_fmu_guid(r->fmu));
-    fprintf(f, "  \"experiment\": \"%s\",\n  \"seed\": %llu,\n  \"profile\": \"%s\",\n",
-            r->exp->file, (unsigned long long)o->seed, r->profile->name);
-    fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
-            r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
-    fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
-            res->iterations, res->failed_modules, res->physics_glitches);
-    fprintf(f, "  \"velocity_mps\": [");
-    for (int i = 0; i < res->iterations; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
-    fprintf(f, "]\n}\n");
-    bool ok = fflush(f) == 0 && !ferror(f);
+    }
+    bool ok = json_dumpf(j, f, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) == 0 && fputc('\n', f) != EOF;
+    json_decref(j);
+    ok = fflush(f) == 0 && !ferror(f) && ok;
     ok = fclose(f) == 0 && ok;
     if (!ok || rename(part, r->summary_path) != 0) {
         unlink(part);

@@ -25,6 +25,10 @@
 #include "cs_experiment.h"
 #include "sh_err.h"
 
+/* Longest --out folder: its files' paths are built in buffers of this
+ * plus a file name, so a longer one is refused rather than cut short. */
+#define CS_PATH_MAX 3900
+
 typedef enum {
     CS_OUTCOME_COMPLETED = 0,
     CS_OUTCOME_FELL,

@@ -13,18 +13,19 @@
 FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_DIR     := $(BUILD)/fuzz
-FUZZ_TARGETS := fuzz_robot fuzz_experiment fuzz_model_description fuzz_fmu_archive fuzz_lcm_log
+FUZZ_TARGETS := fuzz_robot fuzz_robot_world fuzz_experiment fuzz_model_description fuzz_fmu_archive fuzz_lcm_log
 FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/bin/%)
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-FUZZ_PKGS    := libzip expat yaml-0.1 ode ccd
+FUZZ_PKGS    := libzip expat yaml-0.1 ode ccd jansson
 FUZZ_CFLAGS   = $(CSTD) $(WARN) -O1 -g $(FUZZ_SAN) $(SH_INC) -I$(CO_DIR) -I$(LCM_C) \
                 -I$(FMI_HEADERS) -Itests/fuzz $(shell pkg-config --cflags $(FUZZ_PKGS))
-FUZZ_LIBS    := $(shell pkg-config --libs $(FUZZ_PKGS)) -llcm -ldl -lm
+FUZZ_LIBS    := $(shell pkg-config --libs $(FUZZ_PKGS)) -llcm -ldl -lm -pthread
 FUZZ_SRC      = $(SH_LIB_SRC) $(CO_SRC) $(LCM_C_SRC) tests/fuzz/fz_file.c
 FUZZ_OBJ      = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SRC))
 FUZZ_LIBA    := $(FUZZ_DIR)/libfuzzed.a
 # Inputs as large as the largest real file of each kind, and more.
 FUZZ_OPTS_fuzz_robot             := -max_len=65536
+FUZZ_OPTS_fuzz_robot_world       := -max_len=65536
 FUZZ_OPTS_fuzz_experiment        := -max_len=16384
 FUZZ_OPTS_fuzz_model_description := -max_len=262144
 FUZZ_OPTS_fuzz_fmu_archive       := -max_len=262144

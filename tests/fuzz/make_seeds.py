@@ -40,8 +40,9 @@ def first_events(log: bytes, n: int) -> bytes:
 
 
 def main(out: Path, log: Path, fmus: list[Path]) -> None:
-    copy(sorted((ROOT / "robots").glob("*.yaml")) + sorted((ROOT / "tests/bad_inputs/robots").glob("*.yaml")),
-         out / "fuzz_robot")
+    robots = sorted((ROOT / "robots").glob("*.yaml")) + sorted((ROOT / "tests/bad_inputs/robots").glob("*.yaml"))
+    copy(robots, out / "fuzz_robot")
+    copy(robots, out / "fuzz_robot_world")
     copy(sorted((ROOT / "tools/experiments").glob("*.yaml")) +
          sorted((ROOT / "tests/bad_inputs/experiments").glob("*.yaml")), out / "fuzz_experiment")
     for d in ("fuzz_model_description", "fuzz_fmu_archive", "fuzz_lcm_log"):
