@@ -163,8 +163,12 @@ static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *
     if (a->mode == 'D') {
         if (a->settled)
             rc = ph_world_step(w, settle);
-        if (!rc)
-            sh_dump_geometry(stdout, w);
+        if (!rc && sh_dump_geometry(stdout, w) != 0) {
+            fprintf(stderr, "sim_host: error: %s: the geometry could not be written as JSON (a name "
+                    "or path that is not UTF-8, or no memory) (fix: use UTF-8 names)\n", m->file);
+            ph_world_destroy(w);
+            return 1;
+        }
     } else {
         long n = a->steps > 0 ? a->steps : 1000;
         rc = ph_world_step(w, settle);

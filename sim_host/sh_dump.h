@@ -7,6 +7,8 @@
 
 #include "ph_world.h"
 
-void sh_dump_geometry(FILE *f, const ph_world *w);
+/* 0, or -1 if the JSON could not be made (a name or path that is not
+ * UTF-8, no memory) or written. */
+int sh_dump_geometry(FILE *f, const ph_world *w);
 
 #endif

@@ -134,8 +134,13 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
                           "shorter one)", sizeof e->robot - 1);
     if (a->iterations)
         e->iterations = (int)a->iterations;
-    if (a->duration > 0)
-        e->iterations = (int)ceil(a->duration / e->period);
+    if (a->duration > 0) {
+        double n = ceil(a->duration / e->period);
+        if (n > 10000000.0)
+            return sh_cli_bad("--duration %g: %g iterations of %g s, more than 10000000 (fix: "
+                              "a shorter duration)", a->duration, n, e->period);
+        e->iterations = (int)n;
+    }
     if (!e->robot[0] || !e->fmu[0]) {
         fprintf(stderr, "sim_host: error: %s: no %s (fix: add '%s: %s' to the experiment or pass "
                 "%s)\n", a->experiment, e->robot[0] ? "FMU" : "robot", e->robot[0] ? "fmu" : "robot",

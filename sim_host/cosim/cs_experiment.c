@@ -212,6 +212,8 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
     e->iterations = iterations;
     yaml_node_t *n = sh_yaml_get(y, root, "comm_step");
     e->comm_step_line = n ? sh_yaml_line(n) : 0;
+    n = sh_yaml_get(y, root, "period");
+    e->period_line = n ? sh_yaml_line(n) : 0;
     n = sh_yaml_get(y, root, "profile");
     e->profile_line = n ? sh_yaml_line(n) : 0;
     n = sh_yaml_get(y, root, "stop_on_fall");

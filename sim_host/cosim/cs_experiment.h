@@ -39,7 +39,7 @@ typedef struct {
     char robot[512], fmu[512], profile[CS_NAME_MAX];
     double period;         /* T, s */
     double comm_step;      /* s, a whole number of physics steps */
-    int comm_step_line, profile_line; /* where they were given, or 0 */
+    int comm_step_line, profile_line, period_line; /* where they were given, or 0 */
     int iterations;
     int horizontal_reward; /* 1: distance in the ground plane; 0: 3-D */
     int stop_on_fall;      /* end the trial when the robot falls over */

@@ -130,6 +130,32 @@ static int load_target(run *r, int k, sh_err *err)
     return 0;
 }
 
+/* Events apply at the boundary that starts their iteration, 1 to N (N:
+ * once the last iteration is over); at 0 or after N one would silently
+ * never apply.  Checked here, where N includes --iterations/--duration. */
+static int check_event_iteration(const cs_experiment *e, const cs_event *ev, sh_err *err)
+{
+    if (ev->iteration >= 1 && ev->iteration <= e->iterations)
+        return 0;
+    return sh_err_set(err, e->file, ev->line, "event at iteration %d is never applied: the run has "
+                      "iterations 1 to %d, and an event applies at the start of its iteration "
+                      "(fix: use an iteration from 1 to %d, or run more iterations)",
+                      ev->iteration, e->iterations, e->iterations);
+}
+
+/* The reward is the distance of one period divided by the period: the
+ * period must hold a whole number of communication steps, or a boundary
+ * falls between steps and the distance is of a different time. */
+static int check_period(const cs_experiment *e, sh_err *err)
+{
+    double steps = e->period / e->comm_step;
+    if (steps >= 1 - 1e-9 && fabs(steps - round(steps)) <= 1e-6 * steps)
+        return 0;
+    return sh_err_set(err, e->file, e->period_line, "period %g s is not a whole number of "
+                      "communication steps of %g s (fix: a multiple of comm_step, e.g. %g)",
+                      e->period, e->comm_step, e->comm_step * fmax(1, round(steps)));
+}
+
 /* Events name modules and connectors of the robot: check them before the
  * run, so a typo fails at once with its line, not hours later. */
 static int check_events(run *r, sh_err *err)
@@ -137,6 +163,8 @@ static int check_events(run *r, sh_err *err)
     const cs_experiment *e = r->exp;
     for (int k = 0; k < e->n_events; k++) {
         const cs_event *ev = &e->events[k];
+        if (check_event_iteration(e, ev, err))
+            return -1;
         if (ev->kind == CS_EV_RECONFIGURE) {
             if (load_target(r, k, err))
                 return -1;
@@ -229,6 +257,8 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
         return sh_err_set(err, e->file, e->comm_step_line, "comm_step %g s is not a whole number of "
                           "physics steps of %g s (profile %s) (fix: a multiple of %g s, e.g. 0.05)",
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
+    if (check_period(e, err))
+        return -1;
     r->h_us = llround(e->comm_step * 1e6);
     cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
     r->fmu = fi_fmu_open(e->fmu, err);
