@@ -65,6 +65,7 @@ typedef struct {
     state_vec st;
     joints_vec jt;
     int64_t end;
+    long rewards;      /* REWARD events: a run logs one per iteration it finished */
 } recording;
 
 static void free_recording(recording *rec)
@@ -93,7 +94,29 @@ static int check_info(const gaitlearn_run_info_t *in, const char *path, sh_err *
         return sh_err_set(err, path, 0, "RUN_INFO has %d iterations and %d modules, outside "
                           "[1, 1e7] and [1, %d]: the log is corrupt " CS_LOG_FIX, (int)in->iterations,
                           (int)in->n_modules, RB_MAX_MODULES);
+    double steps = in->period_s / in->comm_step_s;
+    if (fabs(steps - round(steps)) > 1e-6 * steps)
+        return sh_err_set(err, path, 0, "RUN_INFO has period %g s, not a whole number of its "
+                          "communication steps of %g s: the log is corrupt " CS_LOG_FIX,
+                          in->period_s, in->comm_step_s);
+    if (in->seed < 0 || in->seed > 2147483647)
+        return sh_err_set(err, path, 0, "RUN_INFO has seed %lld, outside [0, 2147483647]: the log "
+                          "is corrupt " CS_LOG_FIX, (long long)in->seed);
     return 0;
+}
+
+/* Replay steps up to the log's last event; the log must show the run got
+ * there.  A run logs a REWARD at the end of every iteration, so a last
+ * event more than one period after the last REWARD was not written by a
+ * run, and would make replay step for as long as the forger liked. */
+static int check_extent(const recording *rec, const char *path, sh_err *err)
+{
+    int64_t period_us = llround(rec->info.period_s * 1e6);
+    if (rec->end <= (rec->rewards + 1) * period_us)
+        return 0;
+    return sh_err_set(err, path, 0, "the log's last event is at t = %.3f s, but it holds only %ld "
+                      "REWARD events (one per iteration of %g s): the log is corrupt " CS_LOG_FIX,
+                      (double)rec->end * 1e-6, rec->rewards, rec->info.period_s);
 }
 
 static int bad_event(const lcm_eventlog_event_t *ev, const char *path, const char *what,
@@ -126,6 +149,7 @@ static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char
         return bad_event(ev, path, "is after the end of the run's planned iterations", err);
     if (ev->timestamp > rec->end)
         rec->end = ev->timestamp;
+    rec->rewards += strcmp(ch, "REWARD") == 0;
     if (strcmp(ch, "INPUT") == 0) {
         gaitlearn_module_input_t m;
         if (gaitlearn_module_input_t_decode(d, 0, n, &m) < 0)
@@ -191,7 +215,7 @@ static int read_log(const char *path, recording *rec, sh_err *err)
     if (rc == 0 && !rec->has_info)
         rc = sh_err_set(err, path, 0, "no RUN_INFO message: not a log written by sim_host "
                           "(fix: give the run.lcmlog of a run)");
-    return rc;
+    return rc ? rc : check_extent(rec, path, err);
 }
 
 /* ---- comparing ------------------------------------------------------------ */

@@ -193,6 +193,15 @@ def _after_end(raw, src):
     return pack(src[:k] + [src[k][:1] + (1 << 62,) + src[k][2:]]), {"event": k, "channel": src[k][2]}
 
 
+def _forever(raw, src):
+    """RUN_INFO of 10^7 iterations of 10^4 s in 10^-4 s steps and the last
+    event 10^9 s in: within the planned run, but never run (2 REWARDs)."""
+    info = _decoded(gaitlearn.run_info_t, iterations=10_000_000, period_s=1e4, comm_step_s=1e-4)
+    k = len(src) - 1
+    evs = [(n, t, c, info(d) if c == "RUN_INFO" else d) for n, t, c, d in src[:k]]
+    return pack(evs + [src[k][:1] + (10**15,) + src[k][2:]]), {}
+
+
 def _header(at: int, value: int):
     return lambda raw, src: (raw[:at] + struct.pack(">I", value) + raw[at + 4:], {})
 
@@ -215,6 +224,9 @@ LOG_RECIPES = {
     "run-info-zero-step": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, comm_step_s=0.0)),
     "run-info-nan-period": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, period_s=float("nan"))),
     "run-info-inf-step": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, comm_step_s=float("inf"))),
+    "run-info-forever": _forever,
+    "run-info-period-not-whole": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, period_s=7.01)),
+    "run-info-seed-out-of-range": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, seed=-1)),
     "run-info-huge-module-count": _change("RUN_INFO", _count(_names_count_at, 0x40000001)),
     "run-info-missing-robot": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot="robots/no-such-robot.yaml")),
     "run-info-missing-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/no-such.fmu")),
