@@ -1,11 +1,13 @@
 /* cs_cli: argument parsing, signals and printing for the co-simulation. */
 #include "cs_cli.h"
 
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cs_replay.h"
@@ -273,23 +275,66 @@ int cs_cli_replay(int argc, char **argv)
     return 0;
 }
 
+/* In the child: the loader's every check and the load itself (extraction,
+ * dlopen: the binary's constructors run, symbols), under the watchdog. */
+static int check_one_fmu(const char *path)
+{
+    if (start_watchdog(CS_FMU_TIMEOUT_DEFAULT, path))
+        return 1;
+    sh_err err = {0};
+    cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
+    fi_fmu *f = fi_fmu_open(path, &err);
+    cs_watchdog_leave();
+    if (!f) {
+        cs_watchdog_stop();
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
+        return 1;
+    }
+    printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked and loaded in a child "
+           "process)\n", path, fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
+    cs_watchdog_enter("unloading the binary (dlclose)", NULL, -1);
+    fi_fmu_close(f);
+    cs_watchdog_leave();
+    cs_watchdog_stop();
+    return 0;
+}
+
+/* A binary's constructor runs when it is loaded: in a child process, so
+ * whatever it does (crash, hang, exit) is reported and ends nothing else. */
+static int check_in_child(const char *path)
+{
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "sim_host: error: %s: cannot start a process to check it (fix: raise the "
+                "process limit)\n", path);
+        return 1;
+    }
+    if (pid == 0) {
+        int rc = check_one_fmu(path);
+        fflush(stdout);
+        fflush(stderr);
+        _exit(rc);
+    }
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return 1;
+    if (WIFEXITED(status))
+        return WEXITSTATUS(status) != 0; /* the child said why */
+    fprintf(stderr, "sim_host: error: %s: the binary killed the process that loaded it (%s) (fix: "
+            "correct the FMU)\n", path, strsignal(WTERMSIG(status)));
+    return 1;
+}
+
 int cs_cli_check_fmu(int argc, char **argv)
 {
     int rc = sh_cli_files(argc, argv, "check-fmu", "FMU", EXAMPLE_FMU);
     if (rc != SH_CLI_GO)
         return rc;
     int bad = 0;
-    for (int i = optind; i < argc; i++) {
-        sh_err err = {0};
-        fi_fmu *f = fi_fmu_inspect(argv[i], &err);
-        if (!f) {
-            fprintf(stderr, "sim_host: error: %s\n", err.msg);
-            bad = 1;
-            continue;
-        }
-        printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked, not loaded)\n",
-               argv[i], fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
-        fi_fmu_close(f);
-    }
+    for (int i = optind; i < argc; i++)
+        bad |= check_in_child(argv[i]);
     return bad;
 }
