@@ -3,8 +3,11 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define LCM_MAGIC 0xEDA1DA01u
 #define HEADER_BYTES 28 /* magic, event number, timestamp, channel and data lengths */
@@ -70,12 +73,40 @@ static int check_event(FILE *f, const char *path, long size, long *pos, long lon
     return 0;
 }
 
+/* A regular file, opened without blocking: a FIFO must not wait for a
+ * writer, and a directory must be named as one. */
+static FILE *open_log(const char *path, sh_err *err)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    struct stat st;
+    if (fd < 0 || fstat(fd, &st) != 0) {
+        sh_err_set(err, path, 0, "cannot open the log: %s (fix: give the run.lcmlog of a run)",
+                   strerror(errno));
+        if (fd >= 0)
+            close(fd);
+        return NULL;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        sh_err_set(err, path, 0, "%s, not a log (fix: give the run.lcmlog of a run%s)",
+                   S_ISDIR(st.st_mode) ? "is a directory" : "is not a regular file (a FIFO, device "
+                   "or socket)", S_ISDIR(st.st_mode) ? ", e.g. DIR/run.lcmlog" : "");
+        close(fd);
+        return NULL;
+    }
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        sh_err_set(err, path, 0, "cannot open the log: %s (fix: give the run.lcmlog of a run)",
+                   strerror(errno));
+        close(fd);
+    }
+    return f;
+}
+
 int cs_log_check(const char *path, sh_err *err)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = open_log(path, err);
     if (!f)
-        return sh_err_set(err, path, 0, "cannot open the log: %s (fix: give the run.lcmlog of a "
-                          "run)", strerror(errno));
+        return -1;
     long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
     int rc = size < 0 || fseek(f, 0, SEEK_SET) != 0
                  ? sh_err_set(err, path, 0, "cannot read the log (fix: give a regular file)")

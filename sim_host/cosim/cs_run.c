@@ -398,14 +398,18 @@ static void take_outputs(run *r, int i, int64_t now)
 }
 
 /* fmi2Discard (the step was not done) fails the module like an error: the
- * host cannot retry a controller's step with a shorter one. */
-static const char *step_failure(fmi2Status st)
+ * host cannot retry a controller's step with a shorter one.  A value that
+ * is no fmi2Status at all is named as such. */
+static const char *step_failure(fmi2Status st, char *buf, size_t n)
 {
     switch (st) {
     case fmi2Discard: return "fmi2DoStep returned fmi2Discard";
     case fmi2Error: return "fmi2DoStep returned fmi2Error";
     case fmi2Fatal: return "fmi2DoStep returned fmi2Fatal";
-    default: return "fmi2DoStep returned fmi2Pending";
+    case fmi2Pending: return "fmi2DoStep returned fmi2Pending";
+    default:
+        snprintf(buf, n, "fmi2DoStep returned %d, which is not an fmi2Status", (int)st);
+        return buf;
     }
 }
 
@@ -416,8 +420,9 @@ static void step_controllers(run *r, int64_t now, double t, double h)
         if (r->ctl[i].failed)
             continue;
         fmi2Status st = cs_controller_step(&r->ctl[i], t, h);
-        if (st > fmi2Warning)
-            fail_module(r, i, now, step_failure(st), true);
+        char why[64];
+        if (st != fmi2OK && st != fmi2Warning)
+            fail_module(r, i, now, step_failure(st, why, sizeof why), true);
         else
             take_outputs(r, i, now);
     }

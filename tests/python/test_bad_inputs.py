@@ -197,3 +197,11 @@ def test_yaml_bounds(tmp_path, case):
     assert took < 5 and rss_kb < 200_000, (took, rss_kb)
     r2, out = cosim(tmp_path, robot, "build/fmus/atron_basic.fmu")
     assert_refused(r2, case, msg, out)
+
+
+@pytest.mark.parametrize("case", MANIFEST["log_file"], ids=lambda c: c["recipe"])
+def test_log_that_is_no_file(tmp_path, case):
+    log = tmp_path / "run.lcmlog"
+    recipes.YAML_RECIPES[case["recipe"]](log)
+    r = run("--replay", log, timeout=30)
+    assert_refused(r, case, f"sim_host: error: {expected(case, file=log)}")

@@ -120,6 +120,10 @@ def main(argv=None) -> int:
     except (sp.SpecError, TrialError) as exc:
         print(f"sweep: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:  # a full disk while results, figures or the report are written
+        print(f"sweep: cannot write {exc.filename or 'the results'}: {exc.strerror or exc} (fix: free "
+              "disk space, then `python -m sweep report` rebuilds them from the trials on disk)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

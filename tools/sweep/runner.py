@@ -245,7 +245,10 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
         # Ctrl-C reaches the trials' sim_host processes too, which may report
         # it before this process sees it: either way it is an interruption.
         prog.close()
-        print(f"{label}: interrupted; {n_done + new} finished trials are kept, rerun to go on")
+        # Counted on disk: trials may have finished after the last result
+        # this process took.
+        kept = sum(len(g.records) for s in sweeps for g in groups_of(s, root, keep_logs))
+        print(f"{label}: interrupted; {kept} finished trials are kept, rerun to go on")
         raise KeyboardInterrupt from None
     except TrialError:
         prog.close()

@@ -57,9 +57,15 @@ def _die_with_parent():
 
 
 def write_json_atomic(path: Path, obj) -> None:
+    """path, complete or not at all: a failed write (a full disk) leaves
+    neither path nor a .part behind."""
     part = path.with_name(path.name + ".part")
-    part.write_text(json.dumps(obj, indent=1, sort_keys=True) + "\n")
-    os.replace(part, path)
+    try:
+        part.write_text(json.dumps(obj, indent=1, sort_keys=True) + "\n")
+        os.replace(part, path)
+    except OSError:
+        part.unlink(missing_ok=True)
+        raise
 
 
 def read_record(folder: Path, want_hash: str) -> dict | None:
