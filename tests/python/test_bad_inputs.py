@@ -174,9 +174,15 @@ def test_fmu_fault(tmp_path, case):
         time.sleep(2.0)  # inside the hanging fmi2DoStep by then (t = 10 s is reached in well under 1 s)
         p.send_signal(getattr(signal, case["signal"]))
     stdout, stderr = p.communicate(timeout=60)
-    assert p.returncode == case["exit"], stderr
-    last = stderr.strip().splitlines()[-1]
-    assert last == "sim_host: " + expected(case, fmu=FAULT_FMU, out=out)
+    lines = stderr.strip().splitlines()
+    want = "sim_host: " + expected(case, fmu=FAULT_FMU, out=out)
+    if "ERROR: AddressSanitizer: SEGV" in stderr:
+        # The sanitiser build: after sim_host's line, ASan's own handler
+        # takes the fault (the crash handler passes it on) and exits 1.
+        assert p.returncode == 1 and want in lines, stderr
+    else:
+        assert p.returncode == case["exit"], stderr
+        assert lines[-1] == want
     assert sorted(x.name for x in out.iterdir()) == ["run.lcmlog.part"]
 
 
