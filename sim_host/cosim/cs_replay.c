@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cs_controller.h"
 #include "cs_log.h"
@@ -342,12 +343,27 @@ static int from_log(sh_err *err, const char *log, const char *what)
     return sh_err_set(err, log, 0, "the run's %s, as RUN_INFO names it: %s", what, inner.msg);
 }
 
+/* A YAML file the log names but the user did not: the log may name any
+ * readable file (/etc/shadow), and the reader's messages quote what they
+ * found (an unknown key is the file's first word), so a file that opened is
+ * only said not to be one; the user's own check says why. */
+static int yaml_from_log(sh_err *err, const char *log, const char *what, const char *path,
+                         const char *fix)
+{
+    if (access(path, R_OK) != 0)
+        return from_log(err, log, what);
+    return sh_err_set(err, log, 0, "the run's %s, as RUN_INFO names it, %s, is not a valid %s "
+                      "file (fix: %s)", what, path, what, fix);
+}
+
 static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_experiment *e,
                              rb_model **model, fi_fmu **fmu, cs_controller **ctl, sh_err *err)
 {
     const gaitlearn_run_info_t *info = &rec->info;
     if (cs_experiment_load(o->experiment ? o->experiment : info->experiment, e, err))
-        return -1;
+        return o->experiment ? -1 : yaml_from_log(err, o->log, "experiment", info->experiment,
+                                                  "pass --experiment with one you trust; `sim_host "
+                                                  "--experiment FILE` says what is wrong with it");
     e->period = info->period_s;
     e->comm_step = info->comm_step_s;
     for (int k = 0; k < o->n_set; k++) {
@@ -359,7 +375,8 @@ static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_e
         e->params[i] = o->set[k];
     }
     if (rb_model_load(info->robot, model, err))
-        return from_log(err, o->log, "robot");
+        return yaml_from_log(err, o->log, "robot", info->robot,
+                             "`sim_host --check FILE` says what is wrong with it");
     if ((*model)->n_mod != info->n_modules)
         return sh_err_set(err, info->robot, 0, "the robot has %d modules; the log has %d",
                           (*model)->n_mod, info->n_modules);

@@ -229,6 +229,8 @@ LOG_RECIPES = {
     "run-info-seed-out-of-range": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, seed=-1)),
     "run-info-huge-module-count": _change("RUN_INFO", _count(_names_count_at, 0x40000001)),
     "run-info-missing-robot": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot="robots/no-such-robot.yaml")),
+    "run-info-names-etc-passwd": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, experiment="/etc/passwd")),
+    "run-info-names-a-text-file": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot="README.md")),
     "run-info-missing-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/no-such.fmu")),
     "run-info-other-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/atron_gait_table.fmu")),
     "joints-huge-count": _change("JOINTS", _count(lambda d: 16, 0x40000001)),

@@ -34,10 +34,19 @@ def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: li
     write_json_atomic(path, sessions)
 
 
+def _log_sessions(sweeps, groups, before, root: Path, elapsed: float, workers) -> None:
+    for s in sweeps:
+        n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
+        if n_new:
+            _log_session(root / s.tag, elapsed, workers or "all cores", n_new, [x.tag for x in sweeps])
+
+
 def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
-    before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
+    # As the run counts them: with --rerun-failed, failed trials are not done.
+    before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
+              for s in sweeps}
     t0 = time.monotonic()
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
@@ -45,11 +54,11 @@ def cmd_run(args) -> int:
         interrupted = False
     except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
         groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
-    elapsed = time.monotonic() - t0
-    for s in sweeps:
-        n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
-        if n_new:
-            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps])
+    except (TrialError, OSError):  # the sweep ends: the trials it finished still get their session
+        groups = [g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)]
+        _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers)
+        raise
+    _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers)
     if interrupted:
         return 130
     for s in sweeps:
