@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 import tomllib
 from pathlib import Path
 
@@ -119,3 +121,30 @@ def test_failed_trials_run_again_only_when_asked(runs):
                  str(TIMEOUT)], faulty)
     assert "faults-quick: 2 trials already done, 3 to run" in out and "3 failed trials" in out
     assert learning_files(faulty) == before
+
+
+def test_ctrl_c_while_a_trial_hangs_leaves_no_process(tmp_path):
+    """Ctrl-C reaches the sweep's process group; sim_host, in a group of its
+    own, is stopped when its worker goes (SIGTERM) and honours it although
+    its fmi2DoStep never returns."""
+    hang = [c for c in FAULTS if c["sweep"]["outcome"] == "timed_out"]
+    spec = sweep_file(tmp_path, hang)
+    results = tmp_path / "results"
+    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "2"], cwd=ROOT,
+                         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    part = results / "faults-quick" / "trials" / hang[0]["name"] / "atron-crawler" / "00" / "run.lcmlog.part"
+    deadline = time.monotonic() + 120
+    while not (part.is_file() and part.stat().st_size > 0):
+        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
+        time.sleep(0.1)
+    time.sleep(2)  # inside the hanging call by now (it starts at t = 10 s of 21)
+    assert sim_hosts_under(results)
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 130 and "interrupted;" in out and "Traceback" not in out, out
+    deadline = time.monotonic() + 10
+    while sim_hosts_under(results) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert sim_hosts_under(results) == []
+    assert not (part.parent / "trial.json").exists()  # interrupted, not failed: it runs again
