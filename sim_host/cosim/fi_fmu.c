@@ -74,6 +74,42 @@ static const char *special_entry(zip_t *z, zip_uint64_t i)
     }
 }
 
+/* The next path segment at *p, skipping empty and "." segments (which
+ * unpackers drop): its start and length, or NULL at the end. */
+static const char *next_segment(const char **p, size_t *len)
+{
+    for (;;) {
+        const char *s = *p;
+        while (*s == '/')
+            s++;
+        if (!*s) {
+            *p = s;
+            return NULL;
+        }
+        const char *e = strchr(s, '/');
+        e = e ? e : s + strlen(s);
+        *p = e;
+        if (e - s == 1 && s[0] == '.')
+            continue;
+        *len = (size_t)(e - s);
+        return s;
+    }
+}
+
+/* Two entry names an unpacker writes to the same file
+ * ("./modelDescription.xml" and "modelDescription.xml"). */
+static bool same_file(const char *a, const char *b)
+{
+    for (;;) {
+        size_t la = 0, lb = 0;
+        const char *sa = next_segment(&a, &la), *sb = next_segment(&b, &lb);
+        if (!sa || !sb)
+            return !sa && !sb;
+        if (la != lb || memcmp(sa, sb, la) != 0)
+            return false;
+    }
+}
+
 static int check_entries(zip_t *z, const char *path, sh_err *err)
 {
     zip_int64_t n = zip_get_num_entries(z, 0);
@@ -93,10 +129,16 @@ static int check_entries(zip_t *z, const char *path, sh_err *err)
         if (special)
             return sh_err_set(err, path, 0, "entry \"%s\" is %s; only files and folders are "
                               "accepted (fix: rebuild the FMU)", st.name, special);
-        for (zip_int64_t j = 0; j < i; j++)
-            if (strcmp(zip_get_name(z, (zip_uint64_t)j, 0), st.name) == 0)
+        for (zip_int64_t j = 0; j < i; j++) {
+            const char *other = zip_get_name(z, (zip_uint64_t)j, 0);
+            if (strcmp(other, st.name) == 0)
                 return sh_err_set(err, path, 0, "duplicate entry \"%s\": which one would be used "
                                   "is ambiguous (fix: rebuild the FMU)", st.name);
+            if (same_file(other, st.name))
+                return sh_err_set(err, path, 0, "entries \"%s\" and \"%s\" are the same file "
+                                  "once unpacked: importers may read either (fix: rebuild the "
+                                  "FMU)", other, st.name);
+        }
         if (!(st.valid & ZIP_STAT_SIZE))
             return sh_err_set(err, path, 0, "entry \"%s\" has no size", st.name);
         total += st.size;

@@ -82,6 +82,7 @@ FMU_RECIPES = {
     "char-device": lambda p: _write(p, _entries(), [_special("resources/tty", 0o020644)]),
     "fifo": lambda p: _write(p, _entries(), [_special("resources/pipe", 0o010644)]),
     "duplicate-description": lambda p: _write(p, _entries(), [(zipfile.ZipInfo(DESCRIPTION), b"<x/>")]),
+    "dot-slash-description": lambda p: _write(p, _entries(), [(zipfile.ZipInfo("./" + DESCRIPTION), b"<x/>")]),
     "bomb": _bomb,
     "renamed-binary": lambda p: _write(p, _rename(BINARY, "binaries/linux64/other.so")),
     "extra-binary": lambda p: _write(p, _entries(), [(zipfile.ZipInfo("binaries/linux64/evil.so"), b"x")]),
