@@ -248,6 +248,9 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
 {
     cs_experiment_defaults(e);
+    if (strlen(file) >= sizeof e->file)
+        return sh_err_set(err, file, 0, "the path has %zu characters, more than %zu (fix: give a "
+                          "shorter path)", strlen(file), sizeof e->file - 1);
     snprintf(e->file, sizeof e->file, "%s", file);
     sh_yaml y;
     if (sh_yaml_load(&y, file, err))

@@ -469,6 +469,11 @@ static fi_fmu *from_zip(zip_t *z, const char *path, bool load, sh_err *err)
 
 static fi_fmu *open_path(const char *path, bool load, sh_err *err)
 {
+    if (strlen(path) >= sizeof(((fi_fmu *)0)->path)) {
+        sh_err_set(err, path, 0, "the path has %zu characters, more than %zu (fix: give a shorter "
+                   "path)", strlen(path), sizeof(((fi_fmu *)0)->path) - 1);
+        return NULL;
+    }
     int zerr = 0;
     zip_t *z = zip_open(path, ZIP_RDONLY, &zerr);
     if (!z) {

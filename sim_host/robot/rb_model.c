@@ -88,6 +88,9 @@ static void rb_place_on_ground(rb_model *m)
 int rb_model_load(const char *file, rb_model **out, sh_err *err)
 {
     *out = NULL;
+    if (strlen(file) >= sizeof(((rb_model *)0)->file))
+        return sh_err_set(err, file, 0, "the path has %zu characters, more than %zu (fix: give a "
+                          "shorter path)", strlen(file), sizeof(((rb_model *)0)->file) - 1);
     rb_model *m = calloc(1, sizeof *m);
     if (!m)
         return sh_err_set(err, file, 0, "out of memory (fix: free memory)");

@@ -37,7 +37,7 @@ typedef struct {
 } rb_link;
 
 typedef struct {
-    char file[256];
+    char file[512];             /* longer paths are refused, not cut */
     char name[64];
     int n_mod, n_link;
     rb_module mod[RB_MAX_MODULES];

@@ -67,3 +67,36 @@ def test_two_runs_into_one_folder_refuse_each_other(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["run.lcmlog.part"]
     again = run("--experiment", experiment(tmp_path), "--out", out, "--quiet", "--overwrite")
     assert again.returncode == 0, again.stderr  # the lock went with the first process
+
+
+def deep_path(base: Path, length: int, name: str) -> Path:
+    """A path of exactly `length` characters under base, ending in name."""
+    room = length - len(str(base)) - len(name) - 1
+    parts, left = [], room
+    while left > 0:
+        n = min(100, left - 1)
+        parts.append("p" * n)
+        left -= n + 1
+    path = base.joinpath(*parts, name)
+    assert len(str(path)) == length, len(str(path))
+    return path
+
+
+def test_long_paths_are_kept_whole_or_refused(tmp_path):
+    """A robot path of 300 characters was cut to 255 in the model (and in
+    --dump-geometry); an experiment path past its 511 is refused, not cut."""
+    robot = deep_path(tmp_path, 300, "robot.yaml")
+    robot.parent.mkdir(parents=True)
+    robot.write_text((ROOT / "robots/atron-crawler.yaml").read_text())
+    out = tmp_path / "out"
+    r = run("--experiment", experiment(tmp_path), "--robot", robot, "--out", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "summary.json").read_text())["robot"] == str(robot)
+    dump = json.loads(run("--dump-geometry", robot).stdout)
+    assert dump["file"] == str(robot)
+    exp = deep_path(tmp_path, 600, "exp.yaml")
+    exp.parent.mkdir(parents=True)
+    exp.write_text(experiment(tmp_path).read_text())
+    r = run("--experiment", exp, "--out", tmp_path / "out2", "--quiet")
+    assert r.returncode == 1
+    assert r.stderr.strip() == "sim_host: " + CASES["experiment-path-too-long"]["error"].replace("{file}", str(exp))
