@@ -4,7 +4,8 @@
 # zipped into $(BUILD)/fmus/<id>.fmu.
 
 CF := controller_fmu
-LEARNER_SRC := $(addprefix $(CF)/learner/,gl_rng.c gl_learner.c gl_gait_table.c gl_atron_actions.c gl_iteration.c)
+LEARNER_SRC := $(addprefix $(CF)/learner/,gl_rng.c gl_learner.c gl_gait_table.c gl_atron_actions.c gl_iteration.c \
+                 gl_cpg.c gl_climb.c)
 LEARNER_HDR := $(wildcard $(CF)/learner/*.h)
 FMI_SRC     := $(CF)/fmi/fmi2_functions.c $(CF)/fmi/fmu_variables.c
 FMI_HDR     := $(CF)/fmi/fmu_model.h $(CF)/models/model_common.h
@@ -16,7 +17,7 @@ FMI_HEADERS  = $(shell $(PY) -c 'import fmpy, os; print(os.path.join(os.path.dir
 # GUID already changes with the interface).
 FMU_VERSION := 1.1
 
-FMU_IDS := atron_basic atron_gait_table mtran_gait_table
+FMU_IDS := atron_basic atron_gait_table mtran_gait_table atron_cpg_limited atron_cpg_continuous mtran_cpg
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
 
 MODEL_SRC_atron_basic      := $(CF)/models/atron_basic/atron_basic.c
@@ -25,6 +26,9 @@ MODEL_SRC_atron_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_atron_gait_table := $(CF)/models/atron_gait_table/config.h
 MODEL_SRC_mtran_gait_table := $(CF)/models/gait_table/gait_table.c
 MODEL_CFG_mtran_gait_table := $(CF)/models/mtran_gait_table/config.h
+# The CPG family (issue 18): one model, a config per module type.
+$(foreach f,atron_cpg_limited atron_cpg_continuous mtran_cpg,\
+  $(eval MODEL_SRC_$(f) := $(CF)/models/cpg/cpg.c)$(eval MODEL_CFG_$(f) := $(CF)/models/$(f)/config.h))
 # A controller that fails on purpose, for the host's tests (not shipped).
 TEST_FMU_IDS := fault_injector
 TEST_FMUS    := $(TEST_FMU_IDS:%=$(BUILD)/test-fmus/%.fmu)

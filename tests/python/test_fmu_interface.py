@@ -262,6 +262,10 @@ def test_enumerations_name_every_value():
             assert [i.name for i in enums["action"].declaredType.items] == \
                 ["HomeStop", "RightRotate", "LeftRotate"]
             assert [i.name for i in enums["strategy"].declaredType.items] == ["paper", "ase", "random"]
+        elif "cpg" in fmu_id:
+            assert [i.name for i in enums["strategy"].declaredType.items] == ["hill", "spsa"]
+            assert [i.name for i in enums["drive"].declaredType.items] == ["velocity", "position"]
+            assert all(v.name in enums for v in md.modelVariables if v.name.startswith("mode["))
         else:
             assert len(enums["strategy"].declaredType.items) == 4
             assert all(v.name in enums for v in md.modelVariables if v.name.startswith("mode["))
@@ -286,7 +290,7 @@ def test_metadata_stop_time_units_and_documentation():
             base = v.name.split("[")[0]
             assert f"<code>{base}" in html, f"{base} missing from documentation/index.html"
         assert md.guid in html
-        if fmu_id != "atron_basic":
+        if "gait_table" in fmu_id:
             entry = next(v for v in md.modelVariables if v.name == "entry[1,1]")
             assert "0-based" in entry.description and int(entry.min) == -1
 
