@@ -28,7 +28,17 @@
     .max_contacts = (contacts)
 
 static const ph_profile ph_table[] = {
-    {.name = "ussr", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 8)},
+    /* ussr with a sweep-and-prune broad phase: the same contacts as the
+     * hash space of ussr-legacy, found faster (sim_host/README.md, "Speed"). */
+    {.name = "ussr", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 8), .space = PH_SPACE_SAP},
+    /* ussr as it was before the speed work (hash space): the sweeps' speed
+     * reference runs it. */
+    {.name = "ussr-legacy", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 8)},
+    /* ussr with 4 contacts per pair spread over the patch: 1.3x faster,
+     * but robots at rest creep 3-5x more, so not the default (measured:
+     * sim_host/README.md, "Speed"). */
+    {.name = "ussr-contacts4", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 4),
+     .contact_spread = 1, .space = PH_SPACE_SAP},
     /* USSR exactly: latches as fixed joints (for comparison; they drift). */
     {.name = "ussr-fixed", PH_ATRON_USSR, .fixed_joints = 1,
      PH_QUIRKS(0, 0, 0, 0, 8)},
@@ -40,6 +50,8 @@ static const ph_profile ph_table[] = {
     {.name = "ussr+guard", PH_ATRON_USSR, PH_QUIRKS(1, 0, 0, 0, 8)},
     {.name = "ussr+bangbang", PH_ATRON_USSR, PH_QUIRKS(0, 1, 0, 0, 8)},
     {.name = "ussr+contacts50", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 50)},
+    /* Hash space: with SAP the snake's travelling wave fell to 8x its
+     * holding drift (sim_host/README.md, "Speed"). */
     {.name = "ussr-asran", PH_ATRON_USSR, PH_QUIRKS(1, 1, 1, 0, 50)},
     {.name = "ussr-asran-fixed", PH_ATRON_USSR, .fixed_joints = 1,
      PH_QUIRKS(1, 1, 1, 0, 50)},
@@ -92,7 +104,8 @@ const ph_profile *ph_profile_find(const char *name)
 
 const char *ph_profile_names(void)
 {
-    return "ussr, ussr-fixed, ussr-trimesh, ussr+inertia, ussr+guard, "
+    return "ussr, ussr-legacy, ussr-contacts4, ussr-fixed, ussr-trimesh, "
+           "ussr+inertia, ussr+guard, "
            "ussr+bangbang, ussr+contacts50, ussr-asran, ussr-asran-fixed, "
            "ussr-mtran, ussr-mtran-undamped, ussr-mtran+guard, "
            "ussr-mtran+bangbang, ussr-mtran+contacts50, ussr-mtran+masses, "

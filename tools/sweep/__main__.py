@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import analysis, figures, report, runner
 from . import spec as sp
-from .trial import TrialError, write_json_atomic
+from .trial import TrialError, reference_record, write_json_atomic
 
 
 def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
@@ -25,20 +25,21 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     return res
 
 
-def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str]):
+def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str], reference: dict):
     path = folder / "sessions.json"
     sessions = json.loads(path.read_text()) if path.is_file() else []
     sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
-                     "sweeps_run_together": together,
+                     "sweeps_run_together": together, "reference": reference,
                      "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
     write_json_atomic(path, sessions)
 
 
-def _log_sessions(sweeps, groups, before, root: Path, elapsed: float, workers) -> None:
+def _log_sessions(sweeps, groups, before, root: Path, elapsed: float, workers, reference: dict) -> None:
     for s in sweeps:
         n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
         if n_new:
-            _log_session(root / s.tag, elapsed, workers or "all cores", n_new, [x.tag for x in sweeps])
+            _log_session(root / s.tag, elapsed, workers or "all cores", n_new, [x.tag for x in sweeps],
+                         reference)
 
 
 def cmd_run(args) -> int:
@@ -47,6 +48,7 @@ def cmd_run(args) -> int:
     # As the run counts them: with --rerun-failed, failed trials are not done.
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
               for s in sweeps}
+    reference = reference_record()  # this machine's speed, measured once per session
     t0 = time.monotonic()
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
@@ -56,9 +58,9 @@ def cmd_run(args) -> int:
         groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
     except (TrialError, OSError):  # the sweep ends: the trials it finished still get their session
         groups = [g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)]
-        _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers)
+        _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
         raise
-    _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers)
+    _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
     if interrupted:
         return 130
     for s in sweeps:
