@@ -46,7 +46,7 @@ typedef struct {
     int robot_line, fmu_line;  /* where the experiment names them, or 0 */
     double period;         /* T, s */
     double comm_step;      /* s, a whole number of physics steps */
-    int comm_step_line, profile_line; /* where they were given, or 0 */
+    int comm_step_line, profile_line, period_line; /* where they were given, or 0 */
     int iterations;
     int horizontal_reward; /* 1: distance in the ground plane; 0: 3-D */
     cs_stop stop_on_fall;  /* which fall test ends the trial, if any */

@@ -10,8 +10,8 @@
 #ifndef CS_FALLS_H
 #define CS_FALLS_H
 
+#include <jansson.h>
 #include <stdint.h>
-#include <stdio.h>
 
 #include "cs_bus.h"
 #include "ph_world.h"
@@ -44,8 +44,8 @@ void cs_falls_init(cs_falls *f, const rb_model *m);
  * "fell", else 0. */
 int cs_falls_watch(cs_falls *f, const ph_world *w, int health, cs_bus *bus, int64_t now_us,
                    int log_tilt_fall);
-/* The summary.json members (lines of ",\n  \"key\": value"), counting an
- * episode still open at end_us. */
-void cs_falls_summary(const cs_falls *f, int64_t end_us, FILE *out);
+/* Adds the summary.json members to obj, counting an episode still open at
+ * end_us; -1 if out of memory. */
+int cs_falls_summary(const cs_falls *f, int64_t end_us, json_t *obj);
 
 #endif

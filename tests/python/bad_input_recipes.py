@@ -82,6 +82,7 @@ FMU_RECIPES = {
     "char-device": lambda p: _write(p, _entries(), [_special("resources/tty", 0o020644)]),
     "fifo": lambda p: _write(p, _entries(), [_special("resources/pipe", 0o010644)]),
     "duplicate-description": lambda p: _write(p, _entries(), [(zipfile.ZipInfo(DESCRIPTION), b"<x/>")]),
+    "dot-slash-description": lambda p: _write(p, _entries(), [(zipfile.ZipInfo("./" + DESCRIPTION), b"<x/>")]),
     "bomb": _bomb,
     "renamed-binary": lambda p: _write(p, _rename(BINARY, "binaries/linux64/other.so")),
     "extra-binary": lambda p: _write(p, _entries(), [(zipfile.ZipInfo("binaries/linux64/evil.so"), b"x")]),
@@ -197,6 +198,15 @@ def _after_end(raw, src):
     return _replace(src, k, late), {"event": k, "channel": src[k][2]}
 
 
+def _forever(raw, src):
+    """RUN_INFO of 10^7 iterations of 10^4 s in 10^-4 s steps and the last
+    event 10^9 s in: within the planned run, but never run (2 REWARDs)."""
+    info = _decoded(gaitlearn.run_info_t, iterations=10_000_000, period_s=1e4, comm_step_s=1e-4)
+    k = len(src) - 1
+    evs = [(n, t, c, info(d) if c == "RUN_INFO" else d) for n, t, c, d in src[:k]]
+    return pack(evs + [src[k][:1] + (10**15,) + src[k][2:]]), {}
+
+
 def _header(at: int, value: int):
     return lambda raw, src: (raw[:at] + struct.pack(">I", value) + raw[at + 4:], {})
 
@@ -219,6 +229,9 @@ LOG_RECIPES = {
     "run-info-zero-step": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, comm_step_s=0.0)),
     "run-info-nan-period": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, period_s=float("nan"))),
     "run-info-inf-step": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, comm_step_s=float("inf"))),
+    "run-info-forever": _forever,
+    "run-info-period-not-whole": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, period_s=7.01)),
+    "run-info-seed-out-of-range": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, seed=-1)),
     "run-info-huge-module-count": _change("RUN_INFO", _count(_names_count_at, 0x40000001)),
     "run-info-robot-tampered": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, robot_text="name: other\n")),
     "run-info-missing-fmu": _change("RUN_INFO", _decoded(gaitlearn.run_info_t, fmu="build/fmus/no-such.fmu")),
@@ -229,4 +242,46 @@ LOG_RECIPES = {
     "neighbour-unknown-module": _change("NEIGHBOUR", _decoded(gaitlearn.neighbour_msg_t, sender_module=-2)),
     "learner-unknown-module": _change("LEARNER", _decoded(gaitlearn.learner_state_t, module=99)),
     "learner-truncated": _change("LEARNER", lambda d: d[:-3]),
+}
+
+
+# ---- YAML past its bounds (sim_host/common/sh_yaml.h) -----------------------
+# Files too big to commit, written at test time; each must be refused in
+# well under a second and a few MB, before the document is built.
+
+
+def _nested(path: Path) -> None:
+    path.write_text("name: deep\nmodules: " + "[" * 100_000 + "\n")
+
+
+def _many_nodes(path: Path) -> None:
+    path.write_text("name: many\nmodules: [" + "1," * 250_000 + "1]\n")
+
+
+def _big_file(path: Path) -> None:
+    path.write_text("name: big\nmodules: [" + "1," * 10_000_000 + "1]\n")  # 20 MB of small scalars
+
+
+def _million_modules(path: Path) -> None:
+    with path.open("w") as f:
+        f.write("name: million\nmodules:\n")
+        f.writelines(f"  - {{name: m{i}, type: atron, pos: [{i}, 0, 0]}}\n" for i in range(1_000_000))
+
+
+def _fifo(path: Path) -> None:
+    import os
+    os.mkfifo(path)
+
+
+def _directory(path: Path) -> None:
+    path.mkdir()
+
+
+YAML_RECIPES = {
+    "nested-100000": _nested,
+    "nodes-250000": _many_nodes,
+    "scalars-20MB": _big_file,
+    "modules-1000000": _million_modules,
+    "fifo": _fifo,
+    "directory": _directory,
 }

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import hashlib
 import re
+import signal
 import subprocess
+import time
 import tomllib
 import zipfile
 from pathlib import Path
@@ -148,3 +150,71 @@ def test_fuzzer_findings_are_refused_cleanly(log):
     and under the sanitiser build no leak or overflow."""
     r = run("--replay", log)
     assert r.returncode == 1 and r.stderr.startswith(f"sim_host: error: {log}: "), r.stderr
+
+
+FAULT_FMU = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
+
+
+def fault_experiment(tmp_path: Path, case: dict) -> Path:
+    """The crawler on the fault-injection FMU, failing as the case says."""
+    robot = ROOT / "robots" / "atron-crawler.yaml"
+    if case.get("rename_module"):
+        text = robot.read_text().replace("x4", case["rename_module"])
+        robot = tmp_path / "robot.yaml"
+        robot.write_text(text)
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(f"robot: {robot}\nfmu: {FAULT_FMU}\niterations: 4\nposes_every: 0\n"
+                   f"controller: {{fail_module: 3, fail_at: 10, fail_kind: {case.get('fail_kind', 0)}}}\n")
+    return exp
+
+
+@pytest.mark.parametrize("case", MANIFEST["fmu_fault"], ids=lambda c: c["name"])
+def test_fmu_fault(tmp_path, case):
+    """An FMU that crashes, hangs or calls exit ends the run with its own
+    message and exit code, never passes for a finished run, and leaves the
+    log as run.lcmlog.part; a signal is honoured while a call hangs."""
+    out = tmp_path / "out"
+    cmd = [str(SIM_HOST), "--experiment", str(fault_experiment(tmp_path, case)), "--out", str(out), "--quiet",
+           *case.get("args", [])]
+    p = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if case.get("signal"):
+        time.sleep(2.0)  # inside the hanging fmi2DoStep by then (t = 10 s is reached in well under 1 s)
+        p.send_signal(getattr(signal, case["signal"]))
+    stdout, stderr = p.communicate(timeout=60)
+    lines = stderr.strip().splitlines()
+    want = "sim_host: " + expected(case, fmu=FAULT_FMU, out=out)
+    if "ERROR: AddressSanitizer: SEGV" in stderr:
+        # The sanitiser build: after sim_host's line, ASan's own handler
+        # takes the fault (the crash handler passes it on) and exits 1.
+        assert p.returncode == 1 and want in lines, stderr
+    else:
+        assert p.returncode == case["exit"], stderr
+        assert lines[-1] == want
+    assert sorted(x.name for x in out.iterdir()) == ["run.lcmlog.part"]
+
+
+@pytest.mark.parametrize("case", MANIFEST["yaml"], ids=lambda c: c["recipe"])
+def test_yaml_bounds(tmp_path, case):
+    """Past the YAML layer's bounds (depth, nodes, size) or not a file: refused
+    while parsing, fast and in little memory, by --check and by a run."""
+    robot = tmp_path / f"{case['recipe']}.yaml"
+    recipes.YAML_RECIPES[case["recipe"]](robot)
+    msg = f"sim_host: error: {expected(case, file=robot)}"
+    t0 = time.monotonic()
+    r = subprocess.run(["/usr/bin/time", "-f", "maxrss_kb %M", str(SIM_HOST), "--check", str(robot)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    took = time.monotonic() - t0
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 1 and lines[0] == msg, r.stderr
+    rss_kb = int(lines[-1].split()[-1])
+    assert took < 5 and rss_kb < 200_000, (took, rss_kb)
+    r2, out = cosim(tmp_path, robot, "build/fmus/atron_basic.fmu")
+    assert_refused(r2, case, msg, out)
+
+
+@pytest.mark.parametrize("case", MANIFEST["log_file"], ids=lambda c: c["recipe"])
+def test_log_that_is_no_file(tmp_path, case):
+    log = tmp_path / "run.lcmlog"
+    recipes.YAML_RECIPES[case["recipe"]](log)
+    r = run("--replay", log, timeout=30)
+    assert_refused(r, case, f"sim_host: error: {expected(case, file=log)}")

@@ -35,28 +35,41 @@ def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: li
     write_json_atomic(path, sessions)
 
 
-def cmd_run(args) -> int:
-    root = sp.results_root()
-    sweeps = [sp.load(n, args.quick) for n in args.sweeps]
-    before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True)) for s in sweeps}
-    reference = reference_record()  # this machine's speed, measured once per session
-    t0 = time.monotonic()
-    try:
-        groups, interrupted = runner.run(sweeps, root, args.workers, not args.no_logs), False
-    except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
-        groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
-    elapsed = time.monotonic() - t0
+def _log_sessions(sweeps, groups, before, root: Path, elapsed: float, workers, reference: dict) -> None:
     for s in sweeps:
         n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
         if n_new:
-            _log_session(root / s.tag, elapsed, args.workers or "all cores", n_new, [x.tag for x in sweeps],
+            _log_session(root / s.tag, elapsed, workers or "all cores", n_new, [x.tag for x in sweeps],
                          reference)
+
+
+def cmd_run(args) -> int:
+    root = sp.results_root()
+    sweeps = [sp.load(n, args.quick) for n in args.sweeps]
+    # As the run counts them: with --rerun-failed, failed trials are not done.
+    before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
+              for s in sweeps}
+    reference = reference_record()  # this machine's speed, measured once per session
+    t0 = time.monotonic()
+    try:
+        groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
+                            trial_timeout=args.trial_timeout)
+        interrupted = False
+    except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
+        groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
+    except (TrialError, OSError):  # the sweep ends: the trials it finished still get their session
+        groups = [g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)]
+        _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
+        raise
+    _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
     if interrupted:
         return 130
     for s in sweeps:
         res = finish(s, [g for g in groups if g.sweep is s], root)
         state = "complete" if res["complete"] else "PARTIAL"
-        print(f"{s.tag}: {state}, {res['trials_done']} trials -> {root / s.tag}/results.json")
+        n_failed = sum(len(g["failed_trials"]) for g in res["groups"])
+        failed = f" ({n_failed} failed)" if n_failed else ""
+        print(f"{s.tag}: {state}, {res['trials_done']} trials{failed} -> {root / s.tag}/results.json")
     print(f"report: {report.write(root, args.quick)}")
     return 0
 
@@ -76,6 +89,15 @@ def cmd_snapshot(args) -> int:
     from .compare import snapshot
     print(f"snapshot: {snapshot(sp.results_root(), args.source)}")
     return 0
+def seconds(text: str) -> float:
+    """argparse type of --trial-timeout: seconds > 0."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = 0.0
+    if not 0 < x < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds > 0 (fix: e.g. 600)")
+    return x
 
 
 def whole_number(text: str) -> int:
@@ -97,6 +119,10 @@ def main(argv=None) -> int:
     r.add_argument("--quick", action="store_true", help="QUICK: reduced trials and durations")
     r.add_argument("--workers", type=whole_number, help="LocalCluster workers (default: all cores)")
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
+    r.add_argument("--rerun-failed", action="store_true",
+                   help="run the trials recorded as crashed or timed_out again")
+    r.add_argument("--trial-timeout", type=seconds, metavar="S",
+                   help="wall-time limit of every trial (default: from its expected cost, runner.wall_limit)")
     p = sub.add_parser("report", help="results, figures and report from the trials on disk")
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
@@ -112,6 +138,10 @@ def main(argv=None) -> int:
         return {"run": cmd_run, "report": cmd_report, "snapshot": cmd_snapshot}[args.cmd](args)
     except (sp.SpecError, TrialError) as exc:
         print(f"sweep: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:  # a full disk while results, figures or the report are written
+        print(f"sweep: cannot write {exc.filename or 'the results'}: {exc.strerror or exc} (fix: free "
+              "disk space, then `python -m sweep report` rebuilds them from the trials on disk)", file=sys.stderr)
         return 1
 
 

@@ -46,7 +46,9 @@ def window_of(n_iter: int) -> int:
     return max(1, math.ceil(n_iter / 100))
 
 
-def final_velocity(v: list[float]) -> float:
+def final_velocity(v: list[float]) -> float | None:
+    if not v:  # a failed trial (crashed, timed out) has no velocity
+        return None
     n = max(1, len(v) // 10)
     return float(np.mean(v[-n:])) * 100
 
@@ -119,6 +121,8 @@ def group_result(g, n_iter: int) -> dict:
         "complete": complete, "trials_done": len(records),
         "trials_wanted": g.cond.until_completed or g.cond.trials, "dynamic": g.dynamic,
         "trials": [_trial_row(r) for r in records],
+        "failed_trials": [{"trial": r["trial"], "outcome": r["outcome"], "reason": r["failure"]["reason"]}
+                          for r in records if "failure" in r],
         "final_velocity_cms": {"mean": mean, "std": std, "n": len(fin)},
         "period_s": period,
         "final_distance_cm_per_iteration": _per_iteration({"mean": mean, "std": std, "n": len(fin)}, period),
@@ -140,6 +144,8 @@ def _per_iteration(ms: dict, period: float | None) -> dict:
 def _legs(records: list[dict]) -> dict:
     per = []
     for r in records:
+        if "legs" not in r:  # a failed trial
+            continue
         c = np.maximum(r["legs"]["forward"], r["legs"]["backward"])
         k = converged_at(c)
         hours = r["iterations"] * r["period_s"] / 3600
