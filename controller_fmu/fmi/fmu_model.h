@@ -69,6 +69,10 @@ typedef struct {
      * returns 0, or -1 with the reason in msg.  Every variable of the
      * table has been checked against its range before. */
     int (*validate)(const void *data, char *msg, size_t len);
+    /* Optional (NULL for the controllers): told the instance name at the
+     * start of fmi2Instantiate, before anything is allocated; the fault
+     * injector (tests/fmus) uses it to hang there on purpose. */
+    void (*instantiating)(const char *instance_name);
 } fmu_model;
 
 /* Each FMU defines exactly one model (a constant, not mutable state). */

@@ -1,16 +1,19 @@
 /* cs_cli: argument parsing, signals and printing for the co-simulation. */
 #include "cs_cli.h"
 
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cs_replay.h"
 #include "fi_fmu.h"
 #include "cs_run.h"
+#include "cs_watchdog.h"
 #include "sh_cli.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
@@ -57,7 +60,7 @@ static void print_iteration(void *ctx, int iteration, double sim_s, double veloc
 typedef struct {
     const char *experiment, *robot, *fmu, *out;
     long seed, iterations;
-    double duration, poses_every; /* poses_every < 0: the experiment's */
+    double duration, poses_every, fmu_timeout; /* poses_every < 0: the experiment's */
     int quiet, overwrite;
 } run_args;
 
@@ -72,8 +75,26 @@ static const sh_cli_opt run_opts[] = {
     {"poses-every", 'p', "a number of seconds >= 0", "1"},
     {"overwrite", 'w', NULL, NULL},
     {"quiet", 'q', NULL, NULL},
+    {"fmu-timeout", 'T', "seconds in (0, 86400]", "60"},
     {NULL, 0, NULL, NULL},
 };
+
+/* --fmu-timeout: how long one FMU call may take before the run is ended. */
+static int take_timeout(const char *v, double *out)
+{
+    return sh_cli_double(v, out) || !(*out > 0 && *out <= CS_FMU_TIMEOUT_MAX) ? -1 : 0;
+}
+
+/* The watchdog of every FMU call (cs_watchdog.h), for the run or replay. */
+static int start_watchdog(double timeout_s, const char *fmu)
+{
+    cs_watchdog_opts w = {timeout_s, &interrupted, fmu, NULL, NULL, NULL};
+    if (cs_watchdog_start(&w) == 0)
+        return 0;
+    fprintf(stderr, "sim_host: error: cannot start the FMU watchdog thread (fix: raise the "
+            "process or thread limit)\n");
+    return 1;
+}
 
 static int run_take(void *ctx, int id, const char *v)
 {
@@ -88,6 +109,7 @@ static int run_take(void *ctx, int id, const char *v)
     case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
     case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
     case 'p': return sh_cli_double(v, &a->poses_every) || a->poses_every < 0 || a->poses_every > 1e4 ? -1 : 0;
+    case 'T': return take_timeout(v, &a->fmu_timeout);
     default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
     }
     return 0;
@@ -98,6 +120,11 @@ static int run_take(void *ctx, int id, const char *v)
 static int duration_iterations(const run_args *a, cs_experiment *e)
 {
     double n = a->duration / e->period;
+    if (n > 10000000.0) {
+        sh_cli_bad("--duration %g: %g iterations of %g s, more than 10000000 (fix: "
+                   "a shorter duration)", a->duration, n, e->period);
+        return -1;
+    }
     long whole = lround(n);
     if (whole >= 1 && fabs(n - (double)whole) <= 1e-9 * n) {
         e->iterations = (int)whole;
@@ -178,7 +205,8 @@ static int run_report(const cs_result *r, const run_args *a)
 
 int cs_cli_run(int argc, char **argv)
 {
-    run_args a = {.out = "runs/latest", .seed = 1, .poses_every = -1};
+    run_args a = {.out = "runs/latest", .seed = 1, .poses_every = -1,
+                  .fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
     cs_experiment e;
     int rc = run_setup(argc, argv, &a, &e);
     if (rc != SH_CLI_GO)
@@ -197,7 +225,11 @@ int cs_cli_run(int argc, char **argv)
         printf("sim_host: %s on %s, %d iterations of %.3g s, seed %ld -> %s/\n", e.fmu, e.robot,
                e.iterations, e.period, a.seed, a.out);
     fflush(stdout);
-    if (cs_run(&o, &r, &err)) {
+    if (start_watchdog(a.fmu_timeout, e.fmu))
+        return 1;
+    rc = cs_run(&o, &r, &err);
+    cs_watchdog_stop();
+    if (rc) {
         fprintf(stderr, "%ssim_host: error: %s\n", o.progress ? "\n" : "", err.msg);
         return 1;
     }
@@ -219,13 +251,21 @@ static const sh_cli_opt replay_opts[] = {
     {"fmu", 'f', "an FMU", EXAMPLE_FMU},
     {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
     {"set", 's', "NAME=NUMBER", "alpha=0.2"},
+    {"fmu-timeout", 'T', "seconds in (0, 86400]", "60"},
     {NULL, 0, NULL, NULL},
 };
 
+typedef struct {
+    cs_replay_opts o;
+    double fmu_timeout;
+} replay_args;
+
 static int replay_take(void *ctx, int id, const char *v)
 {
-    cs_replay_opts *o = ctx;
+    replay_args *a = ctx;
+    cs_replay_opts *o = &a->o;
     switch (id) {
+    case 'T': return take_timeout(v, &a->fmu_timeout);
     case 'l': o->log = v; break;
     case 'f': o->fmu = v; break;
     case 'e': o->experiment = v; break;
@@ -240,13 +280,18 @@ static int replay_take(void *ctx, int id, const char *v)
 
 int cs_cli_replay(int argc, char **argv)
 {
-    cs_replay_opts o = {0};
-    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &o, 0);
+    replay_args a = {.fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
+    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &a, 0);
     if (rc != SH_CLI_GO)
         return rc;
+    const cs_replay_opts o = a.o;
     cs_replay_result r;
     sh_err err = {0};
-    if (cs_replay(&o, &r, &err)) {
+    if (start_watchdog(a.fmu_timeout, o.fmu ? o.fmu : "the log's FMU"))
+        return 1;
+    rc = cs_replay(&o, &r, &err);
+    cs_watchdog_stop();
+    if (rc) {
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
@@ -263,23 +308,66 @@ int cs_cli_replay(int argc, char **argv)
     return 0;
 }
 
+/* In the child: the loader's every check and the load itself (extraction,
+ * dlopen: the binary's constructors run, symbols), under the watchdog. */
+static int check_one_fmu(const char *path)
+{
+    if (start_watchdog(CS_FMU_TIMEOUT_DEFAULT, path))
+        return 1;
+    sh_err err = {0};
+    cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
+    fi_fmu *f = fi_fmu_open(path, &err);
+    cs_watchdog_leave();
+    if (!f) {
+        cs_watchdog_stop();
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
+        return 1;
+    }
+    printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked and loaded in a child "
+           "process)\n", path, fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
+    cs_watchdog_enter("unloading the binary (dlclose)", NULL, -1);
+    fi_fmu_close(f);
+    cs_watchdog_leave();
+    cs_watchdog_stop();
+    return 0;
+}
+
+/* A binary's constructor runs when it is loaded: in a child process, so
+ * whatever it does (crash, hang, exit) is reported and ends nothing else. */
+static int check_in_child(const char *path)
+{
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "sim_host: error: %s: cannot start a process to check it (fix: raise the "
+                "process limit)\n", path);
+        return 1;
+    }
+    if (pid == 0) {
+        int rc = check_one_fmu(path);
+        fflush(stdout);
+        fflush(stderr);
+        _exit(rc);
+    }
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return 1;
+    if (WIFEXITED(status))
+        return WEXITSTATUS(status) != 0; /* the child said why */
+    fprintf(stderr, "sim_host: error: %s: the binary killed the process that loaded it (%s) (fix: "
+            "correct the FMU)\n", path, strsignal(WTERMSIG(status)));
+    return 1;
+}
+
 int cs_cli_check_fmu(int argc, char **argv)
 {
     int rc = sh_cli_files(argc, argv, "check-fmu", "FMU", EXAMPLE_FMU);
     if (rc != SH_CLI_GO)
         return rc;
     int bad = 0;
-    for (int i = optind; i < argc; i++) {
-        sh_err err = {0};
-        fi_fmu *f = fi_fmu_inspect(argv[i], &err);
-        if (!f) {
-            fprintf(stderr, "sim_host: error: %s\n", err.msg);
-            bad = 1;
-            continue;
-        }
-        printf("ok: %s: modelIdentifier %s, GUID %s, %zu variables (checked, not loaded)\n",
-               argv[i], fi_fmu_identifier(f), fi_fmu_guid(f), fi_fmu_var_count(f));
-        fi_fmu_close(f);
-    }
+    for (int i = optind; i < argc; i++)
+        bad |= check_in_child(argv[i]);
     return bad;
 }

@@ -245,6 +245,8 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
     e->iterations = iterations;
     yaml_node_t *n = sh_yaml_get(y, root, "comm_step");
     e->comm_step_line = n ? sh_yaml_line(n) : 0;
+    n = sh_yaml_get(y, root, "period");
+    e->period_line = n ? sh_yaml_line(n) : 0;
     n = sh_yaml_get(y, root, "profile");
     e->profile_line = n ? sh_yaml_line(n) : 0;
     n = sh_yaml_get(y, root, "stop_on_fall");
@@ -286,6 +288,9 @@ int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
 int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err)
 {
     cs_experiment_defaults(e);
+    if (strlen(file) >= sizeof e->file)
+        return sh_err_set(err, file, 0, "the path has %zu characters, more than %zu (fix: give a "
+                          "shorter path)", strlen(file), sizeof e->file - 1);
     snprintf(e->file, sizeof e->file, "%s", file);
     sh_yaml y;
     if (text ? sh_yaml_load_text(&y, e->file, text, err) : sh_yaml_load(&y, e->file, err))

@@ -2,6 +2,7 @@
 #include "cs_falls.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <string.h>
 
 #include "gaitlearn_event_t.h"
@@ -102,32 +103,28 @@ int cs_falls_watch(cs_falls *f, const ph_world *w, int health, cs_bus *bus, int6
     return watch_authors(f, w, bus, now_us);
 }
 
-static void json_time(FILE *out, const char *key, int64_t us)
+static json_t *json_time(int64_t us)
 {
-    if (us < 0)
-        fprintf(out, ",\n  \"%s\": null", key);
-    else
-        fprintf(out, ",\n  \"%s\": %.6f", key, us * 1e-6);
+    return us < 0 ? json_null() : json_real(us * 1e-6);
 }
 
-void cs_falls_summary(const cs_falls *f, int64_t end_us, FILE *out)
+int cs_falls_summary(const cs_falls *f, int64_t end_us, json_t *obj)
 {
     static const char *const kinds[] = {"none", "below_m", "bank_above_deg"};
     double v = f->rule.kind == RB_FALL_BANK_ABOVE ? f->rule.value * 180 / SH_PI : f->rule.value;
-    fprintf(out, ",\n  \"authors_fall_test\": {\"kind\": \"%s\"", kinds[f->rule.kind]);
-    if (f->rule.kind != RB_FALL_NONE)
-        fprintf(out, ", \"module\": \"%s\", \"value\": %.9g, \"every_s\": %.9g, \"more_than\": %d",
-                f->module, v, f->rule.every, f->rule.more_than);
-    fprintf(out, "}");
-    if (f->rule.kind == RB_FALL_NONE)
-        fprintf(out, ",\n  \"authors_fall_count\": null,\n  \"authors_fell\": null");
-    else
-        fprintf(out, ",\n  \"authors_fall_count\": %d,\n  \"authors_fell\": %s", f->count,
-                f->fell_us >= 0 ? "true" : "false");
-    json_time(out, "authors_fell_at_s", f->fell_us);
-    json_time(out, "tilt_fell_at_s", f->tilt_fell_us);
+    bool none = f->rule.kind == RB_FALL_NONE;
+    json_t *test = none ? json_pack("{s:s}", "kind", kinds[f->rule.kind])
+                        : json_pack("{s:s, s:s, s:f, s:f, s:i}", "kind", kinds[f->rule.kind],
+                                    "module", f->module, "value", v, "every_s", f->rule.every,
+                                    "more_than", f->rule.more_than);
     int64_t open = f->upside ? end_us - f->upside_from_us : 0;
-    fprintf(out, ",\n  \"upside_down_s\": %.6f,\n  \"upside_down_episodes\": %d,\n"
-            "  \"max_up_tilt_deg\": %.3f", (f->upside_us + open) * 1e-6, f->episodes,
-            f->max_tilt * 180 / SH_PI);
+    int rc = json_object_set_new(obj, "authors_fall_test", test);
+    rc |= json_object_set_new(obj, "authors_fall_count", none ? json_null() : json_integer(f->count));
+    rc |= json_object_set_new(obj, "authors_fell", none ? json_null() : json_boolean(f->fell_us >= 0));
+    rc |= json_object_set_new(obj, "authors_fell_at_s", json_time(f->fell_us));
+    rc |= json_object_set_new(obj, "tilt_fell_at_s", json_time(f->tilt_fell_us));
+    rc |= json_object_set_new(obj, "upside_down_s", json_real((f->upside_us + open) * 1e-6));
+    rc |= json_object_set_new(obj, "upside_down_episodes", json_integer(f->episodes));
+    rc |= json_object_set_new(obj, "max_up_tilt_deg", json_real(f->max_tilt * 180 / SH_PI));
+    return rc ? -1 : 0;
 }

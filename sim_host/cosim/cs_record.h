@@ -12,7 +12,7 @@
 #define CS_RECORD_MAX_TEXT (4 << 20) /* bytes of a robot or experiment file */
 
 typedef struct {
-    char path[512];             /* as a log names it */
+    char path[4096];            /* as a log names it */
     char sha256[CS_SHA256_HEX];
     char *text;                 /* the file's bytes and a NUL; owned */
     size_t len;

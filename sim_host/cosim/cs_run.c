@@ -1,13 +1,18 @@
 /* cs_run: the co-simulation loop of one trial. */
 #include "cs_run.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+#include <jansson.h>
 
 #include "cs_bus.h"
 #include "cs_controller.h"
@@ -15,6 +20,7 @@
 #include "cs_geometry.h"
 #include "cs_path.h"
 #include "cs_record.h"
+#include "cs_watchdog.h"
 #include "fi_fmu.h"
 #include "gaitlearn_event_t.h"
 #include "ph_profile.h"
@@ -52,9 +58,11 @@ typedef struct {
     int64_t now_us;        /* the end of the last communication step */
     cs_falls falls;
     int substeps;
-    char log_path[600], summary_path[600];
+    char log_path[CS_PATH_MAX + 32], summary_path[CS_PATH_MAX + 32]; /* out_dir + a file name */
+    int lock_fd;                /* the output folder, flock()ed; valid when locked */
+    bool locked;
     cs_file_record robot_rec, exp_rec;  /* what the log records of the inputs */
-    char fmu_rec[512], fmu_sha256[CS_SHA256_HEX];
+    char fmu_rec[4096], fmu_sha256[CS_SHA256_HEX];
 } run;
 
 const char *cs_outcome_name(cs_outcome o)
@@ -102,7 +110,7 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
 /* mkdir -p: creates the folder and any missing parents. */
 static int make_dirs(const char *path)
 {
-    char p[600];
+    char p[CS_PATH_MAX + 1];
     if (snprintf(p, sizeof p, "%s", path) >= (int)sizeof p)
         return -1;
     for (char *c = p + 1; *c; c++) {
@@ -151,6 +159,32 @@ static int load_sequence(run *r, int k, sh_err *err)
     return rc_sequence_load(ev->sequence, r->model, r->seqs[k], err);
 }
 
+/* Events apply at the boundary that starts their iteration, 1 to N (N:
+ * once the last iteration is over); at 0 or after N one would silently
+ * never apply.  Checked here, where N includes --iterations/--duration. */
+static int check_event_iteration(const cs_experiment *e, const cs_event *ev, sh_err *err)
+{
+    if (ev->iteration >= 1 && ev->iteration <= e->iterations)
+        return 0;
+    return sh_err_set(err, e->file, ev->line, "event at iteration %d is never applied: the run has "
+                      "iterations 1 to %d, and an event applies at the start of its iteration "
+                      "(fix: use an iteration from 1 to %d, or run more iterations)",
+                      ev->iteration, e->iterations, e->iterations);
+}
+
+/* The reward is the distance of one period divided by the period: the
+ * period must hold a whole number of communication steps, or a boundary
+ * falls between steps and the distance is of a different time. */
+static int check_period(const cs_experiment *e, sh_err *err)
+{
+    double steps = e->period / e->comm_step;
+    if (steps >= 1 - 1e-9 && fabs(steps - round(steps)) <= 1e-6 * steps)
+        return 0;
+    return sh_err_set(err, e->file, e->period_line, "period %g s is not a whole number of "
+                      "communication steps of %g s (fix: a multiple of comm_step, e.g. %g)",
+                      e->period, e->comm_step, e->comm_step * fmax(1, round(steps)));
+}
+
 /* Events name modules and connectors of the robot: check them before the
  * run, so a typo fails at once with its line, not hours later. */
 static int check_events(run *r, sh_err *err)
@@ -158,6 +192,8 @@ static int check_events(run *r, sh_err *err)
     const cs_experiment *e = r->exp;
     for (int k = 0; k < e->n_events; k++) {
         const cs_event *ev = &e->events[k];
+        if (check_event_iteration(e, ev, err))
+            return -1;
         if (ev->kind == CS_EV_RECONFIGURE || ev->kind == CS_EV_SEQUENCE) {
             if (ev->kind == CS_EV_RECONFIGURE ? load_target(r, k, err) : load_sequence(r, k, err))
                 return -1;
@@ -184,11 +220,27 @@ static int check_events(run *r, sh_err *err)
     return 0;
 }
 
+/* One run at a time per folder: two runs into one --out would interleave
+ * their files (one's summary beside the other's log).  The lock goes with
+ * the process, however it ends. */
+static int lock_folder(run *r, const char *dir, sh_err *err)
+{
+    r->lock_fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (r->lock_fd < 0)
+        return sh_err_set(err, dir, 0, "cannot open the output folder: %s (fix: choose a "
+                          "readable --out)", strerror(errno));
+    r->locked = true;
+    if (flock(r->lock_fd, LOCK_EX | LOCK_NB) != 0)
+        return sh_err_set(err, dir, 0, "another sim_host is running into this folder (fix: wait "
+                          "for it to end, or choose another --out)");
+    return 0;
+}
+
 /* An earlier run's results in the output folder are kept unless the user
  * asked to replace them: a second run must not silently lose the first. */
 static int earlier_results(const run *r, const cs_opts *o, sh_err *err)
 {
-    char part[620];
+    char part[CS_PATH_MAX + 64];
     snprintf(part, sizeof part, "%s.part", r->log_path);
     const char *found = access(r->summary_path, F_OK) == 0 ? "summary.json"
                         : access(r->log_path, F_OK) == 0 ? "run.lcmlog"
@@ -229,9 +281,30 @@ static void log_run_info(run *r, uint64_t seed)
     cs_bus_run_info(r->bus, &m);
 }
 
+/* A string the summary cannot hold (jansson takes UTF-8 only) is refused
+ * before the run, not after it. */
+static int summary_strings_ok(const run *r, sh_err *err)
+{
+    const char *s[] = {r->exp->robot, r->exp->fmu, r->exp->file, fi_fmu_guid(r->fmu)};
+    const char *what[] = {"the robot path", "the FMU path", "the experiment path", "the FMU's GUID"};
+    for (int i = 0; i < 4; i++) {
+        json_t *j = json_string(s[i]);
+        if (!j)
+            return sh_err_set(err, r->exp->file, 0, "%s is not valid UTF-8, so summary.json "
+                              "cannot hold it (fix: rename the file, or correct the FMU)", what[i]);
+        json_decref(j);
+    }
+    return 0;
+}
+
 static int setup(run *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
+    /* Every file name below is the folder plus a short name: a bounded
+     * folder means no path is ever cut short. */
+    if (strlen(o->out_dir) > CS_PATH_MAX)
+        return sh_err_set(err, "--out", 0, "the folder's path has %zu characters, more than %d "
+                          "(fix: give a shorter --out)", strlen(o->out_dir), CS_PATH_MAX);
     if (rb_model_load(e->robot, &r->model, err))
         return cs_experiment_blame(e, e->robot_line, e->robot, "the robot file it names", err);
     r->n = r->model->n_mod;
@@ -244,10 +317,15 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
         return sh_err_set(err, e->file, e->comm_step_line, "comm_step %g s is not a whole number of "
                           "physics steps of %g s (profile %s) (fix: a multiple of %g s, e.g. 0.05)",
                           e->comm_step, r->profile->dt, r->profile->name, r->profile->dt);
+    if (check_period(e, err))
+        return -1;
     r->h_us = llround(e->comm_step * 1e6);
-    if (!(r->fmu = fi_fmu_open(e->fmu, err)))
+    cs_watchdog_enter("loading the binary (dlopen)", NULL, -1);
+    r->fmu = fi_fmu_open(e->fmu, err);
+    cs_watchdog_leave();
+    if (!r->fmu)
         return cs_experiment_blame(e, e->fmu_line, e->fmu, "the FMU it names", err);
-    if (record_inputs(r, err))
+    if (summary_strings_ok(r, err) || record_inputs(r, err))
         return -1;
     r->faulted = calloc((size_t)r->n, sizeof *r->faulted);
     r->fault_angle = calloc((size_t)r->n, sizeof *r->fault_angle);
@@ -267,7 +345,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
                           "writable --out)");
     snprintf(r->log_path, sizeof r->log_path, "%s/run.lcmlog", o->out_dir);
     snprintf(r->summary_path, sizeof r->summary_path, "%s/summary.json", o->out_dir);
-    if (earlier_results(r, o, err))
+    if (lock_folder(r, o->out_dir, err) || earlier_results(r, o, err))
         return -1;
     /* Stale results of an earlier run must not pass for this one's. */
     unlink(r->log_path);
@@ -276,6 +354,7 @@ static int setup(run *r, const cs_opts *o, sh_err *err)
         return -1;
     if (!(r->bus = cs_bus_create(r->n, &e->links, o->seed, r->log_path, err)))
         return -1;
+    cs_watchdog_set_log(cs_bus_log_part(r->bus), cs_bus_flush_log, r->bus);
     return open_controllers(r, o->seed, err);
 }
 
@@ -306,6 +385,8 @@ static void teardown(run *r)
     free(r->latch);
     free(r->n_parts);
     free(r->n_joints);
+    if (r->locked)
+        close(r->lock_fd); /* releases the folder's lock */
 }
 
 /* ---- one communication step ------------------------------------------------ */
@@ -385,14 +466,18 @@ static void take_outputs(run *r, int i, int64_t now)
 }
 
 /* fmi2Discard (the step was not done) fails the module like an error: the
- * host cannot retry a controller's step with a shorter one. */
-static const char *step_failure(fmi2Status st)
+ * host cannot retry a controller's step with a shorter one.  A value that
+ * is no fmi2Status at all is named as such. */
+static const char *step_failure(fmi2Status st, char *buf, size_t n)
 {
     switch (st) {
     case fmi2Discard: return "fmi2DoStep returned fmi2Discard";
     case fmi2Error: return "fmi2DoStep returned fmi2Error";
     case fmi2Fatal: return "fmi2DoStep returned fmi2Fatal";
-    default: return "fmi2DoStep returned fmi2Pending";
+    case fmi2Pending: return "fmi2DoStep returned fmi2Pending";
+    default:
+        snprintf(buf, n, "fmi2DoStep returned %d, which is not an fmi2Status", (int)st);
+        return buf;
     }
 }
 
@@ -403,8 +488,9 @@ static void step_controllers(run *r, int64_t now, double t, double h)
         if (r->ctl[i].failed)
             continue;
         fmi2Status st = cs_controller_step(&r->ctl[i], t, h);
-        if (st > fmi2Warning)
-            fail_module(r, i, now, step_failure(st), true);
+        char why[64];
+        if (st != fmi2OK && st != fmi2Warning)
+            fail_module(r, i, now, step_failure(st, why, sizeof why), true);
         else
             take_outputs(r, i, now);
     }
@@ -643,14 +729,18 @@ static double mean(const double *v, int from, int to)
 
 /* How each reconfiguration sequence ended: done, failed, or still running
  * when the run ended. */
-static void write_reconfs(FILE *f, const run *r)
+static json_t *reconfs_json(const run *r)
 {
     static const char *const ends[] = {"running", "running", "done", "failed"};
-    fprintf(f, "  \"reconfigurations\": [");
-    for (int i = 0; i < r->n_reconf; i++)
-        fprintf(f, "%s{\"iteration\": %d, \"outcome\": \"%s\", \"duration_s\": %.3f}", i ? ", " : "",
-                r->reconfs[i].iteration, ends[r->reconfs[i].end], r->reconfs[i].duration_s);
-    fprintf(f, "],\n");
+    json_t *a = json_array();
+    for (int i = 0; a && i < r->n_reconf; i++)
+        if (json_array_append_new(a, json_pack("{s:i, s:s, s:f}", "iteration", r->reconfs[i].iteration,
+                                               "outcome", ends[r->reconfs[i].end], "duration_s",
+                                               r->reconfs[i].duration_s))) {
+            json_decref(a);
+            return NULL;
+        }
+    return a;
 }
 
 static const char *stop_name(cs_stop s)
@@ -658,29 +748,47 @@ static const char *stop_name(cs_stop s)
     return s == CS_STOP_TILT ? "true" : s == CS_STOP_AUTHORS ? "authors" : "false";
 }
 
+/* summary.json through jansson, so any path or GUID is escaped. */
+static json_t *summary_json(const run *r, const cs_opts *o, const cs_result *res)
+{
+    json_t *v = json_array();
+    for (int i = 0; v && i < res->iterations; i++)
+        json_array_append_new(v, json_real(r->velocity[i]));
+    json_t *j = json_pack("{s:s, s:s, s:s, s:s, s:I, s:s, s:f, s:f, s:s, s:i, s:i, s:i, s:s}",
+                          "robot", r->robot_rec.path, "fmu", r->fmu_rec,
+                          "guid", fi_fmu_guid(r->fmu), "experiment", r->exp_rec.path,
+                          "seed", (json_int_t)o->seed, "profile", r->profile->name,
+                          "period_s", r->exp->period, "comm_step_s", r->exp->comm_step,
+                          "outcome", cs_outcome_name(res->outcome), "iterations", res->iterations,
+                          "failed_modules", res->failed_modules,
+                          "physics_glitches", res->physics_glitches,
+                          "stop_on_fall", stop_name(r->exp->stop_on_fall));
+    if (!j || !v || cs_falls_summary(&r->falls, r->now_us, j)) {
+        json_decref(j);
+        json_decref(v);
+        return NULL;
+    }
+    if (json_object_set_new(j, "reconfigurations", reconfs_json(r)) ||
+        json_object_set_new(j, "velocity_mps", v)) {
+        json_decref(j);
+        return NULL;
+    }
+    return j;
+}
+
 static int write_summary(const run *r, const cs_opts *o, const cs_result *res, sh_err *err)
 {
-    char part[620];
+    char part[CS_PATH_MAX + 64];
     snprintf(part, sizeof part, "%s.part", r->summary_path);
-    FILE *f = fopen(part, "w");
-    if (!f)
+    json_t *j = summary_json(r, o, res);
+    FILE *f = j ? fopen(part, "w") : NULL;
+    if (!f) {
+        json_decref(j);
         return sh_err_set(err, r->summary_path, 0, "cannot write the summary");
-    fprintf(f, "{\n  \"robot\": \"%s\",\n  \"fmu\": \"%s\",\n  \"guid\": \"%s\",\n", r->robot_rec.path,
-            r->fmu_rec, fi_fmu_guid(r->fmu));
-    fprintf(f, "  \"experiment\": \"%s\",\n  \"seed\": %llu,\n  \"profile\": \"%s\",\n",
-            r->exp_rec.path, (unsigned long long)o->seed, r->profile->name);
-    fprintf(f, "  \"period_s\": %.17g,\n  \"comm_step_s\": %.17g,\n  \"outcome\": \"%s\",\n",
-            r->exp->period, r->exp->comm_step, cs_outcome_name(res->outcome));
-    fprintf(f, "  \"iterations\": %d,\n  \"failed_modules\": %d,\n  \"physics_glitches\": %d,\n",
-            res->iterations, res->failed_modules, res->physics_glitches);
-    write_reconfs(f, r);
-    fprintf(f, "  \"stop_on_fall\": \"%s\"", stop_name(r->exp->stop_on_fall));
-    cs_falls_summary(&r->falls, r->now_us, f);
-    fprintf(f, ",\n  \"velocity_mps\": [");
-    for (int i = 0; i < res->iterations; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", r->velocity[i]);
-    fprintf(f, "]\n}\n");
-    bool ok = fflush(f) == 0 && !ferror(f);
+    }
+    bool ok = json_dumpf(j, f, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) == 0 && fputc('\n', f) != EOF;
+    json_decref(j);
+    ok = fflush(f) == 0 && !ferror(f) && ok;
     ok = fclose(f) == 0 && ok;
     if (!ok || rename(part, r->summary_path) != 0) {
         unlink(part);
@@ -824,6 +932,7 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
                                     &bus_err);
         if (bus_rc)
             fate = CS_LOG_PARTIAL;
+        cs_watchdog_set_log(NULL, NULL, NULL);
         if (cs_bus_finish(r.bus, fate, bus_rc ? NULL : &bus_err) || bus_rc) {
             if (rc == 0)
                 *err = bus_err;
@@ -833,6 +942,7 @@ int cs_run(const cs_opts *o, cs_result *res, sh_err *err)
         if (rc == 0 && fate == CS_LOG_KEEP)
             rc = write_summary(&r, o, res, err);
     } else if (r.bus) {
+        cs_watchdog_set_log(NULL, NULL, NULL);
         cs_bus_finish(r.bus, CS_LOG_DISCARD, NULL);
     }
     res->wall_s = wall_now() - wall0;

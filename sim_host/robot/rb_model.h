@@ -51,7 +51,7 @@ typedef struct {
 } rb_falls;
 
 typedef struct {
-    char file[256];
+    char file[512];             /* longer paths are refused, not cut */
     char name[64];
     int n_mod, n_link;
     rb_module mod[RB_MAX_MODULES];
