@@ -200,11 +200,14 @@ def _after_end(raw, src):
 
 def _forever(raw, src):
     """RUN_INFO of 10^7 iterations of 10^4 s in 10^-4 s steps and the last
-    event 10^9 s in: within the planned run, but never run (2 REWARDs)."""
+    event 10^9 s in (its sim_utime, the first field after the 8-byte type
+    fingerprint, which replay keys on): within the planned run, but never
+    run (2 REWARDs)."""
     info = _decoded(gaitlearn.run_info_t, iterations=10_000_000, period_s=1e4, comm_step_s=1e-4)
     k = len(src) - 1
     evs = [(n, t, c, info(d) if c == "RUN_INFO" else d) for n, t, c, d in src[:k]]
-    return pack(evs + [src[k][:1] + (10**15,) + src[k][2:]]), {}
+    n, t, c, d = src[k]
+    return pack(evs + [(n, t, c, d[:8] + struct.pack(">q", 10**15) + d[16:])]), {}
 
 
 def _header(at: int, value: int):

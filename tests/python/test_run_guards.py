@@ -30,6 +30,7 @@ def run(*args) -> subprocess.CompletedProcess:
 def test_summary_holds_any_path(tmp_path):
     """A quote or backslash in a path gave a summary.json that json.load
     refused; jansson escapes it."""
+    (tmp_path / ".gaitlearn-root").touch()  # a checkout: paths recorded relative to it
     folder = tmp_path / 'we"ird\\dir'
     folder.mkdir()
     robot = folder / 'ro"b\\ot.yaml'
@@ -38,7 +39,7 @@ def test_summary_holds_any_path(tmp_path):
     r = run("--experiment", experiment(tmp_path), "--robot", robot, "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["robot"] == str(robot) and summary["outcome"] == "completed"
+    assert summary["robot"] == str(robot.relative_to(tmp_path)) and summary["outcome"] == "completed"
     assert len(summary["velocity_mps"]) == summary["iterations"] == 2
 
 
@@ -85,13 +86,14 @@ def deep_path(base: Path, length: int, name: str) -> Path:
 def test_long_paths_are_kept_whole_or_refused(tmp_path):
     """A robot path of 300 characters was cut to 255 in the model (and in
     --dump-geometry); an experiment path past its 511 is refused, not cut."""
+    (tmp_path / ".gaitlearn-root").touch()  # a checkout: paths recorded relative to it
     robot = deep_path(tmp_path, 300, "robot.yaml")
     robot.parent.mkdir(parents=True)
     robot.write_text((ROOT / "robots/atron-crawler.yaml").read_text())
     out = tmp_path / "out"
     r = run("--experiment", experiment(tmp_path), "--robot", robot, "--out", out, "--quiet")
     assert r.returncode == 0, r.stderr
-    assert json.loads((out / "summary.json").read_text())["robot"] == str(robot)
+    assert json.loads((out / "summary.json").read_text())["robot"] == str(robot.relative_to(tmp_path))
     dump = json.loads(run("--dump-geometry", robot).stdout)
     assert dump["file"] == str(robot)
     exp = deep_path(tmp_path, 600, "exp.yaml")

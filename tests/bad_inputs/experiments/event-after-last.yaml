@@ -1,5 +1,5 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 iterations: 10
 events:
   - {iteration: 5, fault: x3}

@@ -1,5 +1,5 @@
-robot: robots/atron-crawler.yaml
-fmu: build/fmus/atron_basic.fmu
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
 iterations: 10
 events:
   - {iteration: 0, fault: x3}
