@@ -49,9 +49,7 @@ def test_the_crawlers_make_run_is_never_upside_down(tmp_path):
     rolls, its hemispheres turn all the way round, and it is not upside down.
     Measured: its up axis (ph_world_up_tilt) tilts at most 23 deg (seed 1),
     while the mean of its parts' up axes is past 120 deg 27 % of the time."""
-    text = (ROOT / "tools" / "experiments" / "crawler-learning.yaml").read_text()
-    exp = tmp_path / "crawler-learning.yaml"
-    exp.write_text(re.sub(r"^(robot|fmu): ", lambda m: f"{m.group(0)}{ROOT}/", text, flags=re.M))
+    exp = ROOT / "tools" / "experiments" / "crawler-learning.yaml"
     sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet")
     s = summary(tmp_path / "run")
     assert s["iterations"] == 250 and s["upside_down_s"] == 0 and s["upside_down_episodes"] == 0, s
