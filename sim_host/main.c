@@ -212,7 +212,16 @@ static int sh_physics(int argc, char **argv)
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
-    const ph_profile *p = a.profile ? a.profile : ph_profile_default(m->mod[0].type);
+    mt_id type = m->mod[0].type;
+    const ph_profile *p = a.profile ? a.profile : ph_profile_default(type);
+    if (!ph_profile_fits(p, type)) {
+        fprintf(stderr, "sim_host: error: %s: --profile %s is made for %s robots, but %s is made "
+                "of %s modules (fix: use a profile for them, e.g. %s, or leave --profile out)\n",
+                a.robot, p->name, p->mtran ? "M-TRAN" : "ATRON", m->name, mt_get(type)->name,
+                ph_profile_default(type)->name);
+        rb_model_free(m);
+        return 1;
+    }
     ph_profile tuned;
     if (a.iterations > 0) {
         tuned = *p;

@@ -101,9 +101,17 @@ static const ph_profile *profile_for(const cs_experiment *e, const rb_model *m, 
     if (!e->profile[0])
         return ph_profile_default(m->mod[0].type);
     const ph_profile *p = ph_profile_find(e->profile);
+    mt_id type = m->mod[0].type;
     if (!p)
         sh_err_set(err, e->file, e->profile_line, "unknown physics profile \"%s\" (fix: use one "
                    "of %s)", e->profile, ph_profile_names());
+    else if (!ph_profile_fits(p, type)) {
+        sh_err_set(err, e->file, e->profile_line, "physics profile %s is made for %s robots, but "
+                   "%s is made of %s modules (fix: use a profile for them, e.g. %s, or leave "
+                   "profile out)", p->name, p->mtran ? "M-TRAN" : "ATRON", m->name,
+                   mt_get(type)->name, ph_profile_default(type)->name);
+        return NULL;
+    }
     return p;
 }
 

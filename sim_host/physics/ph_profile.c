@@ -13,7 +13,7 @@
     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .explode_speed = 20.0
 /* What every ussr M-TRAN profile shares (dt 0.005; damping 0.5 but in one). */
 #define PH_MTRAN_USSR_D(damping)                                               \
-    .dt = 0.005, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4, .iterations = 15,  \
+    .mtran = 1, .dt = 0.005, .gravity = 9.82, .erp = 0.8, .cfm = 1e-4, .iterations = 15,  \
     .surface_layer = 0.001, .linear_damping = (damping),                      \
     .mu_ground = {1.0, 1.0, 100.0}, .mu_module = 0.002, .explode_speed = 20.0
 #define PH_MTRAN_USSR PH_MTRAN_USSR_D(0.5)
@@ -87,7 +87,7 @@ static const ph_profile ph_table[] = {
      .surface_layer = 0.001, .linear_damping = 1.0,
      .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .explode_speed = 20.0,
      PH_QUIRKS(0, 0, 0, 0, 8)},
-    {.name = "realistic-mtran", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
+    {.name = "realistic-mtran", .mtran = 1, .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-3, .exact_solver = 1, .iterations = 30,
      .surface_layer = 0.001, .linear_damping = 1.0,
      .mu_ground = {1.0, 1.0, 1.0}, .mu_module = 0.5, .explode_speed = 20.0,
@@ -118,4 +118,9 @@ const char *ph_profile_names(void)
 const ph_profile *ph_profile_default(mt_id type)
 {
     return ph_profile_find(type == MT_MTRAN ? "ussr-mtran-asran" : "ussr-asran");
+}
+
+int ph_profile_fits(const ph_profile *p, mt_id type)
+{
+    return p->mtran == (type == MT_MTRAN);
 }

@@ -10,6 +10,7 @@ typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE } ph_space_kind;
 
 typedef struct {
     const char *name;
+    int mtran;               /* 1: made for M-TRAN robots, 0: for ATRON ones */
     double dt;               /* s per physics step */
     double gravity;          /* m/s^2, along -y */
     double erp;              /* world and contact error reduction */
@@ -48,5 +49,8 @@ const char *ph_profile_names(void);
 /* The profile a robot of this module type uses unless told otherwise: the
  * as-ran profiles, ussr-asran and ussr-mtran-asran. */
 const ph_profile *ph_profile_default(mt_id type);
+/* 1 if the profile is made for robots of this module type (M-TRAN and
+ * ATRON profiles differ in dt, friction and solver), else 0. */
+int ph_profile_fits(const ph_profile *p, mt_id type);
 
 #endif

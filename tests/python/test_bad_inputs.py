@@ -151,6 +151,17 @@ def usage() -> str:
     return r.stdout
 
 
+def test_a_profile_for_another_module_type_is_refused_in_physics_only():
+    """An M-TRAN profile on an ATRON robot ran before (at the wrong dt and
+    friction); now refused, naming both, before anything runs."""
+    r = run("--physics-only", "--robot", "robots/atron-crawler.yaml", "--gait",
+            "robots/gaits/hold.yaml", "--duration", "1", "--profile", "ussr-mtran")
+    assert r.returncode == 1 and not r.stdout, r.stderr
+    assert r.stderr == ("sim_host: error: robots/atron-crawler.yaml: --profile ussr-mtran is made for "
+                        "M-TRAN robots, but atron-crawler is made of atron modules (fix: use a "
+                        "profile for them, e.g. ussr-asran, or leave --profile out)\n")
+
+
 @pytest.mark.parametrize("case", MANIFEST["command_line"], ids=lambda c: " ".join(c["args"]))
 def test_bad_command_line(usage, case):
     """One message, then the usage, both on stderr; exit 2."""
