@@ -127,14 +127,14 @@ def sweep_trial(clone: Path, sweep_file: Path) -> Path:
 
 
 def test_a_sweep_trial_is_the_same_at_two_checkouts_and_viewable(clones, tmp_path):
-    """A trial of the paper's fig3 sweep (shortened to 4 iterations, the
-    reconfiguration at 1) gives byte-identical logs in both clones, carries
+    """A trial of the paper's fig3 sweep on its rebuild-the-world path
+    (shortened to 4 iterations, the reconfiguration at 1) gives byte-identical logs in both clones, carries
     low-rate poses, and converts for the viewer with its robot files gone
     and no sim_host."""
     a, b = clones
     sweep_file = tmp_path / "short.yaml"
     sweep_file.write_text("name: short\nanalysis: fig3\nconditions:\n"
-                          "  - {label: learning, experiment: tools/experiments/fig3-learning.yaml,\n"
+                          "  - {label: learning, experiment: tools/experiments/fig3-learning-rebuild.yaml,\n"
                           "     robots: [robots/atron-crawler.yaml], trials: 1}\n"
                           "quick: {trials: 1, iterations: 4}\n")
     log_a, log_b = sweep_trial(a, sweep_file), sweep_trial(b, sweep_file)

@@ -64,7 +64,9 @@ def test_quick_run_of_all_four_writes_results_figures_and_report(quick):
         assert done[-1] == "completed" or len(done) == 4
     report = (quick / "REPORT-quick.md").read_text()
     assert "**QUICK RUN**" in report and report.count("Status: complete") == 4
-    assert "| millipede-3, learning, cm/s | 13.3 |" in report and "| mtran-walker | 47 % |" in report
+    assert "| millipede-3, learning, cm/s (the paper's unit taken literally) | 13.3 |" in report
+    assert "| millipede-3, learning, cm per 7-s iteration (hypothesis: the paper's \"cm/sec\") | 13.3 |" in report
+    assert "| mtran-walker | 47 % |" in report
 
 
 def test_each_trial_records_the_code_that_made_it(quick):
