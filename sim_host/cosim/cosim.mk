@@ -4,6 +4,9 @@
 CO_DIR    := sim_host/cosim
 CO_SRC    := $(wildcard $(CO_DIR)/*.c)
 CO_HDR    := $(wildcard $(CO_DIR)/*.h)
+# The run loop embeds structs of the other parts (rc_exec, ph_world): a
+# change to any sim_host header rebuilds every cosim object.
+CO_DEPS   := $(wildcard sim_host/*.h sim_host/*/*.h)
 CO_OBJ    := $(patsubst $(CO_DIR)/%.c,$(BUILD)/obj/cosim/%.o,$(CO_SRC))
 CO_LIBA   := $(BUILD)/lib/libcosim.a
 
@@ -43,7 +46,7 @@ $(BUILD)/obj/lcm/%.o: $(LCM_C)/%.c
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(ALL_CFLAGS) -I$(LCM_C) -c $< -o $@
 
-$(BUILD)/obj/cosim/%.o: $(CO_DIR)/%.c $(CO_HDR) $(LCM_C)/.stamp | $(PY)
+$(BUILD)/obj/cosim/%.o: $(CO_DIR)/%.c $(CO_DEPS) $(LCM_C)/.stamp sim_host/cosim/cosim.mk | $(PY)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CO_CFLAGS) -c $< -o $@

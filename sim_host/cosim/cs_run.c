@@ -627,7 +627,9 @@ static void tick_sequence(run *r, int64_t now)
     if (st == RC_DONE || st == RC_FAILED) {
         withhold_driven(r);
         r->reconfs[r->n_reconf - 1].end = st;
-        r->reconfs[r->n_reconf - 1].duration_s = rc_exec_elapsed(&r->reconf, r->world);
+        /* to the millisecond: the elapsed time sums 0.05 s steps */
+        r->reconfs[r->n_reconf - 1].duration_s =
+            round(rc_exec_elapsed(&r->reconf, r->world) * 1e3) / 1e3;
     }
 }
 

@@ -8,8 +8,10 @@
 #include "sh_math.h"
 
 #define RC_RAD2DEG 57.29577951308232
-/* Extra time a turn may take beyond the motor's full-speed time, and the
- * margin after a latch's own connect or release time. */
+/* A turn that keeps moving may take this many times its full-speed time
+ * (plus RC_TURN_SLACK) before it is called too slow; the margin after a
+ * latch's own connect or release time. */
+#define RC_TURN_SLOW 4.0
 #define RC_TURN_SLACK 3.0
 #define RC_LATCH_SLACK 0.1
 
@@ -74,7 +76,9 @@ static void start_turn(rc_exec *x, ph_world *w, const rc_step *st)
         longest = fmax(longest, fabs(st->turn_rad[i]));
     }
     double vmax = mt_get(ph_world_model(w)->mod[st->turn_mod[0]].type)->joint[0].max_vel;
-    x->deadline = ph_world_time(w) + longest / vmax + RC_TURN_SLACK;
+    x->deadline = ph_world_time(w) + RC_TURN_SLOW * longest / vmax + RC_TURN_SLACK;
+    x->t_moved = ph_world_time(w);
+    x->left_rad = INFINITY;
 }
 
 static void start_step(rc_exec *x, ph_world *w)
@@ -117,29 +121,40 @@ static void say(rc_exec *x, const ph_world *w, const char *fmt, const char *what
              ph_world_time(w) - x->t_step);
 }
 
-/* Done when every turning module is at its target; failed at the deadline,
- * naming the module furthest from it. */
+/* Done when every turning module is at its target; failed when none has
+ * moved closer for RC_STALL_S (blocked) or at the deadline (too slow),
+ * naming the module furthest from its target. */
 static rc_status end_turn(rc_exec *x, const ph_world *w, const rc_step *st)
 {
     int worst = -1;
-    double err = 0;
+    double err = 0, left = 0, now = ph_world_time(w);
     for (int i = 0; i < st->n_turn; i++) {
         int m = st->turn_mod[i];
         double e = fabs(ph_world_joint_angle(w, m, 0) - x->hold_rad[m]);
+        left += e;
         if (e > RC_TURN_TOL && e > err)
             err = e, worst = m;
     }
+    char what[256];
     if (worst < 0) {
-        char what[256];
         snprintf(what, sizeof what, "turned %d module%s", st->n_turn, st->n_turn > 1 ? "s" : "");
         say(x, w, "step %d (%s:%d): %s in %.2f s", what);
         return RC_STEP_DONE;
     }
-    if (ph_world_time(w) + 1e-9 < x->deadline)
+    if (left < x->left_rad - RC_STALL_RAD) {
+        x->left_rad = left;
+        x->t_moved = now;
+    }
+    bool stalled = now + 1e-9 >= x->t_moved + RC_STALL_S;
+    if (!stalled && now + 1e-9 < x->deadline)
         return RC_RUNNING;
-    char what[256];
-    snprintf(what, sizeof what, "module %s did not reach its angle: %.1f deg from it (blocked)",
-             mname(w, worst), err * RC_RAD2DEG);
+    if (stalled)
+        snprintf(what, sizeof what, "module %s did not reach its angle: %.1f deg from it, "
+                 "no turning module moved for %.1f s (blocked)", mname(w, worst),
+                 err * RC_RAD2DEG, RC_STALL_S);
+    else
+        snprintf(what, sizeof what, "module %s did not reach its angle: %.1f deg from it, "
+                 "still moving (too slow)", mname(w, worst), err * RC_RAD2DEG);
     say(x, w, "step %d (%s:%d) failed: %s after %.2f s", what);
     return RC_FAILED;
 }

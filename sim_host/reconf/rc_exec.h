@@ -4,7 +4,7 @@
  * modules the sequence names (and its `hold` list) in position mode, sends
  * connect and release commands to the latches, which engage and release as
  * simulated (ph_conn.c), and checks each step's outcome: a turn must reach
- * its angle in time, a connect_all must make its expected latches, a release
+ * its angle while it keeps moving, a connect_all must make its expected latches, a release
  * must open.  At the end the world's connection graph is compared with the
  * sequence's target and the feet must be on the ground.  Nothing here
  * allocates; one rc_exec per run. */
@@ -28,6 +28,12 @@ typedef enum {
 #define RC_FOOT_HEIGHT 0.07
 /* A turn is done within this of its target angle. */
 #define RC_TURN_TOL 0.05 /* rad, 2.9 deg */
+/* A turn is blocked when no turning module has come this much closer to
+ * its angle for RC_STALL_S. USSR's overshoot guard makes the hinges stop
+ * and go every few steps (a 180 deg turn then takes 4.7-5.9 s, not 3.0),
+ * so progress, not the full-speed time, tells a blocked hinge. */
+#define RC_STALL_RAD 0.02 /* rad, 1.1 deg */
+#define RC_STALL_S 1.0
 
 typedef struct {
     const rc_sequence *seq;
@@ -36,7 +42,10 @@ typedef struct {
     bool over;                  /* done or failed: nothing is driven */
     bool refused;               /* the current release found no latch */
     double t0, t_step;          /* world time at the start / of this step */
-    double deadline;            /* world time the current step must end by */
+    double deadline;            /* world time a latch or wait step ends; the
+                                   latest a turn may end */
+    double t_moved;             /* a turn's last progress (RC_STALL_RAD) */
+    double left_rad;            /* a turn's summed error at that time */
     bool driven[RB_MAX_MODULES];
     double hold_rad[RB_MAX_MODULES]; /* the angle a driven module is held at */
     char msg[1536];

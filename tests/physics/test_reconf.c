@@ -1,7 +1,7 @@
 /* Self-reconfiguration as motion: the planned sequence
  * (robots/sequences/crawler-to-quadruped.yaml, tools/reconf/plan.py),
- * executed from rest on the crawler in the Fig. 3 physics (profile ussr),
- * ends in the target connection graph with the four feet on the ground; a
+ * executed from rest on the crawler in the Fig. 3 physics (profile
+ * ussr-asran, and ussr without USSR's quirks), ends in the target connection graph with the four feet on the ground; a
  * wrong sequence is reported with the step that failed and why. */
 #include <criterion/criterion.h>
 #include <stdio.h>
@@ -20,13 +20,14 @@
 /* Runs the sequence in 0.05 s communication steps after the robot has
  * settled; returns the final status, *t the seconds it took, and the
  * executor's last message in msg. */
-static rc_status run_sequence(const char *seq_file, double *t, char *msg, size_t len)
+static rc_status run_sequence_in(const char *profile, const char *seq_file, double *t,
+                                 char *msg, size_t len)
 {
     rb_model *m = tp_load("robots/atron-crawler.yaml");
     rc_sequence *s = malloc(sizeof *s);
     sh_err err;
     cr_assert_eq(rc_sequence_load(seq_file, m, s, &err), 0, "%s", err.msg);
-    ph_world *w = tp_world(m, ph_profile_find("ussr"));
+    ph_world *w = tp_world(m, ph_profile_find(profile));
     tp_run(w, m->settle);
     rc_exec *x = malloc(sizeof *x);
     rc_exec_start(x, s, w);
@@ -47,6 +48,23 @@ static rc_status run_sequence(const char *seq_file, double *t, char *msg, size_t
     return st;
 }
 
+static rc_status run_sequence(const char *seq_file, double *t, char *msg, size_t len)
+{
+    return run_sequence_in("ussr-asran", seq_file, t, msg, len);
+}
+
+/* The planned sequence read into text (for variants of it). */
+static void read_plan(char *text, size_t size)
+{
+    FILE *in = fopen(CRAWLER_SEQ, "r");
+    cr_assert(in);
+    size_t n = fread(text, 1, size - 1, in);
+    fclose(in);
+    text[n] = 0;
+}
+
+/* Under ussr-asran the overshoot guard makes the turn stop and go (4.7 s
+ * for 180 deg instead of 3.2). */
 Test(reconf, crawler_becomes_the_quadruped)
 {
     double t;
@@ -56,16 +74,21 @@ Test(reconf, crawler_becomes_the_quadruped)
     cr_expect_lt(t, RECONF_LIMIT_S);
 }
 
+Test(reconf, crawler_becomes_the_quadruped_without_the_quirks)
+{
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence_in("ussr", CRAWLER_SEQ, &t, msg, sizeof msg);
+    cr_assert_eq(st, RC_DONE, "sequence did not reach the target: %s", msg);
+    cr_expect_lt(t, RECONF_LIMIT_S);
+}
+
 /* The same sequence with x4 turning the wrong way: y4 swings to the other
  * side of the body and its latch to y3 cannot be made. */
 Test(reconf, a_wrong_sense_is_reported_with_its_step)
 {
-    FILE *in = fopen(CRAWLER_SEQ, "r");
-    cr_assert(in);
     char text[8192];
-    size_t n = fread(text, 1, sizeof text - 1, in);
-    fclose(in);
-    text[n] = 0;
+    read_plan(text, sizeof text);
     char *p = strstr(text, "x4: -90");
     cr_assert(p, "the planned sequence no longer turns x4 by -90");
     memcpy(p, "x4: +90", 7);
@@ -124,4 +147,25 @@ Test(reconf, releasing_a_free_connector_is_reported)
     unlink(path);
     cr_assert_eq(st, RC_FAILED, "%s", msg);
     cr_expect(strstr(msg, "step 1 (") && strstr(msg, "y4.4 was not latched"), "%s", msg);
+}
+
+/* After the plan, the latch y4.2-y3.1 closes the loop x3-y3-y4-x4: a turn
+ * of x3 then is blocked, and reported as such, not after a fixed time. */
+Test(reconf, a_turn_in_a_closed_loop_is_reported_blocked)
+{
+    char text[8192], loop[8300], path[] = "/tmp/reconf-loop-XXXXXX";
+    read_plan(text, sizeof text);
+    char *p = strstr(text, "  - {wait: 3}\n");
+    cr_assert(p, "the planned sequence no longer ends with a 3 s wait");
+    snprintf(loop, sizeof loop, "%.*s  - {turn: {x3: 90}}\n%s", (int)(p - text), text,
+             p + strlen("  - {wait: 3}\n"));
+    write_seq(path, loop);
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence(path, &t, msg, sizeof msg);
+    unlink(path);
+    cr_assert_eq(st, RC_FAILED, "a turn in a closed loop passed: %s", msg);
+    cr_expect(strstr(msg, "step 3 (") && strstr(msg, "module x3 did not reach its angle") &&
+                  strstr(msg, "(blocked)"),
+              "the report does not name step 3, x3 and the block: %s", msg);
 }

@@ -20,9 +20,9 @@
 #   (the authors' script with its roles assigned to the crawler's modules:
 #   y1, y2 turn 180 deg, x3, x4, y3, y4 turn 90 deg, y4 latches to y3; the
 #   robot tips onto the four legs y1..y4).  Its modules are driven by it and
-#   do not learn while it runs (about 9.4 s, within iteration 250, measured
-#   with profile ussr; with this file's ussr-asran step 1 fails, y1 blocked:
-#   robots/sequences/README.md, "Profile").  The
+#   do not learn while it runs (11-13 s, within iteration 250, measured
+#   with this file's ussr-asran, whose overshoot guard makes the turns stop
+#   and go: robots/sequences/README.md, "Profile").  The
 #   rebuild-the-world path is fig3-random-rebuild.yaml.
 # - poses_every 0: run alone, no poses; tools/sweep runs every trial with
 #   --poses-every 1 (one sample a second) so any trial can be viewed.
