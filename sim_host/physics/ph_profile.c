@@ -50,11 +50,14 @@ static const ph_profile ph_table[] = {
     {.name = "ussr+guard", PH_ATRON_USSR, PH_QUIRKS(1, 0, 0, 0, 8)},
     {.name = "ussr+bangbang", PH_ATRON_USSR, PH_QUIRKS(0, 1, 0, 0, 8)},
     {.name = "ussr+contacts50", PH_ATRON_USSR, PH_QUIRKS(0, 0, 0, 0, 50)},
-    /* Hash space: with SAP the snake's travelling wave fell to 8x its
-     * holding drift (sim_host/README.md, "Speed"). */
-    {.name = "ussr-asran", PH_ATRON_USSR, PH_QUIRKS(1, 1, 1, 0, 50)},
+    /* The quirks with a measured effect; 8 contacts per pair, not USSR's 50,
+     * which change no measured velocity beyond its noise and cost 1.2-1.6x
+     * (sim_host/README.md, "Contacts per pair"). Hash space: with SAP the
+     * snake's travelling wave fell to 8x its holding drift ("Speed"). */
+    {.name = "ussr-asran", PH_ATRON_USSR, PH_QUIRKS(1, 1, 1, 0, 8)},
+    {.name = "ussr-asran+contacts50", PH_ATRON_USSR, PH_QUIRKS(1, 1, 1, 0, 50)},
     {.name = "ussr-asran-fixed", PH_ATRON_USSR, .fixed_joints = 1,
-     PH_QUIRKS(1, 1, 1, 0, 50)},
+     PH_QUIRKS(1, 1, 1, 0, 8)},
     /* M-TRAN's light link between two motorised hinges makes quickstep's
      * 15 SOR iterations diverge from the constraints (a held joint yields
      * 10 deg, stops are passed); the exact solver is cheap at 8 modules.
@@ -79,8 +82,11 @@ static const ph_profile ph_table[] = {
      PH_QUIRKS(0, 0, 0, 0, 8)},
     {.name = "ussr-mtran+masses+quickstep", PH_MTRAN_USSR, .joint_cfm = 1e-3,
      PH_QUIRKS(0, 0, 0, 1, 8)},
-    /* Every quirk, and USSR's joint CFM 1e-4: M-TRAN as USSR ran it. */
+    /* Every quirk but the 50 contacts (as ussr-asran), and USSR's joint CFM
+     * 1e-4: M-TRAN as USSR ran it. */
     {.name = "ussr-mtran-asran", PH_MTRAN_USSR, .joint_cfm = 1e-4,
+     PH_QUIRKS(1, 1, 0, 1, 8)},
+    {.name = "ussr-mtran-asran+contacts50", PH_MTRAN_USSR, .joint_cfm = 1e-4,
      PH_QUIRKS(1, 1, 0, 1, 50)},
     {.name = "realistic", .dt = 0.005, .gravity = 9.82, .erp = 0.8,
      .cfm = 1e-4, .joint_cfm = 1e-4, .iterations = 30,
@@ -106,11 +112,12 @@ const char *ph_profile_names(void)
 {
     return "ussr, ussr-legacy, ussr-contacts4, ussr-fixed, ussr-trimesh, "
            "ussr+inertia, ussr+guard, "
-           "ussr+bangbang, ussr+contacts50, ussr-asran, ussr-asran-fixed, "
+           "ussr+bangbang, ussr+contacts50, ussr-asran, ussr-asran+contacts50, "
+           "ussr-asran-fixed, "
            "ussr-mtran, ussr-mtran-undamped, ussr-mtran+guard, "
            "ussr-mtran+bangbang, ussr-mtran+contacts50, ussr-mtran+masses, "
            "ussr-mtran+quickstep, ussr-mtran+masses+quickstep, "
-           "ussr-mtran-asran, realistic, realistic-mtran";
+           "ussr-mtran-asran, ussr-mtran-asran+contacts50, realistic, realistic-mtran";
 }
 
 /* The paper's experiments run USSR as the authors ran it (measurements and
