@@ -2,17 +2,19 @@
 # fig3-learning.yaml, every module moving randomly (strategy 2: a uniformly
 # random action each iteration, the paper's 1 - epsilon = 0).
 # Choices as in fig3-learning.yaml:
-# - faulty module: y3, a leg. The paper (V-A) stops "a leg module in a
+# - faulty module: y1, a leg. The paper (V-A) stops "a leg module in a
 #   non-home position" and on reactivation the robot "learns again to use its
-#   leg"; in Fig. 1(b)'s quadruped (robots/atron-quadruped.yaml) the legs are
-#   y1-y4 and x1-x4 the body. The authors' SRFAULT code fails module ID 2,
-#   which in WALKER1 order is x3, a body module (ussr-models.md section 7);
-#   y3 is the leg x3 carries: the paper's kind of module at the authors'
-#   place. (Until issue 12 this was x3 itself, which made our quadruped
-#   faster.) Measured (this file, seeds 1-4; the other legs with the two
-#   events' module changed, seeds 1-2): with y3 held the quadruped turned
-#   over onto its back in 2 of 4 trials (summary.json upside_down_s), with y2
-#   in 2 of 2, with y1 and y4 in none.
+#   leg". The authors' SRFAULT code fails module ID 2, which in WALKER1 order
+#   is x3, a body module (ussr-models.md section 7); y3, the leg x3 carries,
+#   is the rebuild path's choice (fig3-*-rebuild.yaml). In the quadruped the
+#   sequence makes, y3 is locked: the latch y4.2-y3.1 closes the loop
+#   x3-y3-y4-x4, and a turn of y3, y4 or x3 after the sequence is blocked
+#   (no progress for 1 s), while y1 turns 90 deg in 2.2 s (2026-12-18: this
+#   file's robot and profile, the sequence with a last step {turn: {M: 90}}).
+#   Holding y3 there changed nothing (10 + 10 trials: 1.01 cm/s after the
+#   fault against 0.99 before it). The free legs are y1 and y2; y1 is the
+#   first. (Until issue 12 the fault was x3 itself, which made the rebuilt
+#   quadruped faster.)
 # - its non-home position: 90 deg, a quarter turn, the farthest a turning
 #   module can be from home without being home again after half a turn.
 # - reconfiguration: carried out as motion in the physics, the sequence
@@ -41,5 +43,5 @@ controller:
   strategy: 2          # random movement: the paper's 1 - epsilon = 0
 events:
   - {iteration: 250, sequence: ../../robots/sequences/crawler-to-quadruped.yaml}
-  - {iteration: 500, fault: y3, angle_deg: 90}
-  - {iteration: 750, reactivate: y3}
+  - {iteration: 500, fault: y1, angle_deg: 90}
+  - {iteration: 750, reactivate: y1}

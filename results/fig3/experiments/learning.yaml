@@ -2,7 +2,7 @@
 name: fig3-learning
 robot: ../../../robots/atron-crawler.yaml
 fmu: ../../../build/fmus/atron_basic.fmu
-profile: ussr
+profile: ussr-asran
 period: 7.0
 comm_step: 0.05
 iterations: 1000
@@ -14,9 +14,9 @@ controller:
   strategy: 0
 events:
 - iteration: 250
-  reconfigure: ../../../robots/atron-quadruped.yaml
+  sequence: ../../../robots/sequences/crawler-to-quadruped.yaml
 - iteration: 500
-  fault: x3
+  fault: y1
   angle_deg: 90
 - iteration: 750
-  reactivate: x3
+  reactivate: y1

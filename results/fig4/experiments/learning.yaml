@@ -2,7 +2,7 @@
 name: fig4-millipede
 robot: ../../../robots/atron-millipede-L04.yaml
 fmu: ../../../build/fmus/atron_basic.fmu
-profile: ussr
+profile: ussr-asran
 period: 7.0
 comm_step: 0.05
 iterations: 1030

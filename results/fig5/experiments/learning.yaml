@@ -2,7 +2,7 @@
 name: fig5-learning
 robot: ../../../robots/atron-millipede3.yaml
 fmu: ../../../build/fmus/atron_gait_table.fmu
-profile: ussr
+profile: ussr-asran
 period: 7.0
 comm_step: 0.05
 iterations: 520

@@ -2,13 +2,13 @@
 name: fig6-learning
 robot: ../../../robots/mtran-caterpillar.yaml
 fmu: ../../../build/fmus/mtran_gait_table.fmu
-profile: ussr-mtran
+profile: ussr-mtran-asran
 period: 1.5
 comm_step: 0.01
 iterations: 4800
 reward_distance: horizontal
 poses_every: 0
-stop_on_fall: true
+stop_on_fall: authors
 controller:
   alpha: 0.0333
   epsilon: 0.04
