@@ -15,6 +15,10 @@ SH_CFLAGS  := $(SH_INC) $(shell pkg-config --cflags $(SH_PKGS))
 SH_LIBS    := $(shell pkg-config --libs $(SH_PKGS)) -lm
 SH_OBJDIR  := $(BUILD)/obj/sim_host
 SH_LIB_OBJ := $(patsubst sim_host/%.c,$(SH_OBJDIR)/%.o,$(SH_LIB_SRC))
+# The physics profiles are data (physics/profiles.yaml), assembled into the
+# library as a string by physics/ph_profile_text.S.
+SH_PROFILES := sim_host/physics/profiles.yaml
+SH_LIB_OBJ += $(SH_OBJDIR)/physics/ph_profile_text.o
 SH_BIN     := $(BUILD)/bin/sim_host
 SH_LIBA    := $(BUILD)/lib/libsimhost.a
 SH_TEST    := $(BUILD)/tests/test_physics
@@ -29,6 +33,10 @@ sim_host: $(SH_BIN)
 $(SH_OBJDIR)/%.o: sim_host/%.c $(SH_HDRS) sim_host/sim_host.mk
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(ALL_CFLAGS) $(SH_CFLAGS) -c $< -o $@
+
+$(SH_OBJDIR)/physics/ph_profile_text.o: sim_host/physics/ph_profile_text.S $(SH_PROFILES)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(SAN) -Isim_host/physics -c $< -o $@
 
 # --version tells the build's `git describe`.  The stamp is rewritten only
 # when that changes, and only then is sh_cli.o rebuilt.

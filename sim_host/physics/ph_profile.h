@@ -1,9 +1,11 @@
-/* ph_profile: named physics settings, all in one place. Why each default
- * is what it is: sim_host/README.md ("Physics profiles"). */
+/* ph_profile: named physics settings. The profiles are data
+ * (physics/profiles.yaml, compiled into the binary), read and checked once;
+ * why each number is what it is: sim_host/README.md ("Physics profiles"). */
 #ifndef PH_PROFILE_H
 #define PH_PROFILE_H
 
 #include "mt_types.h"
+#include "sh_err.h"
 
 /* ODE's broad phase (sim_host/README.md, "Speed": measured per robot). */
 typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE } ph_space_kind;
@@ -43,6 +45,26 @@ typedef struct {
     int mtran_masses;        /* M-TRAN parts with USSR's masses and inertias */
 } ph_profile;
 
+#define PH_MAX_PROFILES 64
+#define PH_PROFILE_NAME_MAX 48
+
+/* A parsed profile file: its profiles in file order and the default of
+ * each module type. */
+typedef struct {
+    int n;
+    ph_profile prof[PH_MAX_PROFILES];
+    char name[PH_MAX_PROFILES][PH_PROFILE_NAME_MAX];
+    int def[MT_COUNT];                        /* index into prof */
+    char names[PH_MAX_PROFILES * PH_PROFILE_NAME_MAX]; /* "a, b, ..." */
+} ph_profile_set;
+
+/* Parses a profile file's text (physics/profiles.yaml's format); `file`
+ * names it in messages. Every field of every profile must be set and in
+ * range. */
+int ph_profile_set_parse(ph_profile_set *set, const char *file, const char *text, sh_err *err);
+
+/* The built-in profiles (physics/profiles.yaml), parsed on first use; a
+ * file that does not parse is a broken build: the message and exit 70. */
 /* Profile by name, or NULL. */
 const ph_profile *ph_profile_find(const char *name);
 const char *ph_profile_names(void);

@@ -21,7 +21,7 @@ FUZZ_CFLAGS   = $(CSTD) $(WARN) -O1 -g $(FUZZ_SAN) $(SH_INC) -I$(CO_DIR) -I$(LCM
                 -I$(FMI_HEADERS) -Itests/fuzz $(shell pkg-config --cflags $(FUZZ_PKGS))
 FUZZ_LIBS    := $(shell pkg-config --libs $(FUZZ_PKGS)) -llcm -ldl -lm -pthread
 FUZZ_SRC      = $(SH_LIB_SRC) $(CO_SRC) $(LCM_C_SRC) tests/fuzz/fz_file.c
-FUZZ_OBJ      = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SRC))
+FUZZ_OBJ      = $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SRC)) $(FUZZ_DIR)/obj/ph_profile_text.o
 FUZZ_LIBA    := $(FUZZ_DIR)/libfuzzed.a
 # Inputs as large as the largest real file of each kind, and more.
 FUZZ_OPTS_fuzz_robot             := -max_len=65536
@@ -39,6 +39,10 @@ $(FUZZ_DIR)/obj/%.o: %.c $(SH_HDRS) $(CO_HDR) $(LCM_C)/.stamp tests/fuzz/fuzz.mk
 	@mkdir -p $(@D)
 	@echo "CC   $@"
 	$(Q)$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+
+$(FUZZ_DIR)/obj/ph_profile_text.o: sim_host/physics/ph_profile_text.S $(SH_PROFILES)
+	@mkdir -p $(@D)
+	$(Q)$(FUZZ_CC) -Isim_host/physics -c $< -o $@
 
 $(FUZZ_LIBA): $(FUZZ_OBJ)
 	$(Q)rm -f $@ && ar rcs $@ $^
