@@ -403,8 +403,8 @@ static void teardown(run *r)
 static void fail_module(run *r, int i, int64_t now, const char *what, bool call)
 {
     char detail[700];
-    snprintf(detail, sizeof detail, "%s%s%s", what, call ? ": " : "",
-             call ? fi_inst_last_message(r->ctl[i].inst) : "");
+    const char *said = call ? fi_inst_last_message(r->ctl[i].inst) : ""; /* the FMU's last log line */
+    snprintf(detail, sizeof detail, "%s%s%s", what, *said ? ": " : "", said);
     r->ctl[i].failed = true;
     for (int k = 0; k < mt_get(r->model->mod[i].type)->n_joint; k++)
         ph_world_set_command(r->world, i, k, PH_MODE_VELOCITY, 0);

@@ -148,3 +148,31 @@ def test_ctrl_c_while_a_trial_hangs_leaves_no_process(tmp_path):
         time.sleep(0.2)
     assert sim_hosts_under(results) == []
     assert not (part.parent / "trial.json").exists()  # interrupted, not failed: it runs again
+
+
+def test_a_killed_sweep_keeps_its_session_on_record(tmp_path):
+    """kill -9 of the whole sweep (no handler runs): sessions.json still has
+    the session, as state running, with the trial it finished; the rerun
+    adds its own, finished, and the report's line says one was killed."""
+    spec = sweep_file(tmp_path, [])
+    results = tmp_path / "results"
+    sessions = results / "faults-quick" / "sessions.json"
+    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "1"],
+                         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         start_new_session=True)
+    deadline = time.monotonic() + 300
+    while not sessions.is_file():
+        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.communicate(timeout=60)
+    (killed,) = json.loads(sessions.read_text())
+    assert killed["state"] == "running" and killed["new_trials"] == 1 and killed["elapsed_s"] > 0
+    out = sweep(["run", str(spec), "--quick", "--workers", "1"], results)
+    assert "faults-quick: 1 trials already done, 1 to run" in out
+    first, second = json.loads(sessions.read_text())
+    assert first == killed and second["state"] == "finished" and second["new_trials"] == 1
+    from sweep import report  # the per-sweep line of results/REPORT.md
+    assert "1 of them ended without closing their record (killed)" in report._killed([first, second])
+    assert report._killed([second]) == ""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -26,21 +27,35 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     return res
 
 
-def _log_session(folder: Path, elapsed: float, workers, n_new: int, together: list[str], reference: dict):
-    path = folder / "sessions.json"
-    sessions = json.loads(path.read_text()) if path.is_file() else []
-    sessions.append({"elapsed_s": round(elapsed, 1), "workers": workers, "new_trials": n_new,
-                     "sweeps_run_together": together, "reference": reference,
-                     "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(time.time() - elapsed))})
-    write_json_atomic(path, sessions)
+class Sessions:
+    """This session's entry in each sweep's sessions.json: written when its
+    first trial finishes, rewritten after every later one and when the
+    session ends (state finished, interrupted or error), so a session that
+    is killed outright (kill -9, a lost machine) stays on record with its
+    trials and time so far, as state "running"."""
 
+    def __init__(self, sweeps, root: Path, before: dict, workers, reference: dict):
+        self.sweeps, self.root, self.before, self.reference = sweeps, root, before, reference
+        self.workers = workers or "all cores"
+        self.t0 = time.monotonic()
+        self.started = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+        self.id = f"{self.started}/{os.getpid()}"
 
-def _log_sessions(sweeps, groups, before, root: Path, elapsed: float, workers, reference: dict) -> None:
-    for s in sweeps:
-        n_new = sum(len(g.records) for g in groups if g.sweep is s) - before[s.tag]
-        if n_new:
-            _log_session(root / s.tag, elapsed, workers or "all cores", n_new, [x.tag for x in sweeps],
-                         reference)
+    def update(self, groups, state: str = "running") -> None:
+        for s in self.sweeps:
+            n_new = sum(len(g.records) for g in groups if g.sweep is s) - self.before[s.tag]
+            if n_new:
+                self._write(self.root / s.tag, n_new, state)
+
+    def _write(self, folder: Path, n_new: int, state: str) -> None:
+        path = folder / "sessions.json"
+        sessions = [e for e in (json.loads(path.read_text()) if path.is_file() else [])
+                    if e.get("id") != self.id]
+        sessions.append({"id": self.id, "state": state,
+                         "elapsed_s": round(time.monotonic() - self.t0, 1), "workers": self.workers,
+                         "new_trials": n_new, "sweeps_run_together": [x.tag for x in self.sweeps],
+                         "reference": self.reference, "started_utc": self.started})
+        write_json_atomic(path, sessions)
 
 
 def cmd_run(args) -> int:
@@ -50,18 +65,18 @@ def cmd_run(args) -> int:
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
               for s in sweeps}
     reference = reference_record()  # this machine's speed, measured once per session
-    t0 = time.monotonic()
+    log = Sessions(sweeps, root, before, args.workers, reference)
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
-                            trial_timeout=args.trial_timeout)
+                            trial_timeout=args.trial_timeout, on_trial=log.update)
         interrupted = False
     except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
         groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
     except (TrialError, OSError):  # the sweep ends: the trials it finished still get their session
-        groups = [g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)]
-        _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
+        log.update([g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)],
+                   "error")
         raise
-    _log_sessions(sweeps, groups, before, root, time.monotonic() - t0, args.workers, reference)
+    log.update(groups, "interrupted" if interrupted else "finished")
     if interrupted:
         return 130
     for s in sweeps:

@@ -79,6 +79,13 @@ def timings(folder: Path) -> dict:
             "elapsed_s": sum(s["elapsed_s"] for s in sessions), "sessions": sessions}
 
 
+def _killed(sessions: list[dict]) -> str:
+    """Sessions whose record was never closed: the process was killed."""
+    n = sum(1 for s in sessions if s.get("state") == "running")
+    return (f"; {n} of them ended without closing their record (killed), so their time counts up "
+            f"to their last finished trial" if n else "")
+
+
 def _versions(versions: dict[str, int]) -> str:
     """Which sim_host builds made the trials, most trials first."""
     return ", ".join(f"{v} ({n})" for v, n in sorted(versions.items(), key=lambda kv: (-kv[1], kv[0])))
@@ -491,7 +498,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += [f"## {res['title']}", "", f"Status: {_status(res)}. Command: `{cmd}` (niced, on a local Dask cluster). "
                 f"Trial time {t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); "
                 f"wall time of the {len(t['sessions'])} session(s) that ran it: {t['elapsed_s']:.0f} s "
-                f"(a session that ran several sweeps together counts for each). Code of the trials "
+                f"(a session that ran several sweeps together counts for each){_killed(t['sessions'])}. "
+                f"Code of the trials "
                 f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
         out += TABLES[name](res) + [""] + _groups_table(res) + _failed(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))

@@ -197,10 +197,12 @@ def report_failed(groups: list[Group]) -> None:
 
 
 def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
-        client=None, rerun_failed: bool = False, trial_timeout: float | None = None) -> list[Group]:
+        client=None, rerun_failed: bool = False, trial_timeout: float | None = None,
+        on_trial=None) -> list[Group]:
     """Runs what is missing of every sweep, low trial numbers first (in the
     order the sweeps are given), so a partial run covers every robot.  A
-    given client is used and left open (the benchmark)."""
+    given client is used and left open (the benchmark).  on_trial(groups)
+    is called after every finished trial."""
     from dask.distributed import wait
     groups = [g for s in sweeps for g in groups_of(s, root, keep_logs, rerun_failed, trial_timeout)]
     todo = [(g, t) for g in groups for t in g.next_trials()]
@@ -239,6 +241,8 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
                 g.records[t] = f.result()  # a TrialError ends the sweep
                 prog.finished(g.cost)
                 new += 1
+                if on_trial:
+                    on_trial(groups)
                 for t2 in g.next_trials():
                     prog.grow(g.cost)
                     submit(g, t2)
