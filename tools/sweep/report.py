@@ -17,7 +17,8 @@ CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
 | Fig. 3 faulty module and its position | leg y3 held at 90 deg | the paper stops "a leg module"; the authors' SRFAULT code fails ID 2, in WALKER1 order x3, the body module that carries y3; a quarter turn is far from home (tools/experiments/fig3-learning.yaml) |
-| Fig. 3 self-reconfiguration | world rebuilt as `robots/atron-quadruped.yaml`, controllers kept | the authors' script forms no new connection in simulation (robots/README.md) |
+| physics | `ussr-asran` (ATRON), `ussr-mtran-asran` (M-TRAN): USSR as the authors ran it, its quirks included, but 8 contacts per pair instead of 50 | closest to the authors' simulator; the 50 contacts changed no measured velocity beyond its noise and cost 1.1-1.3x (sim_host/README.md, "USSR as it ran", "Contacts per pair") |
+| Fig. 3 self-reconfiguration | carried out as motion: `robots/sequences/crawler-to-quadruped.yaml` (y1, y2 turn 180 deg, x3, x4, y3, y4 90 deg, y4 latches to y3), its modules driven by it and not learning meanwhile; `make fig3-rebuild` rebuilds the world as `robots/atron-quadruped.yaml` instead | the authors' script with its roles assigned to the crawler's modules (tools/reconf/plan.py); their own module order forms no connection (robots/sequences/README.md) |
 | Fig. 4 trial length | 1030 iterations (7210 s) | the authors' older ATRON runs (7 x 1030 s); 1.5 x the paper fit's 4862 s for 90 modules |
 | Fig. 4 contributing leg | its greedy action (unique largest Q) is the rotation of the best-known gait for its side, for the better of the two walking directions | the paper's "learned to contribute"; the played action also carries 20 % exploration |
 | Fig. 4 convergence | first iteration with >= 85 % of legs contributing | paper V-B |
@@ -30,7 +31,7 @@ CHOICES = """\
 | Fig. 6 fall, the authors' test | walker: module o1 (ID 6) below 5 cm; mini walker: x1 (ID 0) banked past 0; sampled every 0.5 s; fallen after more than 25 counts; caterpillar: none (robot files, `falls:`) | `MTRANLearningSimulation.java:84-104` |
 | Fig. 6 fall, our tilt test | the robot's mass-weighted mean up axis tilted more than 60 deg from the built pose; recorded, not ending the trial | a reared head or lifted leg is no fall, a robot on its side is (sim_host/README.md) |
 | upside down (every robot) | the robot's best-fit rotation since the build turns its up axis past 120 deg for 3 s; time and episodes recorded, never ending a trial | sim_host/cosim/README.md, "Falls" |
-| M-TRAN joint CFM | 1e-3 (contacts 1e-4, as USSR) | softens the walkers' closed rings: fewer solver glitches (sim_host/README.md, "Closed loops") |
+| M-TRAN joint CFM | 1e-4, as USSR (`ussr-mtran`, on the exact solver, has 1e-3) | with USSR's masses quickstep holds the rings without the softening (sim_host/README.md, "Closed loops", "USSR as it ran") |
 | exploding | a body over 20 m/s or 200 rad/s for 0.05 s; shorter spikes are counted glitches | ODE's exact solver spins an M-TRAN block for a step or two and recovers (sim_host/README.md, "Solver glitches") |
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
 | seeds | sha256(experiment name / robot / trial) mod 2^31-1, + 1 | same on every machine; recorded per trial |
