@@ -56,10 +56,15 @@ def latches(robot: Path | None, names: list[str], events: list[dict]) -> dict:
 
 
 def controller_layout(fmu: str, learner: dict, n_joints: list[int]) -> dict:
-    """How to read LEARNER: one action per module, or a gait table per module."""
+    """How to read LEARNER: one action per module, a gait table per module,
+    or CPG oscillators (choice: the last hill-climbing decision; values:
+    amplitude, offset, phase of each actuator, then the reference phase,
+    controller_fmu/README.md)."""
     path = ROOT / fmu  # RUN_INFO names it relative to the top of the checkout
     if _has_variable(path, "action") or (not path.is_file() and Path(fmu).stem == "atron_basic"):
         return {"kind": "actions", "options": ATRON_ACTIONS, "rows": 1}
+    if _has_variable(path, "kept") or (not path.is_file() and "cpg" in Path(fmu).stem):
+        return {"kind": "cpg", "options": ["reverted", "kept"], "rows": 1}
     first = next((recs[0] for recs in learner.values() if recs), None)
     if first is None:
         return {"kind": "gait_table", "options": [], "rows": 0}

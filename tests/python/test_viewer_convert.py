@@ -167,6 +167,15 @@ def test_gait_table_layout(tmp_path):
     assert len(meta["shapes"]["kinds"]) == 3  # north block, link, south block
 
 
+def test_cpg_layout(tmp_path):
+    """A CPG controller's LEARNER values are its oscillators, not set-points."""
+    log = run_trial(tmp_path, "cpg", fmu="atron_cpg_continuous", iterations=3)
+    meta = convert_log.convert(log, tmp_path / "view", None, None, SIM_HOST)
+    assert meta["controller"] == {"kind": "cpg", "options": ["reverted", "kept"], "rows": 1}
+    a = arrays(tmp_path / "view", meta)
+    assert a["learner_q"].shape[1] == 3 + 1  # one actuator's amplitude, offset, phase; phase
+
+
 def test_no_blending_across_a_reconfiguration(tmp_path):
     log = run_trial(tmp_path, "reconf", iterations=4,
                     events=f"events:\n  - {{iteration: 2, reconfigure: {ROOT / 'robots' / 'atron-quadruped.yaml'}}}\n")

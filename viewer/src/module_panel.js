@@ -1,5 +1,6 @@
 // The picked module's card: id, name, type, status, iteration, its current
-// action or gait-table entries, and its Q values (chosen option marked).
+// action or gait-table entries and their Q values (chosen option marked), or
+// its CPG oscillators.
 
 import { STATUS_COLOURS, optionColour } from './palette.js';
 
@@ -43,9 +44,31 @@ function tableRows(run, st, joints) {
   return `<p>gait table, row ${st.row + 1} of ${layout.rows} in force</p>${html}</table>`;
 }
 
+// A CPG module: its oscillators as played (amplitude, offset, phase of each
+// actuator; rad, or rad/s for a speed-driven joint) and the reference phase.
+function cpgRows(run, st, joints) {
+  const layout = run.meta.controller;
+  const kept = run.choices(st.record)[0];
+  const q = run.q(st.record);
+  const num = (v) => (Number.isFinite(v) ? v.toFixed(3) : '-');
+  let html = '<table><tr><th>actuator</th><th>amplitude</th><th>offset</th><th>phase (rad)</th></tr>';
+  for (let k = 0; k < joints; k++) {
+    html += `<tr><td>${k + 1}</td><td>${num(q[3 * k])}</td><td>${num(q[3 * k + 1])}</td>`
+      + `<td>${num(q[3 * k + 2])}</td></tr>`;
+  }
+  return `<p>last decision: ${swatch(layout, kept)}<b>${esc(layout.options[kept] ?? 'none yet')}</b>`
+    + ` · reference phase ${num(q[3 * joints])} rad</p>${html}</table>`;
+}
+
+function learnerRows(run, st, joints) {
+  const kind = run.meta.controller.kind;
+  if (kind === 'actions') return actionRows(run, st);
+  return kind === 'cpg' ? cpgRows(run, st, joints) : tableRows(run, st, joints);
+}
+
 export function renderPanel(el, run, st) {
   if (!st) {
-    el.innerHTML = '<p class="hint">Click a module to see its actions and Q values.</p>';
+    el.innerHTML = '<p class="hint">Click a module to see its learner state.</p>';
     return;
   }
   const mod = run.modules[st.module];
@@ -57,14 +80,15 @@ export function renderPanel(el, run, st) {
     return;
   }
   html += `<p>iteration <b>${st.iteration}</b> (from ${st.since_learned.toFixed(2)} s)</p>`;
-  html += run.meta.controller.kind === 'actions' ? actionRows(run, st) : tableRows(run, st, mod.joints);
+  html += learnerRows(run, st, mod.joints);
   el.innerHTML = html;
 }
 
 // What the colours mean, for this run's controller.
 export function renderLegend(el, run) {
   const layout = run.meta.controller;
-  const what = layout.kind === 'actions' ? 'action' : 'set-point of the gait-table row in force';
+  const what = { actions: 'action', cpg: 'last hill-climbing decision' }[layout.kind]
+    || 'set-point of the gait-table row in force';
   const items = layout.options.map((name, o) => `<div>${swatch(layout, o)}${esc(name)}</div>`).join('');
   el.innerHTML = `<p>colour = ${what}</p>${items}`
     + `<div><span class="sw" style="background:${STATUS_COLOURS.fault}"></span>held (fault)</div>`

@@ -1,5 +1,6 @@
 // What one module is doing at time t: its status, learner state, the gait
-// table row in force, and the option (action or set-point) each part shows.
+// table row in force, and the option each part shows (action, set-point, or
+// a CPG module's last hill-climbing decision).
 
 import { PART_ACTUATOR } from './palette.js';
 
@@ -14,11 +15,11 @@ export function moduleState(run, m, t) {
   const start = run.a.learner_t[k];
   const rows = Math.max(1, layout.rows);
   const phase = Math.min(Math.max((t - start) / run.meta.period_s, 0), 0.999999);
-  const row = layout.kind === 'actions' ? 0 : Math.floor(phase * rows);
+  const row = layout.kind === 'gait_table' ? Math.floor(phase * rows) : 0;
   const actuatorOf = PART_ACTUATOR[mod.parts] || new Array(mod.parts).fill(0);
   const partOption = actuatorOf.map((a) => {
     if (a === null) return null;
-    return layout.kind === 'actions' ? choice[0] : choice[row * mod.joints + a];
+    return layout.kind === 'gait_table' ? choice[row * mod.joints + a] : choice[0];
   });
   return { ...st, iteration: run.a.learner_iteration[k], since_learned: start, row, partOption };
 }
