@@ -5,7 +5,7 @@
 name: cpg-crawler
 robot: ../../robots/atron-crawler.yaml
 fmu: ../../build/fmus/atron_cpg_continuous.fmu
-profile: ussr
+profile: ussr-asran   # as the paper's experiments it is compared with (sim_host/README.md, "USSR as it ran")
 period: 7.0
 comm_step: 0.05
 iterations: 250

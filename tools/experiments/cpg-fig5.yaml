@@ -8,7 +8,7 @@
 name: cpg-fig5
 robot: ../../robots/atron-millipede3.yaml
 fmu: ../../build/fmus/atron_cpg_limited.fmu
-profile: ussr
+profile: ussr-asran   # as the paper's experiments it is compared with (sim_host/README.md, "USSR as it ran")
 period: 7.0
 comm_step: 0.05
 iterations: 520

@@ -11,13 +11,13 @@
 name: cpg-fig6
 robot: ../../robots/mtran-caterpillar.yaml
 fmu: ../../build/fmus/mtran_cpg.fmu
-profile: ussr-mtran
+profile: ussr-mtran-asran   # as fig6-learning.yaml, which it is compared with
 period: 1.5
 comm_step: 0.01
 iterations: 4800
 reward_distance: horizontal
 poses_every: 0
-stop_on_fall: true
+stop_on_fall: authors   # as fig6-learning.yaml: the authors' fall test ends the trial
 controller:
   strategy: 0
   phase_every: 5
