@@ -118,14 +118,20 @@ static int ph_range(sh_yaml *y, yaml_node_t *n, const char *what, double v, cons
                       "in that range)", what, v, f->lo, f->hi);
 }
 
+/* The module types' names, NULL-ended: the keys of per-type values. */
+static void ph_type_names(const char *names[MT_COUNT + 1])
+{
+    for (int t = 0; t < MT_COUNT; t++)
+        names[t] = mt_get((mt_id)t)->name;
+    names[MT_COUNT] = NULL;
+}
+
 /* A value per module type: a mapping with every type's name. */
 static int ph_types(sh_yaml *y, yaml_node_t *n, const ph_field *f, const char *what,
                     double *out, sh_err *err)
 {
     const char *allowed[MT_COUNT + 1];
-    for (int t = 0; t < MT_COUNT; t++)
-        allowed[t] = mt_get((mt_id)t)->name;
-    allowed[MT_COUNT] = NULL;
+    ph_type_names(allowed);
     if (sh_yaml_expect(y, n, YAML_MAPPING_NODE, what, err) ||
         sh_yaml_keys(y, n, allowed, what, err))
         return -1;
@@ -260,6 +266,9 @@ static int ph_publish(ph_profile_set *set, const ph_entry *e, sh_err *err, const
         return sh_err_set(err, file, e->line, "profile %s: %s is not set (fix: set it, or start "
                           "from a base that does)", e->name, ph_fields[i].key);
     }
+    if (set->n == PH_MAX_PROFILES)
+        return sh_err_set(err, file, e->line, "more than %d profiles (fix: remove some)",
+                          PH_MAX_PROFILES);
     int k = set->n++;
     snprintf(set->name[k], sizeof set->name[k], "%s", e->name);
     set->prof[k] = e->p;
@@ -284,9 +293,7 @@ static int ph_defaults(sh_yaml *y, ph_profile_set *set, sh_err *err)
         return sh_err_set(err, y->file, 1, "no 'defaults' mapping (fix: name the default "
                           "profile of each module type)");
     const char *allowed[MT_COUNT + 1];
-    for (int t = 0; t < MT_COUNT; t++)
-        allowed[t] = mt_get((mt_id)t)->name;
-    allowed[MT_COUNT] = NULL;
+    ph_type_names(allowed);
     if (sh_yaml_expect(y, d, YAML_MAPPING_NODE, "defaults", err) ||
         sh_yaml_keys(y, d, allowed, "defaults", err))
         return -1;

@@ -55,7 +55,7 @@ typedef struct {
     ph_profile prof[PH_MAX_PROFILES];
     char name[PH_MAX_PROFILES][PH_PROFILE_NAME_MAX];
     int def[MT_COUNT];                        /* index into prof */
-    char names[PH_MAX_PROFILES * PH_PROFILE_NAME_MAX]; /* "a, b, ..." */
+    char names[PH_MAX_PROFILES * (PH_PROFILE_NAME_MAX + 2)]; /* "a, b, ..." */
 } ph_profile_set;
 
 /* Parses a profile file's text (physics/profiles.yaml's format); `file`
