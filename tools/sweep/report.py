@@ -16,7 +16,7 @@ EXTRA = {"cpg": "fig-cpg", "links": "fig-links"}
 CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
-| Fig. 3 faulty module and its position | leg y3 held at 90 deg | the paper stops "a leg module"; the authors' SRFAULT code fails ID 2, in WALKER1 order x3, the body module that carries y3; a quarter turn is far from home (tools/experiments/fig3-learning.yaml) |
+| Fig. 3 faulty module and its position | leg y1 held at 90 deg (y3 on the rebuild path) | the paper stops "a leg module"; the authors' SRFAULT code fails ID 2, in WALKER1 order x3, the body module that carries y3; in the quadruped the sequence makes, y3 is locked in the loop x3-y3-y4-x4, y1 and y2 are the free legs; a quarter turn is far from home (tools/experiments/fig3-learning.yaml) |
 | physics | `ussr-asran` (ATRON), `ussr-mtran-asran` (M-TRAN): USSR as the authors ran it, its quirks included, but 8 contacts per pair instead of 50 | closest to the authors' simulator; the 50 contacts changed no measured velocity beyond its noise and cost 1.1-1.3x (sim_host/README.md, "USSR as it ran", "Contacts per pair") |
 | Fig. 3 self-reconfiguration | carried out as motion: `robots/sequences/crawler-to-quadruped.yaml` (y1, y2 turn 180 deg, x3, x4, y3, y4 90 deg, y4 latches to y3), its modules driven by it and not learning meanwhile; `make fig3-rebuild` rebuilds the world as `robots/atron-quadruped.yaml` instead | the authors' script with its roles assigned to the crawler's modules (tools/reconf/plan.py); their own module order forms no connection (robots/sequences/README.md) |
 | Fig. 4 trial length | 1030 iterations (7210 s) | the authors' older ATRON runs (7 x 1030 s); 1.5 x the paper fit's 4862 s for 90 modules |
