@@ -20,13 +20,17 @@ def _root(tmp_path):
     return tmp_path
 
 
-def test_previous_json_holds_the_committed_results(tmp_path):
-    """results/previous.json is what `sweep snapshot` makes of the results
-    it names (until the rerun replaces them, the committed ones)."""
+def test_previous_json_holds_every_quantity_of_the_results(tmp_path):
+    """results/previous.json is `sweep snapshot` of an earlier complete run
+    (its source names the commit): the same quantities, with the same paper
+    values, as the results on disk, so every row of the table has both."""
     prev = json.loads((ROOT / "results" / "previous.json").read_text())
-    if "721fb90" not in prev["source"]:
-        return  # after the rerun: the snapshot is of older results
-    assert prev["numbers"] == compare.numbers(_root(tmp_path))
+    new = compare.numbers(_root(tmp_path))
+    assert "commit" in prev["source"] and set(prev["numbers"]) == set(new)
+    for key, row in new.items():
+        old = prev["numbers"][key]
+        assert (old["quantity"], old["paper"]) == (row["quantity"], row["paper"]), key
+        assert old["value"] and row["value"]
 
 
 def test_report_compares_the_papers_numbers_with_previous_and_new(tmp_path, monkeypatch):
@@ -38,7 +42,10 @@ def test_report_compares_the_papers_numbers_with_previous_and_new(tmp_path, monk
     m3 = json.loads((root / "fig5" / "results.json").read_text())["metrics"]["final_velocity_cms"][
         "atron-millipede3"]["learning"]["mean"]
     value = f"{m3:.2f} cm/s = {m3 * 7:.1f} cm per iteration"
-    assert f"| Fig. 5: millipede-3, learning (paper \"13.3 cm/sec\") | 13.3 | {value} | {value} |" in text
+    quantity = 'Fig. 5: millipede-3, learning (paper "13.3 cm/sec")'
+    prev = json.loads((root / "previous.json").read_text())["numbers"]
+    before = next(r["value"] for r in prev.values() if r["quantity"] == quantity)
+    assert f"| {quantity} | 13.3 | {before} | {value} |" in text
     assert "| Fig. 6: mtran-walker falls over while learning | 47 % |" in text
     assert "blind random search (ours" in text
 
