@@ -121,18 +121,15 @@ static void at_exit(void)
         pthread_mutex_unlock(&W.mu);
         return;
     }
-    char call[160];
+    char call[160], what[700];
     if (W.o.log_part)
-        fprintf(stderr, "sim_host: error: %s: the FMU ended the process (exit) %s %s; the run did "
-                "not finish (exit %d), the log so far is %s and no summary was written (fix: "
-                "correct the FMU: it must return fmi2Error rather than exit)\n", W.o.fmu,
-                W.in_call ? "during" : "after", call_name(call, sizeof call), CS_EXIT_FMU_EXITED,
-                W.o.log_part);
+        snprintf(what, sizeof what, "; the run did not finish (exit %d), the log so far is %s and "
+                 "no summary was written", CS_EXIT_FMU_EXITED, W.o.log_part);
     else /* before a run's log (or in --check-fmu) */
-        fprintf(stderr, "sim_host: error: %s: the FMU ended the process (exit) %s %s (exit %d); "
-                "nothing was written (fix: correct the FMU: it must return fmi2Error rather than "
-                "exit)\n", W.o.fmu, W.in_call ? "during" : "after", call_name(call, sizeof call),
-                CS_EXIT_FMU_EXITED);
+        snprintf(what, sizeof what, " (exit %d); nothing was written", CS_EXIT_FMU_EXITED);
+    fprintf(stderr, "sim_host: error: %s: the FMU ended the process (exit) %s %s%s (fix: correct "
+            "the FMU: it must return fmi2Error rather than exit)\n", W.o.fmu,
+            W.in_call ? "during" : "after", call_name(call, sizeof call), what);
     end_process(CS_EXIT_FMU_EXITED);
 }
 

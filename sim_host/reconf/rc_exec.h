@@ -4,8 +4,8 @@
  * modules the sequence names (and its `hold` list) in position mode, sends
  * connect and release commands to the latches, which engage and release as
  * simulated (ph_conn.c), and checks each step's outcome: a turn must reach
- * its angle while it keeps moving, a connect_all must make its expected latches, a release
- * must open.  At the end the world's connection graph is compared with the
+ * its angle while it keeps moving, a connect_all must make its expected
+ * latches, a release must open.  At the end the world's connection graph is compared with the
  * sequence's target and the feet must be on the ground.  Nothing here
  * allocates; one rc_exec per run. */
 #ifndef RC_EXEC_H
