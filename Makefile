@@ -38,6 +38,11 @@ help:
 	@echo "make sequences  plan the self-reconfiguration sequences (robots/sequences); check-sequences: fail if stale"
 	@echo "make lcm-java  Java classes of the LCM types, for lcm-spy"
 	@echo "make embedded-size  flash and RAM of the learner core on a Cortex-M4"
+	@echo "make fig3 ... fig6  one of the paper's experiments as a resumable sweep (QUICK=1, WORKERS=N)"
+	@echo "make reproduce all four; make report: results/REPORT.md from the trials on disk"
+	@echo "make fig-cpg, fig-links  beyond the paper: CPG learners, learning under link faults"
+	@echo "make view LOG=F.lcmlog   the 3D viewer on a run log (make video LOG=...: an MP4)"
+	@echo "make spy LOG=F.lcmlog    lcm-spy on a run log"
 	@echo "make clean     remove $(BUILD)"
 
 deps:

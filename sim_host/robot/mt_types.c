@@ -1,5 +1,5 @@
-/* mt_types: constant module tables. Sources: ../shared/reference/ussr-models.md
- * sections 1 (ATRON) and 2 (M-TRAN III); deviations are in sim_host/README.md. */
+/* mt_types: constant module tables. Sources: ussr-models.md sections 1 (ATRON)
+ * and 2 (M-TRAN III), docs/references.md; deviations are in sim_host/README.md. */
 #include "mt_types.h"
 
 #include <string.h>

@@ -278,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
     src.add_argument("--robot", type=Path, help="robot file (robots/*.yaml)")
     src.add_argument("--ring", type=int, metavar="N", help="N modules wired in a ring instead")
     ap.add_argument("--fmu", type=Path, help="controller FMU (default: by the robot's module type)")
-    ap.add_argument("--seed", type=int, default=7, help="seed of every module (default 7, as sim_host)")
+    ap.add_argument("--seed", type=int, default=7, help="seed of every module (default 7)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="another parameter for every module, e.g. period=0.5")
     ap.add_argument("--iterations", type=int, default=20, help="DefaultExperiment length in iterations")
