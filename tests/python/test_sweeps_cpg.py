@@ -99,7 +99,7 @@ def test_links_results_figures_and_report_from_scripted_trials(tmp_path, monkeyp
     assert "**QUICK: reduced trials and iterations, a smoke test, not a result.**" in text
     # Trials reach 0.011 and 0.0121 m/s against 0.02 and 0.022 without loss: 55 %.
     line = next(x for x in text.splitlines() if x.startswith("| walker | paper | 90 % | 0 % |"))
-    assert "(55 % of no loss)" in line and line.endswith("| 0 / 2 | 2 |"), line
+    assert "(55 % of no loss)" in line and line.endswith("| 0/2 | 2 |"), line
     assert "## cpg\n\nNot run yet (`make fig-cpg QUICK=1`)." in text
     full = "\n".join(report.extra_sections(tmp_path, quick=False))
     assert "Not run in full yet (`make fig-links`).\n\n**QUICK smoke test only** (`make fig-links QUICK=1`" in full
@@ -117,3 +117,38 @@ def test_cpg_results_compare_with_the_papers_trials_on_disk(tmp_path, monkeypatc
     assert len(fig.axes) == 8
     text = "\n".join(report._cpg(res))
     assert "no paper results on disk" in text
+
+
+def test_falls_are_counted_timed_and_shown_where_no_trial_completed(tmp_path, monkeypatch):
+    monkeypatch.setenv("RESULTS", str(tmp_path))
+    sweep = spec.load("cpg", quick=True)
+    groups = scripted(sweep, tmp_path, lambda g: 0.03)
+    for g in groups:  # every SPSA walker trial falls, after 10, 14, 18, 22 iterations of 1.5 s
+        if g.cond.label == "spsa-mtran" and Path(g.robot).stem == "mtran-walker":
+            for t, r in g.records.items():
+                r.update(outcome="fell", velocity_mps=r["velocity_mps"][:10 + 4 * t])
+    res = analysis.results(sweep, groups, runner.module_names)
+    row = res["metrics"]["robots"]["mtran-walker"]
+    assert (row["spsa"]["fell"], row["spsa"]["completed"], row["spsa"]["trials"]) == (4, 0, 4), "QUICK max_trials 4"
+    assert row["spsa"]["fall_median_s"] == 16 * 1.5 and row["hill"]["fall_median_s"] is None
+    line = next(x for x in report._cpg(res) if x.startswith("| mtran-walker |"))
+    assert f"0/{row['hill']['trials']}, 4/4 (median 0.4 min)" in line, line
+    ax = figures.cpg(res).axes[list(res["metrics"]["robots"]).index("mtran-walker")]
+    assert any("CPG, SPSA: no trial completed" in t.get_text() for t in ax.texts)
+
+
+def test_links_figure_says_why_a_family_has_no_curve(tmp_path, monkeypatch):
+    monkeypatch.setenv("RESULTS", str(tmp_path))
+    sweep = spec.load("links", quick=True)
+    groups = scripted(sweep, tmp_path, lambda g: 0.02)
+    for g in groups:  # the CPG walker falls in every trial at every loss level
+        if g.cond.label.startswith("cpg-walker"):
+            for r in g.records.values():
+                r.update(outcome="fell", velocity_mps=r["velocity_mps"][:5])
+    res = analysis.results(sweep, groups, runner.module_names)
+    fig = figures.links_velocity(res)
+    walker = list(res["metrics"]["robots"]).index("walker")
+    message, reward = fig.axes[2 * walker], fig.axes[2 * walker + 1]
+    assert [t.get_text() for t in message.texts] == ["CPG, hill climbing: no trial completed (10/10 fell)"]
+    assert [t.get_text() for t in reward.texts] == ["CPG, hill climbing: no trial completed (6/6 fell)"]
+    assert not fig.axes[0].texts, "the other robots completed"

@@ -23,6 +23,7 @@ Definitions (also in results/REPORT.md):
 from __future__ import annotations
 
 import math
+import statistics
 from pathlib import Path
 
 import numpy as np
@@ -317,10 +318,12 @@ def time_to_90(v: list[float], period: float, n_iter: int) -> float | None:
 
 
 def _family_stats(records: list[dict], n_iter: int) -> dict:
-    """Final velocity and time to 90 % over completed trials; falls over all."""
+    """Final velocity and time to 90 % over completed trials; falls over all,
+    with the robot time at which they ended the trial (to the iteration)."""
     done = [r for r in records if r["outcome"] == "completed"]
-    outcomes = [r["outcome"] for r in records]
-    return {"trials": len(records), "completed": len(done), "fell": outcomes.count("fell"),
+    fell_s = sorted(len(r["velocity_mps"]) * r["period_s"] for r in records if r["outcome"] == "fell")
+    return {"trials": len(records), "completed": len(done), "fell": len(fell_s),
+            "fall_median_s": statistics.median(fell_s) if fell_s else None,
             "final_velocity_cms": _ms([final_velocity(r["velocity_mps"]) for r in done]),
             "t90_s": _ms([t for t in (time_to_90(r["velocity_mps"], r["period_s"], n_iter) for r in done)
                           if t is not None]),

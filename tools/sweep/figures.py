@@ -148,13 +148,19 @@ def cpg(res: dict):
     robots = res["metrics"]["robots"]
     fig, axes = plt.subplots(len(robots), 1, figsize=(8, 2.6 * len(robots)), squeeze=False)
     for ax, (robot, row) in zip(axes[:, 0], robots.items()):
+        fallen = []
         for fam in ("paper", "hill", "spsa"):
             st = row.get(fam)
+            if st and not st["series"]["n"] and st["fell"]:
+                fallen.append(f"{FAMILY[fam][1]}: no trial completed, {st['fell']}/{st['trials']} fell "
+                              f"(median at {st['fall_median_s'] / 60:.1f} min)")
             if not st or not st["series"]["n"]:
                 continue
             s, (color, name) = st["series"], FAMILY[fam]
             ax.errorbar(s["t_min"], s["mean_cms"], yerr=s["std_cms"], color=color, lw=1, elinewidth=0.5,
                         capsize=0, label=f"{name} (n={s['n']})")
+        if fallen:  # no completed trial to draw: say why the curve is missing
+            ax.text(0.02, 0.95, "\n".join(fallen), transform=ax.transAxes, va="top", fontsize=7)
         ax.set(ylabel="velocity (cm/s)", title=robot)
         ax.set_ylim(bottom=0)
         ax.legend(fontsize=7, loc="lower right")
@@ -168,13 +174,21 @@ def _links(res: dict, key: str, ylabel: str, text: str):
     robots = res["metrics"]["robots"]
     fig, axes = plt.subplots(len(robots), 2, figsize=(9, 2.8 * len(robots)), squeeze=False)
     for row_axes, (robot, fams) in zip(axes, robots.items()):
+        missing = {0: [], 1: []}
         for fam, rows in fams.items():
             color, name = FAMILY[fam]
-            for ax, axis, other in ((row_axes[0], "message_loss", "reward_loss"),
-                                    (row_axes[1], "reward_loss", "message_loss")):
-                pts = [r for r in rows if r[other] == 0 and r[key]["mean"] is not None]
-                ax.errorbar([100 * r[axis] for r in pts], [r[key]["mean"] for r in pts],
-                            yerr=[r[key]["std"] for r in pts], fmt="o-", color=color, capsize=3, label=name)
+            for i, axis, other in ((0, "message_loss", "reward_loss"), (1, "reward_loss", "message_loss")):
+                shown = [r for r in rows if r[other] == 0]
+                pts = [r for r in shown if r[key]["mean"] is not None]
+                if not pts and not sum(r["completed"] for r in shown):  # say why a family has no curve
+                    fell = sum(r["fell"] for r in shown)
+                    missing[i].append(f"{name}: no trial completed ({fell}/{sum(r['trials'] for r in shown)} fell)")
+                row_axes[i].errorbar([100 * r[axis] for r in pts], [r[key]["mean"] for r in pts],
+                                     yerr=[r[key]["std"] for r in pts], fmt="o-", color=color, capsize=3,
+                                     label=name)
+        for i, lines in missing.items():
+            if lines:
+                row_axes[i].text(0.02, 0.05, "\n".join(lines), transform=row_axes[i].transAxes, fontsize=7)
         row_axes[0].set(ylabel=ylabel, title=f"{robot}: message loss", xlabel="message loss (%)")
         row_axes[1].set(title=f"{robot}: reward loss", xlabel="reward loss (%)")
         for ax in row_axes:

@@ -286,12 +286,15 @@ def _st(row: dict | None, key: str, nd=1) -> str:
 
 
 def _falls(row: dict | None) -> str:
-    return f"{row['fell']}/{row['trials']}" if row else "-"
+    if not row:
+        return "-"
+    when = f" (median {row['fall_median_s'] / 60:.1f} min)" if row.get("fall_median_s") is not None else ""
+    return f"{row['fell']}/{row['trials']}{when}"
 
 
 def _cpg(res):
     rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
-            "time to 90 % (s): paper / hill / SPSA | fell/trials: paper, hill, SPSA | "
+            "time to 90 % (s): paper / hill / SPSA | fell/trials (median robot time of the falls): paper, hill, SPSA | "
             "hill vs paper (velocity; time) | SPSA vs paper (velocity; time) |",
             "|---|---|---|---|---|---|---|"]
     for robot, r in res["metrics"]["robots"].items():
@@ -313,7 +316,7 @@ def _cpg(res):
 
 def _links(res):
     rows = ["| robot | strategy | message loss | reward loss | final velocity (cm/s) | time to 90 % (s) | "
-            "fell / trials | completed |", "|---|---|---|---|---|---|---|---|"]
+            "fell/trials (median robot time of the falls) | completed |", "|---|---|---|---|---|---|---|---|"]
     for robot, fams in res["metrics"]["robots"].items():
         for fam, settings in fams.items():
             base = next((x for x in settings if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
@@ -325,7 +328,7 @@ def _links(res):
                 rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
                             f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
                             f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
-                            f"{x['fell']} / {x['trials']} | {x['completed']} |")
+                            f"{_falls(x)} | {x['completed']} |")
     rows += ["", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
              "broadcast is missed): with every reward received, message loss cannot change it, so its "
              "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
