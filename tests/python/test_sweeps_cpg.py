@@ -99,7 +99,7 @@ def test_links_results_figures_and_report_from_scripted_trials(tmp_path, monkeyp
     assert "**QUICK: reduced trials and iterations, a smoke test, not a result.**" in text
     # Trials reach 0.011 and 0.0121 m/s against 0.02 and 0.022 without loss: 55 %.
     line = next(x for x in text.splitlines() if x.startswith("| walker | paper | 90 % | 0 % |"))
-    assert "(55 % of no loss)" in line and line.endswith("| 0/2 | 2 |"), line
+    assert "(55 % of no loss; worse)" in line and line.endswith("| 0/2 | 2 |"), line
     assert "## cpg\n\nNot run yet (`make fig-cpg QUICK=1`)." in text
     full = "\n".join(report.extra_sections(tmp_path, quick=False))
     assert "Not run in full yet (`make fig-links`).\n\n**QUICK smoke test only** (`make fig-links QUICK=1`" in full

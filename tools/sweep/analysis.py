@@ -397,4 +397,8 @@ def _links(groups, objs, sweep) -> dict:
     for robot in out.values():
         for rows in robot.values():
             rows.sort(key=lambda x: (x["reward_loss"], x["message_loss"]))
+            base = next((x for x in rows if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
+            for x in rows:
+                if base and x is not base:
+                    x["vs_no_loss"] = _verdict(x["final_velocity_cms"], base["final_velocity_cms"])
     return {"robots": out}

@@ -324,12 +324,15 @@ def _links(res):
                 rel = ""
                 if base and base["final_velocity_cms"]["mean"] and x["final_velocity_cms"]["mean"] is not None \
                         and x is not base:
-                    rel = f" ({100 * x['final_velocity_cms']['mean'] / base['final_velocity_cms']['mean']:.0f} % of no loss)"
+                    rel = (f" ({100 * x['final_velocity_cms']['mean'] / base['final_velocity_cms']['mean']:.0f} % "
+                           f"of no loss; {x['vs_no_loss']})")
                 rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
                             f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
                             f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
                             f"{_falls(x)} | {x['completed']} |")
-    rows += ["", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
+    rows += ["", "Against no loss: better or worse when the means differ by more than twice the standard "
+             "error of their difference (completed trials), otherwise no clear difference.",
+             "", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
              "broadcast is missed): with every reward received, message loss cannot change it, so its "
              "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
              "every message."]
