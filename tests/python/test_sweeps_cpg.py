@@ -152,3 +152,14 @@ def test_links_figure_says_why_a_family_has_no_curve(tmp_path, monkeypatch):
     assert [t.get_text() for t in message.texts] == ["CPG, hill climbing: no trial completed (10/10 fell)"]
     assert [t.get_text() for t in reward.texts] == ["CPG, hill climbing: no trial completed (6/6 fell)"]
     assert not fig.axes[0].texts, "the other robots completed"
+
+
+def test_fall_rates_are_judged_like_the_other_measures():
+    def rate(fell, trials):
+        return analysis._fall_rate({"fell": fell, "trials": trials})
+    assert analysis._verdict(rate(40, 40), rate(4, 14), higher_better=False) == "worse"
+    assert analysis._verdict(rate(0, 10), rate(0, 10), higher_better=False) == "no clear difference"
+    assert analysis._verdict(rate(1, 10), rate(2, 10), higher_better=False) == "no clear difference"
+    assert analysis._verdict(rate(0, 10), rate(8, 10), higher_better=False) == "better"
+    assert analysis._verdict({"mean": None, "std": None, "n": 0}, {"mean": 2.5, "std": 0.3, "n": 10}) == \
+        "no completed trial"

@@ -355,6 +355,8 @@ def paper_records(robot: str, n_iter: int) -> tuple[list[dict], str | None]:
 def _verdict(a: dict, b: dict, higher_better: bool = True) -> str:
     """a against b: better or worse when the means differ by more than twice
     the standard error of the difference, otherwise no clear difference."""
+    if not a["n"] or not b["n"]:
+        return "no completed trial"
     if a.get("mean") is None or b.get("mean") is None or a["n"] < 2 or b["n"] < 2:
         return "not enough trials"
     se = math.sqrt(a["std"] ** 2 / a["n"] + b["std"] ** 2 / b["n"])
@@ -362,6 +364,12 @@ def _verdict(a: dict, b: dict, higher_better: bool = True) -> str:
     if abs(d) <= 2 * se:
         return "no clear difference"
     return "better" if (d > 0) == higher_better else "worse"
+
+
+def _fall_rate(stats: dict) -> dict:
+    """The share of trials that fell as the mean of a 0/1 outcome, for _verdict."""
+    p = stats["fell"] / stats["trials"] if stats["trials"] else None
+    return {"mean": p, "std": math.sqrt(p * (1 - p)) if p is not None else None, "n": stats["trials"]}
 
 
 def _cpg(groups, objs, sweep) -> dict:
@@ -380,7 +388,8 @@ def _cpg(groups, objs, sweep) -> dict:
                 if fam in row:
                     row[f"{fam}_vs_paper"] = {
                         "final_velocity": _verdict(row[fam]["final_velocity_cms"], row["paper"]["final_velocity_cms"]),
-                        "t90": _verdict(row[fam]["t90_s"], row["paper"]["t90_s"], higher_better=False)}
+                        "t90": _verdict(row[fam]["t90_s"], row["paper"]["t90_s"], higher_better=False),
+                        "falls": _verdict(_fall_rate(row[fam]), _fall_rate(row["paper"]), higher_better=False)}
     return {"robots": robots}
 
 

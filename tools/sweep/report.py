@@ -295,21 +295,22 @@ def _falls(row: dict | None) -> str:
 def _cpg(res):
     rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
             "time to 90 % (s): paper / hill / SPSA | fell/trials (median robot time of the falls): paper, hill, SPSA | "
-            "hill vs paper (velocity; time) | SPSA vs paper (velocity; time) |",
+            "hill vs paper (velocity; time; falls) | SPSA vs paper (velocity; time; falls) |",
             "|---|---|---|---|---|---|---|"]
     for robot, r in res["metrics"]["robots"].items():
         p, h, sp_ = r.get("paper"), r.get("hill"), r.get("spsa")
 
         def vs(fam):
             v = r.get(f"{fam}_vs_paper")
-            return f"{v['final_velocity']}; {v['t90']}" if v else "no paper results on disk"
+            return f"{v['final_velocity']}; {v['t90']}; {v['falls']}" if v else "no paper results on disk"
         src = f" (from {r['paper_source']})" if r.get("paper_source") else ""
         rows.append(f"| {robot} | {r['iterations']} | {_st(p, 'final_velocity_cms', 2)}{src} / "
                     f"{_st(h, 'final_velocity_cms', 2)} / {_st(sp_, 'final_velocity_cms', 2)} | "
                     f"{_st(p, 't90_s', 0)} / {_st(h, 't90_s', 0)} / {_st(sp_, 't90_s', 0)} | "
                     f"{_falls(p)}, {_falls(h)}, {_falls(sp_)} | {vs('hill')} | {vs('spsa')} |")
     rows += ["", "Better or worse: the means differ by more than twice the standard error of their "
-             "difference (completed trials); a shorter time to 90 % is better. The paper's strategy is "
+             "difference (velocity and time over completed trials, falls as the share of all trials); "
+             "a shorter time to 90 % and fewer falls are better. The paper's strategy is "
              "its figure's trials on disk, cut to the same number of iterations."]
     return rows
 
