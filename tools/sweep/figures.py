@@ -151,10 +151,10 @@ def cpg(res: dict):
         fallen = []
         for fam in ("paper", "hill", "spsa"):
             st = row.get(fam)
-            if st and not st["series"]["n"] and st["fell"]:
-                fallen.append(f"{FAMILY[fam][1]}: no trial completed, {st['fell']}/{st['trials']} fell "
-                              f"(median at {st['fall_median_s'] / 60:.1f} min)")
             if not st or not st["series"]["n"]:
+                if st and st["fell"]:
+                    fallen.append(f"{FAMILY[fam][1]}: no trial completed, {st['fell']}/{st['trials']} fell "
+                                  f"(median at {st['fall_median_s'] / 60:.1f} min)")
                 continue
             s, (color, name) = st["series"], FAMILY[fam]
             ax.errorbar(s["t_min"], s["mean_cms"], yerr=s["std_cms"], color=color, lw=1, elinewidth=0.5,
@@ -180,7 +180,7 @@ def _links(res: dict, key: str, ylabel: str, text: str):
             for i, axis, other in ((0, "message_loss", "reward_loss"), (1, "reward_loss", "message_loss")):
                 shown = [r for r in rows if r[other] == 0]
                 pts = [r for r in shown if r[key]["mean"] is not None]
-                if not pts and not sum(r["completed"] for r in shown):  # say why a family has no curve
+                if not sum(r["completed"] for r in shown):  # say why a family has no curve
                     fell = sum(r["fell"] for r in shown)
                     missing[i].append(f"{name}: no trial completed ({fell}/{sum(r['trials'] for r in shown)} fell)")
                 row_axes[i].errorbar([100 * r[axis] for r in pts], [r[key]["mean"] for r in pts],
