@@ -2,6 +2,7 @@
 #include "cs_bus.h"
 
 #include <lcm/eventlog.h>
+#include <errno.h>
 #include <lcm/lcm.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -352,8 +353,13 @@ void cs_bus_geometry(cs_bus *b, const gaitlearn_geometry_t *geometry)
 int cs_bus_deliver(cs_bus *b, int64_t now, sh_err *err)
 {
     int rc;
-    while ((rc = lcm_handle_timeout(b->lc, 0)) > 0)
-        ;
+    /* lcm_handle_timeout waits in select(), which a signal (SIGINT/SIGTERM,
+     * which end the run cleanly) interrupts whatever SA_RESTART says: that
+     * is no bus failure, so look again. */
+    do {
+        errno = 0;
+        rc = lcm_handle_timeout(b->lc, 0);
+    } while (rc > 0 || (rc < 0 && errno == EINTR));
     if ((rc < 0 || b->failed) && !b->log_path[0])
         return sh_err_set(err, "sim_host", 0, "the LCM bus failed to carry a message");
     if (rc < 0 || b->failed)
