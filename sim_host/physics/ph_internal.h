@@ -49,7 +49,8 @@ struct ph_world {
     const rb_model *model;
     ph_profile prof;
     dWorldID world;
-    dSpaceID space;
+    dSpaceID space;             /* NULL with the sphere broad phase */
+    dGeomID ground;
     dJointGroupID contacts;
     int n_part, n_body, n_geom;
     ph_part part[PH_MAX_PARTS];
@@ -72,6 +73,11 @@ struct ph_world {
     dThreadingImplementationID threads; /* this world's own (ph_guard.h) */
     char ode_error[300];        /* set when ODE failed in a step: broken */
     dContactGeom cbuf[PH_CONTACT_CAP];
+    /* The sphere broad phase (ph_broad.c). */
+    double bp_r[PH_MAX_GEOMS];     /* bounding radius about the geom origin */
+    double bp_c[PH_MAX_GEOMS][3];  /* geom origins this step */
+    int bp_order[PH_MAX_GEOMS];    /* geoms sorted along z */
+    double bp_rmax;
     ph_mod mod[RB_MAX_MODULES];
 };
 
@@ -85,6 +91,11 @@ void ph_conn_update(ph_world *w);
 int ph_conn_adjacent(const ph_world *w, int a, int b);
 /* ph_contact.c */
 void ph_contact_near(void *data, dGeomID a, dGeomID b);
+/* ph_broad.c */
+double ph_broad_radius(const mt_shape *s, const mg_poly *pl);
+void ph_broad_init(ph_world *w);
+/* Hands every pair that may touch to cb, as dSpaceCollide does. */
+void ph_broad_collide(ph_world *w, void *data, dNearCallback *cb);
 /* ph_group.c */
 void ph_group_init(ph_world *w);
 void ph_group_rebuild(ph_world *w);

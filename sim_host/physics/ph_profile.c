@@ -30,7 +30,7 @@ static const char *const ph_robots[] = {"atron", "mtran", NULL};
 static const char *const ph_solvers[] = {"quickstep", "exact", NULL};
 static const char *const ph_hemispheres[] = {"hull", "trimesh", NULL};
 static const char *const ph_latches[] = {"merged", "fixed", NULL};
-static const char *const ph_spaces[] = {"hash", "sap", "simple", NULL}; /* ph_space_kind */
+static const char *const ph_spaces[] = {"hash", "sap", "simple", "spheres", NULL}; /* ph_space_kind */
 
 #define OFF(f) offsetof(ph_profile, f)
 #define FIELD_REAL(k, f, lo, hi) {k, F_REAL, OFF(f), lo, hi, NULL}
@@ -266,6 +266,10 @@ static int ph_publish(ph_profile_set *set, const ph_entry *e, sh_err *err, const
         return sh_err_set(err, file, e->line, "profile %s: %s is not set (fix: set it, or start "
                           "from a base that does)", e->name, ph_fields[i].key);
     }
+    /* ODE's trimesh colliders read the geom's AABB, which only a space keeps. */
+    if (e->p.space == PH_SPACE_SPHERES && e->p.dome_trimesh)
+        return sh_err_set(err, file, e->line, "profile %s: space spheres needs hemispheres: hull "
+                          "(fix: use a space of ODE's, or hull hemispheres)", e->name);
     if (set->n == PH_MAX_PROFILES)
         return sh_err_set(err, file, e->line, "more than %d profiles (fix: remove some)",
                           PH_MAX_PROFILES);

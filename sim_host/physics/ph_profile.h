@@ -7,8 +7,9 @@
 #include "mt_types.h"
 #include "sh_err.h"
 
-/* ODE's broad phase (sim_host/README.md, "Speed": measured per robot). */
-typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE } ph_space_kind;
+/* The broad phase: one of ODE's spaces, or our bounding spheres (ph_broad.c)
+ * (sim_host/README.md, "Speed": measured per robot). */
+typedef enum { PH_SPACE_HASH, PH_SPACE_SAP, PH_SPACE_SIMPLE, PH_SPACE_SPHERES } ph_space_kind;
 
 typedef struct {
     const char *name;

@@ -76,6 +76,7 @@ static void ph_add_parts(ph_world *w, int mod)
             w->geom_kind[gi] = (int)s->kind;
             sh_v3_set(w->geom_pos[gi], s->pos[0], s->pos[1], s->pos[2]);
             dGeomSetData(w->geom[gi], &w->geom_mod[gi]);
+            w->bp_r[gi] = ph_broad_radius(s, &w->model->poly[md->type][p][si]);
         }
         w->n_part++;
     }
@@ -87,10 +88,13 @@ static void ph_add_parts(ph_world *w, int mod)
 
 /* The broad phase. SAP sorts along the robots' long axis (z: the
  * millipedes are built along it); the simple space tests every pair of
- * AABBs, cheap enough below a few hundred geoms. */
+ * AABBs, cheap enough below a few hundred geoms; the sphere broad phase
+ * (ph_broad.c) needs no space: its geoms belong to none. */
 static dSpaceID ph_make_space(ph_space_kind kind)
 {
     switch (kind) {
+    case PH_SPACE_SPHERES:
+        return NULL;
     case PH_SPACE_SAP:
         return dSweepAndPruneSpaceCreate(0, dSAP_AXES_ZXY);
     case PH_SPACE_SIMPLE:
@@ -117,7 +121,7 @@ static void ph_world_setup(ph_world *w)
     dWorldSetAutoDisableFlag(w->world, 0);
     w->space = ph_make_space((ph_space_kind)p->space);
     w->contacts = dJointGroupCreate(0);
-    dCreatePlane(w->space, 0, 1, 0, 0);
+    w->ground = dCreatePlane(w->space, 0, 1, 0, 0);
     w->ode_seed = 0;
 }
 
@@ -148,6 +152,7 @@ ph_world *ph_world_create(const rb_model *m, const ph_profile *p, sh_err *err)
     ph_world_setup(w);
     for (int i = 0; i < m->n_mod; i++)
         ph_add_parts(w, i);
+    ph_broad_init(w);
     ph_conn_init(w);
     ph_group_init(w);
     if (w->prof.fixed_joints)
@@ -161,7 +166,13 @@ void ph_world_destroy(ph_world *w)
     if (!w)
         return;
     dJointGroupDestroy(w->contacts);
-    dSpaceDestroy(w->space);
+    if (w->space) {
+        dSpaceDestroy(w->space); /* and its geoms */
+    } else {
+        for (int i = 0; i < w->n_geom; i++)
+            dGeomDestroy(w->geom[i]);
+        dGeomDestroy(w->ground);
+    }
     for (int t = 0; t < MT_COUNT; t++)
         for (int p = 0; p < MT_MAX_PARTS; p++)
             for (int s = 0; s < MT_MAX_SHAPES; s++)
@@ -247,7 +258,10 @@ int ph_world_step(ph_world *w, int n)
     for (int i = 0; i < n; i++) {
         ph_motor_apply(w);
         ph_conn_update(w);
-        dSpaceCollide(w->space, w, ph_contact_near);
+        if (w->space)
+            dSpaceCollide(w->space, w, ph_contact_near);
+        else
+            ph_broad_collide(w, w, ph_contact_near);
         if (w->prof.exact_solver)
             dWorldStep(w->world, w->prof.dt);
         else

@@ -25,7 +25,8 @@
 #   max_contacts    per colliding geom pair (1..64)
 #   contact_spread  true: keep max_contacts of the pair's contacts spread over
 #                   the patch; false: ODE's first max_contacts
-#   space           hash | sap | simple: ODE's broad phase
+#   space           hash | sap | simple: ODE's broad phase; spheres: bounding
+#                   spheres sorted along z (physics/ph_broad.c; hull hemispheres)
 #   explode_speed   m/s (and 10x rad/s) counted as exploded
 # USSR's quirks, each a switch (sim_host/README.md, "USSR as it ran"):
 #   guard_torque    overshoot guard per module type: when a hinge turns faster
@@ -105,10 +106,13 @@ profiles:
   ussr+guard: {from: atron-ussr, guard_torque: {atron: 15, atron-limited: 15, mtran: 8}}
   ussr+bangbang: {from: atron-ussr, bang_bang: true}
   ussr+contacts50: {from: atron-ussr, max_contacts: 50}
-  # The ATRON default: the quirks with a measured effect, 8 contacts. Hash
-  # space: with SAP the snake's travelling wave fell to 8x its holding drift
-  # ("Speed").
-  ussr-asran: {from: atron-quirks}
+  # The ATRON default: the quirks with a measured effect, 8 contacts, and the
+  # bounding-sphere broad phase: the contacts of ODE's hash space, found
+  # 1.25x faster ("Speed").
+  ussr-asran: {from: atron-quirks, space: spheres}
+  # ussr-asran with ODE's hash space, as the ATRON experiments in results/
+  # ran before the sphere broad phase: the same contacts in another order.
+  ussr-asran-hash: {from: atron-quirks}
   ussr-asran+contacts50: {from: atron-quirks, max_contacts: 50}
   ussr-asran-fixed: {from: atron-quirks, latches: fixed}
   ussr-mtran: {from: mtran-ussr}
@@ -131,6 +135,11 @@ profiles:
     bang_bang: true
     mtran_masses: true
   ussr-mtran-asran+contacts50: {from: ussr-mtran-asran, max_contacts: 50}
+  # ussr-mtran-asran with the bounding-sphere broad phase: the same contacts,
+  # 1.2-1.3x faster on the walker. Not the default: the Fig. 6 trials stay
+  # reproducible to the byte, and the M-TRAN rest test's margin lies inside
+  # the noise of the contacts' order ("Speed").
+  ussr-mtran-asran+spheres: {from: ussr-mtran-asran, space: spheres}
   # Physically plausible: no damping hack, real inertias and masses,
   # P-law set-points, no guard, module-module friction 0.5.
   realistic:

@@ -47,7 +47,10 @@ Test(gaits, snake_moves_with_travelling_wave)
     cr_log_info("snake7, 70 s: wave %.2f cm/s, holding %.3f cm/s", v * 100,
                 hold * 100);
     cr_expect(v > 0.005, "snake only %.2f cm/s", v * 100);
-    cr_expect(v > 10 * hold);
+    /* 5x, not more: over 8 orders of the same contacts (sim_host/README.md,
+     * "The sphere broad phase") the wave's velocity spans 0.58-1.27 cm/s and
+     * 6.5-15.8x the holding drift. */
+    cr_expect(v > 5 * hold, "wave %.2f cm/s, only %.1fx the holding drift", v * 100, v / hold);
 }
 
 /* Records every body position at every step. */

@@ -54,7 +54,9 @@ Test(profiles, the_built_in_file_has_the_experiments_profiles)
     /* as USSR ran them (sim_host/README.md, "USSR as it ran") */
     cr_expect(a->dt == 0.01 && a->iterations == 15 && a->linear_damping == 0.5);
     cr_expect(a->guard_torque[MT_ATRON] == 15 && a->bang_bang && a->box_inertia);
-    cr_expect(a->max_contacts == 8 && a->space == PH_SPACE_HASH && !a->mtran);
+    cr_expect(a->max_contacts == 8 && a->space == PH_SPACE_SPHERES && !a->mtran);
+    cr_expect_eq(m->space, PH_SPACE_HASH);
+    cr_expect_eq(ph_profile_find("ussr-asran-hash")->space, PH_SPACE_HASH);
     cr_expect(m->mtran && m->dt == 0.005 && !m->exact_solver && m->mtran_masses);
     cr_expect(m->joint_cfm == 1e-4 && m->guard_torque[MT_MTRAN] == 8);
     cr_expect_eq(ph_profile_find("ussr")->space, PH_SPACE_SAP);
