@@ -1,8 +1,8 @@
 /* cs_bus: LCM memq bus, link-fault model and the deterministic run log. */
 #include "cs_bus.h"
 
-#include <lcm/eventlog.h>
 #include <errno.h>
+#include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 #include <stdio.h>
 #include <stdlib.h>
