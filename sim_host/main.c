@@ -146,6 +146,8 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
     printf("steps %ld wall %.3f s realtime_factor %.1f health %d "
            "max_latch_gap_mm %.3f\n", r.steps, r.wall,
            (double)r.steps * p->dt / r.wall, r.health, r.max_latch_gap * 1000);
+    printf("touching_pairs_per_step %.2f contacts_per_step %.2f\n",
+           r.pairs_per_step, r.contacts_per_step);
     if (r.error[0])
         fprintf(stderr, "sim_host: physics failure: %s\n", r.error);
     return r.health & PH_HEALTH_FAILED ? 3 : 0;

@@ -43,6 +43,8 @@ int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
     if (ph_world_step(w, settle))
         n = 0;
     ph_world_com(w, res->com0);
+    long pairs0, contacts0;
+    ph_world_contact_count(w, &pairs0, &contacts0);
     int trace_every = (int)lround(0.1 / p->dt);
     gt_run run;
     gt_run_init(&run, g, o->seed);
@@ -62,6 +64,10 @@ int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
             break;
     }
     ph_world_com(w, res->com1);
+    long pairs1, contacts1;
+    ph_world_contact_count(w, &pairs1, &contacts1);
+    res->pairs_per_step = i ? (double)(pairs1 - pairs0) / (double)i : 0;
+    res->contacts_per_step = i ? (double)(contacts1 - contacts0) / (double)i : 0;
     for (int k = 0; k < 3; k++)
         res->vel[k] = o->duration > 0 ? (res->com1[k] - res->com0[k]) / o->duration : 0;
     res->speed = hypot(res->vel[0], res->vel[2]);

@@ -25,6 +25,8 @@ typedef struct {
     double wall;             /* s of wall-clock time */
     int health;              /* PH_HEALTH_* bits seen at the end */
     double max_latch_gap;    /* m, worst latch drift sampled every 0.1 s */
+    double pairs_per_step;   /* touching geom pairs, mean over the gait */
+    double contacts_per_step; /* contact joints, mean over the gait */
     char error[300];         /* the ODE error that ended the run early, or "" */
 } sh_run_result;
 

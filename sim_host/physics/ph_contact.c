@@ -79,6 +79,8 @@ void ph_contact_near(void *data, dGeomID a, dGeomID b)
         return;
     if (w->prof.contact_spread)
         n = ph_contact_spread(w->cbuf, n, keep);
+    w->n_pairs++;
+    w->n_contacts += n;
     double mu = ph_contact_mu(w, a, b);
     for (int i = 0; i < n; i++) {
         dContact c;

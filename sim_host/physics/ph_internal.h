@@ -69,6 +69,7 @@ struct ph_world {
     double fast_since;          /* when a body went over the speed limit, or -1 */
     int exploded;               /* over it for PH_EXPLODE_HOLD, and still */
     int glitches;               /* over-speed episodes that ended sooner */
+    long n_pairs, n_contacts;   /* touching geom pairs and contacts, all steps */
     unsigned long ode_seed;     /* ODE's solver RNG, saved per world */
     dThreadingImplementationID threads; /* this world's own (ph_guard.h) */
     char ode_error[300];        /* set when ODE failed in a step: broken */

@@ -428,6 +428,12 @@ int ph_world_glitches(const ph_world *w)
     return w->glitches;
 }
 
+void ph_world_contact_count(const ph_world *w, long *pairs, long *contacts)
+{
+    *pairs = w->n_pairs;
+    *contacts = w->n_contacts;
+}
+
 int ph_world_health(const ph_world *w)
 {
     int h = w->ode_error[0] ? PH_HEALTH_ODE_ERROR : 0;

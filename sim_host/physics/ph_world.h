@@ -87,5 +87,8 @@ double ph_world_up_tilt(const ph_world *w);
 int ph_world_health(const ph_world *w);
 /* Over-speed episodes that ended within the hold: solver glitches. */
 int ph_world_glitches(const ph_world *w);
+/* Geom pairs that touched and the contact joints made for them, summed
+ * over every step so far: what the solver's contact rows scale with. */
+void ph_world_contact_count(const ph_world *w, long *pairs, long *contacts);
 
 #endif

@@ -1,6 +1,7 @@
 /* Scripted gaits on the real world: the millipede's best-known controller
  * beats random actions, the snake moves under a travelling-wave gait table,
- * and runs are bit-identical for the same robot, gait and seed. */
+ * runs are bit-identical for the same robot, gait and seed, and the contact
+ * counts a run reports are those its broad phase found. */
 #include <criterion/criterion.h>
 #include <string.h>
 
@@ -122,4 +123,43 @@ Test(gaits, interleaved_worlds_stay_deterministic)
               "a second world changed the first one's trajectory");
     gt_gait_free(g);
     rb_model_free(m);
+}
+
+static sh_run_result run_with(const char *robot, const char *gait,
+                              const char *profile, double seconds)
+{
+    rb_model *m = tp_load(robot);
+    sh_err err;
+    gt_gait *g = gt_gait_load(gait, m, &err);
+    cr_assert_not_null(g, "%s", err.msg);
+    const ph_profile *p = ph_profile_find(profile);
+    cr_assert_not_null(p, "no profile %s", profile);
+    sh_run_opts o = {seconds, 0, NULL};
+    sh_run_result r;
+    cr_assert_eq(sh_run_physics(m, p, g, &o, &r, &err), 0, "%s", err.msg);
+    gt_gait_free(g);
+    rb_model_free(m);
+    return r;
+}
+
+Test(gaits, contact_counts_follow_the_contacts)
+{
+    const char *robot = "robots/atron-millipede-L08.yaml";
+    const char *hold = "robots/gaits/hold.yaml";
+    sh_run_result s = run_with(robot, hold, "ussr-asran", 2);
+    sh_run_result h = run_with(robot, hold, "ussr-asran-hash", 2);
+    sh_run_result w = run_with(robot, "robots/gaits/millipede-best.yaml", "ussr-asran", 2);
+    cr_log_info("millipede-L08 at rest: %.2f pairs, %.2f contacts per step; "
+                "walking: %.2f, %.2f", s.pairs_per_step, s.contacts_per_step,
+                w.pairs_per_step, w.contacts_per_step);
+    /* Both broad phases hand the near callback the same pairs. */
+    cr_expect_eq(s.pairs_per_step, h.pairs_per_step);
+    cr_expect_eq(s.contacts_per_step, h.contacts_per_step);
+    /* Its 8 feet stand (7.7 pairs a step: one rocks), at most 8 contacts
+     * a pair. */
+    cr_expect_geq(s.pairs_per_step, 6);
+    cr_expect_geq(s.contacts_per_step, s.pairs_per_step);
+    cr_expect_leq(s.contacts_per_step, 8 * s.pairs_per_step);
+    /* A walking leg is lifted part of the time: fewer contacts than at rest. */
+    cr_expect_lt(w.contacts_per_step, s.contacts_per_step);
 }
