@@ -8,21 +8,30 @@
 #include "sh_run.h"
 #include "tp_util.h"
 
-static double run_speed(const char *robot, const char *gait, double seconds,
-                        uint64_t seed)
+/* One physics-only run; profile NULL: the robot's default. */
+static sh_run_result run_gait(const char *robot, const char *gait,
+                              const char *profile, double seconds, uint64_t seed)
 {
     rb_model *m = tp_load(robot);
     sh_err err;
     gt_gait *g = gt_gait_load(gait, m, &err);
     cr_assert_not_null(g, "%s", err.msg);
+    const ph_profile *p = profile ? ph_profile_find(profile)
+                                  : ph_profile_default(m->mod[0].type);
+    cr_assert_not_null(p, "no profile %s", profile);
     sh_run_opts o = {seconds, seed, NULL};
     sh_run_result r;
-    cr_assert_eq(sh_run_physics(m, ph_profile_default(m->mod[0].type), g, &o,
-                                &r, &err), 0, "%s", err.msg);
+    cr_assert_eq(sh_run_physics(m, p, g, &o, &r, &err), 0, "%s", err.msg);
     cr_expect_eq(r.health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED), 0);
     gt_gait_free(g);
     rb_model_free(m);
-    return r.speed;
+    return r;
+}
+
+static double run_speed(const char *robot, const char *gait, double seconds,
+                        uint64_t seed)
+{
+    return run_gait(robot, gait, NULL, seconds, seed).speed;
 }
 
 Test(gaits, millipede_best_beats_random)
@@ -125,30 +134,13 @@ Test(gaits, interleaved_worlds_stay_deterministic)
     rb_model_free(m);
 }
 
-static sh_run_result run_with(const char *robot, const char *gait,
-                              const char *profile, double seconds)
-{
-    rb_model *m = tp_load(robot);
-    sh_err err;
-    gt_gait *g = gt_gait_load(gait, m, &err);
-    cr_assert_not_null(g, "%s", err.msg);
-    const ph_profile *p = ph_profile_find(profile);
-    cr_assert_not_null(p, "no profile %s", profile);
-    sh_run_opts o = {seconds, 0, NULL};
-    sh_run_result r;
-    cr_assert_eq(sh_run_physics(m, p, g, &o, &r, &err), 0, "%s", err.msg);
-    gt_gait_free(g);
-    rb_model_free(m);
-    return r;
-}
-
 Test(gaits, contact_counts_follow_the_contacts)
 {
     const char *robot = "robots/atron-millipede-L08.yaml";
     const char *hold = "robots/gaits/hold.yaml";
-    sh_run_result s = run_with(robot, hold, "ussr-asran", 2);
-    sh_run_result h = run_with(robot, hold, "ussr-asran-hash", 2);
-    sh_run_result w = run_with(robot, "robots/gaits/millipede-best.yaml", "ussr-asran", 2);
+    sh_run_result s = run_gait(robot, hold, "ussr-asran", 2, 0);
+    sh_run_result h = run_gait(robot, hold, "ussr-asran-hash", 2, 0);
+    sh_run_result w = run_gait(robot, "robots/gaits/millipede-best.yaml", "ussr-asran", 2, 0);
     cr_log_info("millipede-L08 at rest: %.2f pairs, %.2f contacts per step; "
                 "walking: %.2f, %.2f", s.pairs_per_step, s.contacts_per_step,
                 w.pairs_per_step, w.contacts_per_step);
