@@ -1,12 +1,13 @@
 """The full-reproduction estimate of results/REPORT.md normalised by the
 speed reference (tools/sweep/report.py): a trial time scales by the
-reference measured here against the one of its own session, old trials
-without one count as measured, and the last `make reproduce` session is
+reference measured here, under the load of the sweep's workers, against
+the one of its own session, old trials without one count as measured, and the last `make reproduce` session is
 found in the sweeps' sessions.json."""
 from __future__ import annotations
 
 import json
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,8 +33,26 @@ def test_trial_times_scale_by_the_reference_of_their_session(tmp_path):
     assert report._trial_wall(slow, 100.0, seen) == 200.0
     assert report._trial_wall(old, 100.0, seen) == 300.0
     assert seen == {"normalised": 1, "raw": 1}
-    note = report._normalised_note(100.0, seen)
+    note = report._normalised_note(100.0, seen, 2)
     assert "100.0 us per step on this machine" in note and "1 trials ran before sessions" in note
+    assert "2 runs at once" in note
+
+
+def test_the_reference_here_runs_one_per_worker_at_once(monkeypatch):
+    # A sweep's workers measure their references while the others run: the
+    # report's runs overlap the same way (2 runs of 0.6 s in a round take
+    # 0.6 s, not 1.2 s) and it takes the median, not the best.
+    values = iter(["50", "70", "60", "90", "55", "65"])
+    monkeypatch.setattr(trial, "reference_command",
+                        lambda: ["sh", "-c", f"sleep 0.6; echo us_per_step {next(values)}"])
+    t0 = time.monotonic()
+    assert report.reference_here(2, rounds=3) == 62.5
+    assert time.monotonic() - t0 < 3.0
+
+
+def test_the_reference_here_is_a_real_measurement():
+    us = report.reference_here(2, rounds=1)
+    assert us is not None and 5 < us < 100_000, us
 
 
 def test_last_full_run_is_the_latest_session_of_all_four(tmp_path):

@@ -30,6 +30,6 @@ def main(trials: int) -> int:
     print(f"  2 workers: {two:6.2f} s  {trials / two:.3f} trials/s")
     print(f"  speed-up : {one / two:.2f}x (target >= 1.8x on 2 cores)")
     print("full reproduction (`make reproduce`), estimated from the trials measured in results/:")
-    for line in report.estimate(sp.results_root(), 2, report.reference_here()) + ["", report.last_full_run(sp.results_root())]:
+    for line in report.estimate(sp.results_root(), 2, report.reference_here(2)) + ["", report.last_full_run(sp.results_root())]:
         print("  " + line)
     return 0

@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 import os
 import platform
+import statistics
+import subprocess
 from pathlib import Path
 
 from . import spec as sp
@@ -343,16 +345,20 @@ def _links(res):
 TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6, "cpg": _cpg, "links": _links}
 
 
-def reference_here(repeats: int = 3) -> float | None:
-    """This machine's speed now: the trials' reference (trial.REFERENCE),
-    best of a few runs, so a busy moment counts least."""
+def reference_here(workers: int, rounds: int = 3) -> float | None:
+    """This machine's speed now, under the load the trials ran under: each
+    round runs one reference per worker at once, as a sweep's workers
+    measure theirs (trial.reference_us_per_step); the median of all runs,
+    since a trial's own reference is one such sample, not the best of
+    several."""
     from . import trial
     runs = []
-    for _ in range(repeats):
-        trial.reference_us_per_step.cache_clear()
-        runs.append(trial.reference_us_per_step())
+    for _ in range(rounds):
+        procs = [subprocess.Popen(trial.reference_command(), cwd=trial.ROOT, stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True) for _ in range(workers)]
+        runs += [trial.parse_us_per_step(p.communicate()[0]) for p in procs]
     runs = [r for r in runs if r]
-    return min(runs) if runs else None
+    return statistics.median(runs) if runs else None
 
 
 def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
@@ -433,16 +439,17 @@ def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
     return (["| sweep | trial time (one worker) | wall time on %d workers | trials measured |" % workers,
              "|---|---|---|---|"] + rows +
             [f"| all | {total / 3600:.2f} h | **{total / workers / 3600:.2f} h** | |", "",
-             _normalised_note(ref, seen)])
+             _normalised_note(ref, seen, workers)])
 
 
-def _normalised_note(ref: float | None, seen: dict) -> str:
+def _normalised_note(ref: float | None, seen: dict, workers: int) -> str:
     from .trial import REFERENCE
     robot, profile, steps = REFERENCE
     what = f"`sim_host --bench-step {robot} --profile {profile} --steps {steps}`"
     if not ref:
         return f"Trial times as measured: the speed reference {what} could not be measured here."
-    return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (best of 3). "
+    return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (median of 3 rounds "
+            f"of {workers} runs at once, the load under which {workers} workers measure their own). "
             f"{seen['normalised']} trial times are scaled to it by the reference measured in their own session; "
             f"{seen['raw']} trials ran before sessions recorded a reference and count as measured.")
 
@@ -517,7 +524,7 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
     out += _fig3_compare(root, quick)
     out += extra_sections(root, quick)
     if not quick:
-        out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here())
+        out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here(workers))
                 + ["", last_full_run(root), ""])
     out += ["## Choices where the paper is silent", "", CHOICES]
     notes = root / "DISCUSSION.md"

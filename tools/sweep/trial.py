@@ -87,20 +87,30 @@ def sim_host_version() -> str:
 
 # The machine-speed reference: microseconds per physics step of a fixed
 # robot with frozen settings (ussr-legacy never changes), measured once per
-# process, so trial times from machines of different speed normalise to one
-# figure (report.estimate).
+# worker process at its first trial, while the other workers start theirs,
+# so trial times from machines of different speed normalise to one figure
+# (report.estimate measures it here under the same load).
 REFERENCE = ("robots/atron-millipede-L08.yaml", "ussr-legacy", 2000)
+
+
+def reference_command() -> list[str]:
+    robot, profile, steps = REFERENCE
+    return [str(SIM_HOST), "--bench-step", robot, "--profile", profile, "--steps", str(steps)]
+
+
+def parse_us_per_step(out: str) -> float | None:
+    """us_per_step from `sim_host --bench-step`'s line, None if it has none."""
+    words = out.split()
+    for word, value in zip(words, words[1:]):
+        if word == "us_per_step":
+            return float(value)
+    return None
 
 
 @functools.cache
 def reference_us_per_step() -> float | None:
-    robot, profile, steps = REFERENCE
-    out = subprocess.run([str(SIM_HOST), "--bench-step", robot, "--profile", profile, "--steps", str(steps)],
-                         cwd=ROOT, capture_output=True, text=True).stdout
-    for word, value in zip(out.split(), out.split()[1:]):
-        if word == "us_per_step":
-            return float(value)
-    return None
+    out = subprocess.run(reference_command(), cwd=ROOT, capture_output=True, text=True).stdout
+    return parse_us_per_step(out)
 
 
 def reference_record() -> dict:
