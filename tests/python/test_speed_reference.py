@@ -1,8 +1,9 @@
 """The full-reproduction estimate of results/REPORT.md normalised by the
 speed reference (tools/sweep/report.py): a trial time scales by the
 reference measured here, under the load of the sweep's workers, against
-the one of its own session, old trials without one count as measured, and the last `make reproduce` session is
-found in the sweeps' sessions.json."""
+the one of its own session; old trials without one count as measured;
+and the last full run is found in the sweeps' sessions.json: one
+`make reproduce` session, or the sessions that ran every trial held."""
 from __future__ import annotations
 
 import json
@@ -77,3 +78,28 @@ def test_last_full_run_is_the_latest_session_of_all_four(tmp_path):
     assert report.last_full_run(tmp_path) == (
         "Wall time of the last `make reproduce` session (40 of the 120 trials; a resumption, not a full run), "
         "started 2026-12-02T10:00:00Z on 2 workers: 1.50 h.")
+
+
+def test_a_full_run_in_several_sessions_is_their_sum(tmp_path):
+    # Every trial held was run, by sessions of one or more sweeps: their
+    # wall times add up, a session shared by two sweeps counted once, and
+    # an older session whose trials were since rerun not at all.
+    sessions = {"fig3": [("2026-12-01T08:00:00Z", ["fig3"], 999.0, 20),
+                         ("2026-12-02T09:00:00Z", ["fig3", "fig5"], 1000.0, 20)],
+                "fig5": [("2026-12-02T09:00:00Z", ["fig3", "fig5"], 1000.0, 120)],
+                "fig4": [("2026-12-02T10:00:00Z", ["fig4"], 3000.0, 60),
+                         ("2026-12-02T12:00:00Z", ["fig4"], 5.0, 0),
+                         ("2026-12-03T10:00:00Z", ["fig4"], 1500.0, 30)],
+                "fig6": [("2026-12-03T12:00:00Z", ["fig6"], 1700.0, 101)]}
+    for name, rows in sessions.items():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "sessions.json").write_text(json.dumps([
+            {"started_utc": t, "sweeps_run_together": together, "elapsed_s": e, "new_trials": n, "workers": 2}
+            for t, together, e, n in rows]))
+        held = {"fig3": 20, "fig5": 120, "fig4": 90, "fig6": 101}[name]
+        (tmp_path / name / "results.json").write_text(json.dumps({"trials_done": held}))
+    line = report.last_full_run(tmp_path)
+    assert "the 4 sessions that ran the 331 trials they hold took 2.00 h together" in line, line
+    assert "fig3+fig5 1000 s, started 2026-12-02T09:00:00Z on 2 workers" in line and "999" not in line
+    (tmp_path / "fig6" / "results.json").write_text(json.dumps({"trials_done": 102}))
+    assert "not recorded" in report.last_full_run(tmp_path)

@@ -374,10 +374,37 @@ def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
     return t["wall_s"]
 
 
+def _workers(s: dict) -> str:
+    return f"{s['workers']} workers" if isinstance(s["workers"], int) else str(s["workers"])
+
+
+def _sessions_of_the_trials(root: Path) -> dict[str, dict] | None:
+    """The sessions that ran the trials the four sweeps hold now: per sweep,
+    its latest sessions with new trials until these add up to the trials it
+    holds; keyed by start, so a session that ran several sweeps together is
+    one. None where a sweep is missing or its records fall short."""
+    run = {}
+    for name in NAMES:
+        res, path = root / name / "results.json", root / name / "sessions.json"
+        if not res.is_file() or not path.is_file():
+            return None
+        held, ran = json.loads(res.read_text())["trials_done"], 0
+        for s in sorted(json.loads(path.read_text()), key=lambda s: s["started_utc"], reverse=True):
+            if ran >= held:
+                break
+            if s["new_trials"]:
+                run[s["started_utc"]] = s
+                ran += s["new_trials"]
+        if ran < held:
+            return None
+    return run
+
+
 def last_full_run(root: Path) -> str:
     """The wall time of the latest session that ran all four sweeps together
-    (`make reproduce`), from the sweeps' sessions.json; a full run if it ran
-    every trial the sweeps now hold, else a resumption, said so."""
+    (`make reproduce`) if it ran every trial they hold; else the sum of the
+    sessions that did (_sessions_of_the_trials), named; else a resumption
+    or nothing, said so. From the sweeps' sessions.json."""
     sessions, held = {}, 0
     for name in NAMES:
         path = root / name / "sessions.json"
@@ -386,16 +413,23 @@ def last_full_run(root: Path) -> str:
         for s in json.loads(path.read_text()) if path.is_file() else []:
             if set(NAMES) <= set(s.get("sweeps_run_together", [])):
                 sessions.setdefault(s["started_utc"], []).append(s)
-    if not sessions:
-        return ("Wall time of the last full run: not recorded (no session ran all four sweeps together; "
-                "the sweeps ran in sessions of their own, listed per sweep above).")
-    start = max(sessions)
-    last = sessions[start]
+    last = sessions[max(sessions)] if sessions else []
     ran = sum(s["new_trials"] for s in last)
-    workers = last[0]["workers"]
-    workers = f"{workers} workers" if isinstance(workers, int) else str(workers)
-    what = "the last full run" if ran >= held else f"the last `make reproduce` session ({ran} of the {held} trials; a resumption, not a full run)"
-    return f"Wall time of {what}, started {start} on {workers}: {last[0]['elapsed_s'] / 3600:.2f} h."
+    if last and ran >= held:
+        return (f"Wall time of the last full run, started {max(sessions)} on {_workers(last[0])}: "
+                f"{last[0]['elapsed_s'] / 3600:.2f} h.")
+    parts = _sessions_of_the_trials(root)
+    if parts:
+        listed = "; ".join(f"{'+'.join(s['sweeps_run_together'])} {s['elapsed_s']:.0f} s, started {k} on {_workers(s)}"
+                           for k, s in sorted(parts.items()))
+        return (f"Wall time of the last full run: no one session ran all four sweeps; the {len(parts)} sessions "
+                f"that ran the {held} trials they hold took {sum(s['elapsed_s'] for s in parts.values()) / 3600:.2f} h "
+                f"together ({listed}).")
+    if last:
+        return (f"Wall time of the last `make reproduce` session ({ran} of the {held} trials; a resumption, "
+                f"not a full run), started {max(sessions)} on {_workers(last[0])}: {last[0]['elapsed_s'] / 3600:.2f} h.")
+    return ("Wall time of the last full run: not recorded (no session ran all four sweeps together, and the "
+            "sessions on record do not account for every trial held).")
 
 
 def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
