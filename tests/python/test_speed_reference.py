@@ -13,15 +13,28 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import report, trial  # noqa: E402
+from sweep import report, runner, spec, trial  # noqa: E402
 
 
 def test_the_reference_is_a_real_bench_step_of_the_fixed_robot():
-    trial.reference_us_per_step.cache_clear()
     us = trial.reference_us_per_step()
     assert us is not None and 5 < us < 100_000, us
     rec = trial.reference_record()
     assert rec["robot"] == "robots/atron-millipede-L08.yaml" and rec["profile"] == "ussr-legacy"
+
+
+def test_every_trial_measures_its_own_reference(tmp_path, monkeypatch):
+    # A virtual machine's speed drifts within a session (2x within 30 min
+    # on 2026-12-21), so the reference is measured before every trial, not
+    # once per worker: two trials, two real measurements, each recorded.
+    real, runs = trial.reference_command, []
+    monkeypatch.setattr(trial, "reference_command", lambda: runs.append(1) or real())
+    group = runner.groups_of(spec.load("fig3", quick=True), tmp_path, True)[0]
+    for t in (0, 1):
+        assert trial.run_trial(group.task(tmp_path, t, False))["outcome"] == "completed"
+    refs = [json.loads((group.folder(tmp_path, t) / "timing.json").read_text())["reference"]["us_per_step"]
+            for t in (0, 1)]
+    assert len(runs) == 2 and all(5 < us < 100_000 for us in refs), (runs, refs)
 
 
 def test_trial_times_scale_by_the_reference_of_their_session(tmp_path):

@@ -64,7 +64,7 @@ def cmd_run(args) -> int:
     # As the run counts them: with --rerun-failed, failed trials are not done.
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
               for s in sweeps}
-    reference = reference_record()  # this machine's speed, measured once per session
+    reference = reference_record()  # the speed at the session's start; each trial records its own
     log = Sessions(sweeps, root, before, args.workers, reference)
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,

@@ -86,10 +86,11 @@ def sim_host_version() -> str:
 
 
 # The machine-speed reference: microseconds per physics step of a fixed
-# robot with frozen settings (ussr-legacy never changes), measured once per
-# worker process at its first trial, while the other workers start theirs,
-# so trial times from machines of different speed normalise to one figure
-# (report.estimate measures it here under the same load).
+# robot with frozen settings (ussr-legacy never changes), measured before
+# every trial (0.3-0.6 s), while the other workers run theirs, so trial
+# times from machines of different speed, or from one virtual machine whose
+# speed drifts within a session, normalise to one figure (report.estimate
+# measures it here under the same load).
 REFERENCE = ("robots/atron-millipede-L08.yaml", "ussr-legacy", 2000)
 
 
@@ -107,7 +108,6 @@ def parse_us_per_step(out: str) -> float | None:
     return None
 
 
-@functools.cache
 def reference_us_per_step() -> float | None:
     out = subprocess.run(reference_command(), cwd=ROOT, capture_output=True, text=True).stdout
     return parse_us_per_step(out)
@@ -125,6 +125,7 @@ def run_trial(task: dict) -> dict:
         (folder / stale).unlink(missing_ok=True)
     # Without trial.json the folder holds at most an unfinished attempt:
     # sim_host may replace it.
+    reference = reference_record()
     cmd = [str(SIM_HOST), "--experiment", task["experiment_file"], "--robot", task["robot"],
            "--seed", str(task["seed"]), "--poses-every", str(task["poses_every"]), "--out", str(folder),
            "--overwrite", "--quiet"]
@@ -140,7 +141,7 @@ def run_trial(task: dict) -> dict:
         if task.get("legs"):
             rec["legs"] = leg_fractions(folder / "run.lcmlog", summary["iterations"])
     write_json_atomic(folder / "timing.json", {"wall_s": round(wall, 3), "host": socket.gethostname(),
-                                               "sim_host": sim_host_version(), "reference": reference_record()})
+                                               "sim_host": sim_host_version(), "reference": reference})
     write_json_atomic(folder / "trial.json", rec)
     if not task.get("keep_logs", True):
         (folder / "run.lcmlog").unlink(missing_ok=True)
