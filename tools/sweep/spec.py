@@ -10,7 +10,9 @@ file serves several strategies or link-fault levels.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
+import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +21,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 SWEEPS = ROOT / "tools" / "experiments" / "sweeps"
+PROFILES = ROOT / "sim_host" / "physics" / "profiles.yaml"
 SWEEP_KEYS = {"name", "title", "analysis", "conditions", "quick"}
 CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials",
                   "controller", "links"}
@@ -134,6 +137,10 @@ def _condition(path: Path, i: int, c, quick: dict) -> Condition:
     trials = until if until else _int(path, f"{where}.trials", quick.get("trials", c.get("trials")))
     doc = _paths_from(yaml.safe_load(exp.read_text()), exp.parent, ROOT)
     _overrides(path, where, c, doc)
+    try:
+        profile_settings(doc.get("profile"))
+    except SpecError as exc:
+        raise SpecError(f"{exp}: profile: {exc}") from None
     full = _int(exp, "iterations", doc.get("iterations", 0))
     iters = min(full, _int(path, "quick.iterations", quick.get("iterations", full)))
     doc["iterations"] = iters
@@ -206,10 +213,43 @@ def derived_experiment_file(sweep: Sweep, cond: Condition, folder: Path) -> str:
     return head + yaml.safe_dump(doc, sort_keys=False)
 
 
+@functools.cache
+def _profile_entries(text: str) -> tuple[dict, list, dict]:
+    """Bases and profiles by name, the names that can be chosen (profiles),
+    and the defaults per module type."""
+    data = yaml.safe_load(text)
+    return {**data["bases"], **data["profiles"]}, sorted(data["profiles"]), data["defaults"]
+
+
+def _resolved(entries: dict, name: str) -> dict:
+    """A profile's fields with its `from` chain applied, as sim_host's
+    physics/ph_profile.c reads them (per-module-type maps merged)."""
+    e = entries[name]
+    out = dict(_resolved(entries, e["from"])) if "from" in e else {}
+    for k, v in e.items():
+        if k != "from":
+            out[k] = {**out[k], **v} if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def profile_settings(profile: str | None) -> str:
+    """The physics settings a trial runs with (PROFILES): the named
+    profile's fields, or every default profile's where the experiment names
+    none; canonical JSON, so only a change of a field that reaches the trial
+    changes it."""
+    entries, choosable, defaults = _profile_entries(PROFILES.read_text())
+    names = [profile] if profile else sorted(set(defaults.values()))
+    unknown = [n for n in names if n not in choosable]
+    if unknown:
+        raise SpecError(f"no profile '{unknown[0]}' in {PROFILES} (fix: name one of {', '.join(choosable)})")
+    return json.dumps({n: _resolved(entries, n) for n in names}, sort_keys=True)
+
+
 def spec_hash(exp_text: str, robot: str, seed: int) -> str:
     """What a finished trial must match to count: the derived experiment,
-    the robot file and the seed."""
+    the settings of its physics profile, the robot file and the seed."""
     h = hashlib.sha256(exp_text.encode())
+    h.update(profile_settings(yaml.safe_load(exp_text).get("profile")).encode())
     h.update((ROOT / robot).read_bytes())
     h.update(str(seed).encode())
     return h.hexdigest()[:16]
