@@ -363,7 +363,7 @@ def reference_here(workers: int, rounds: int = 3) -> float | None:
 
 def _trial_wall(p: Path, ref: float | None, seen: dict) -> float:
     """A trial's wall time, scaled to this machine's speed (ref, us per
-    reference step) by the reference measured in the trial's own session;
+    reference step) by the trial's own reference (trial.reference_record);
     as measured if it has none (counted in seen)."""
     t = json.loads(p.read_text())
     theirs = (t.get("reference") or {}).get("us_per_step")
@@ -437,8 +437,8 @@ def estimate(root: Path, workers: int, ref: float | None = None) -> list[str]:
     group's mean, or, where a group has no trial yet, its cost (module x
     steps) at the sweep's measured seconds per unit of cost.  Trial times
     are first scaled to this machine by the speed reference (ref, us per
-    step of trial.REFERENCE measured here) against the one measured in the
-    trial's session (_trial_wall)."""
+    step of trial.REFERENCE measured here) against the one recorded with the
+    trial (_trial_wall)."""
     from .runner import groups_of
     rows, total = [], 0.0
     rate_all = []
@@ -484,7 +484,8 @@ def _normalised_note(ref: float | None, seen: dict, workers: int) -> str:
         return f"Trial times as measured: the speed reference {what} could not be measured here."
     return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (median of 3 rounds "
             f"of {workers} runs at once, the load under which {workers} workers measure their own). "
-            f"{seen['normalised']} trial times are scaled to it by the reference measured in their own session; "
+            f"{seen['normalised']} trial times are scaled to it by their own reference (measured before each trial; "
+            f"for trials before 2026-12-21, before its worker's first); "
             f"{seen['raw']} trials ran before sessions recorded a reference and count as measured.")
 
 
