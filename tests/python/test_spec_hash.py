@@ -33,7 +33,7 @@ def test_a_field_the_profile_inherits_changes_the_hash(tmp_path, monkeypatch):
     assert spec.spec_hash(EXP, ROBOT, 1) != before
 
 
-def test_one_entry_of_a_per_module_map_changes_the_hash(tmp_path, monkeypatch):
+def test_a_per_module_map_changes_the_hash(tmp_path, monkeypatch):
     before = spec.spec_hash(EXP, ROBOT, 1)
     profiles_with(tmp_path, monkeypatch, "guard_torque: {atron: 15, atron-limited: 15, mtran: 8}\n    bang_bang",
                   "guard_torque: {atron: 15, atron-limited: 15, mtran: 9}\n    bang_bang")

@@ -223,12 +223,11 @@ def _profile_entries(text: str) -> tuple[dict, list, dict]:
 
 def _resolved(entries: dict, name: str) -> dict:
     """A profile's fields with its `from` chain applied, as sim_host's
-    physics/ph_profile.c reads them (per-module-type maps merged)."""
+    physics/ph_profile.c reads them (a per-module-type map names every
+    type there, so it replaces the one it inherits)."""
     e = entries[name]
     out = dict(_resolved(entries, e["from"])) if "from" in e else {}
-    for k, v in e.items():
-        if k != "from":
-            out[k] = {**out[k], **v} if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    out.update((k, v) for k, v in e.items() if k != "from")
     return out
 
 
