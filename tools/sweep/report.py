@@ -485,7 +485,7 @@ def _normalised_note(ref: float | None, seen: dict, workers: int) -> str:
     return (f"Speed reference {what}: {ref:.1f} us per step on this machine now (median of 3 rounds "
             f"of {workers} runs at once, the load under which {workers} workers measure their own). "
             f"{seen['normalised']} trial times are scaled to it by their own reference (measured before each trial; "
-            f"for trials before 2026-12-21, before its worker's first); "
+            f"for trials before 2026-12-21, before their worker's first); "
             f"{seen['raw']} trials ran before sessions recorded a reference and count as measured.")
 
 
