@@ -235,7 +235,8 @@ def profile_settings(profile: str | None) -> str:
     """The physics settings a trial runs with (PROFILES): the named
     profile's fields, or every default profile's where the experiment names
     none; canonical JSON, so only a change of a field that reaches the trial
-    changes it."""
+    changes it (PyYAML reads `1e-4` as a string: rewriting it as 0.0001
+    counts as a change too)."""
     entries, choosable, defaults = _profile_entries(PROFILES.read_text())
     names = [profile] if profile else sorted(set(defaults.values()))
     unknown = [n for n in names if n not in choosable]
