@@ -27,32 +27,32 @@ def profiles_with(tmp_path, monkeypatch, old: str, new: str) -> None:
 
 
 def test_a_field_the_profile_inherits_changes_the_hash(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, ROBOT, 1)
+    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
     # ussr-asran takes its iterations from the base atron-ussr, two `from`s up
     profiles_with(tmp_path, monkeypatch, "    iterations: 15\n", "    iterations: 10\n")
-    assert spec.spec_hash(EXP, ROBOT, 1) != before
+    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) != before
 
 
 def test_a_per_module_map_changes_the_hash(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, ROBOT, 1)
+    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
     profiles_with(tmp_path, monkeypatch, "guard_torque: {atron: 15, atron-limited: 15, mtran: 8}\n    bang_bang",
                   "guard_torque: {atron: 15, atron-limited: 15, mtran: 9}\n    bang_bang")
-    assert spec.spec_hash(EXP, ROBOT, 1) != before
+    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) != before
 
 
 def test_other_profiles_and_comments_leave_it(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, ROBOT, 1)
+    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
     profiles_with(tmp_path, monkeypatch, "  realistic-mtran:\n    from: realistic\n",
                   "  # a note\n  realistic-mtran:\n    from: realistic\n    iterations: 40\n")
-    assert spec.spec_hash(EXP, ROBOT, 1) == before
-    assert spec.spec_hash(EXP, ROBOT, 2) != before
+    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) == before
+    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 2) != before
 
 
 def test_an_experiment_without_a_profile_hashes_the_defaults(tmp_path, monkeypatch):
     bare = "name: e\nperiod: 7.0\n"
-    before = spec.spec_hash(bare, ROBOT, 1)
+    before = spec.spec_hash(bare, None, ROBOT, 1)
     profiles_with(tmp_path, monkeypatch, "mtran: ussr-mtran-asran}", "mtran: ussr-mtran}")
-    assert spec.spec_hash(bare, ROBOT, 1) != before
+    assert spec.spec_hash(bare, None, ROBOT, 1) != before
 
 
 def test_an_unknown_profile_names_the_experiment_and_the_fix(tmp_path):

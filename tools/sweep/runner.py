@@ -67,7 +67,7 @@ class Group:
             "trial": trial, "seed": seed, "quick": self.sweep.quick,
             # Relative to ROOT (sim_host's working directory): logs name it so.
             "experiment_file": os.path.relpath(self.exp_file, sp.ROOT), "folder": str(self.folder(root, trial)),
-            "spec_hash": sp.spec_hash(self.exp_text, self.robot, seed),
+            "spec_hash": sp.spec_hash(self.exp_text, self.cond.experiment_doc.get("profile"), self.robot, seed),
             "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
             "poses_every": sp.poses_every(self.cond),
             "period_s": self.cond.experiment_doc["period"],

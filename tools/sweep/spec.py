@@ -245,11 +245,12 @@ def profile_settings(profile: str | None) -> str:
     return json.dumps({n: _resolved(entries, n) for n in names}, sort_keys=True)
 
 
-def spec_hash(exp_text: str, robot: str, seed: int) -> str:
+def spec_hash(exp_text: str, profile: str | None, robot: str, seed: int) -> str:
     """What a finished trial must match to count: the derived experiment,
-    the settings of its physics profile, the robot file and the seed."""
+    the settings of the physics profile it names (profile), the robot file
+    and the seed."""
     h = hashlib.sha256(exp_text.encode())
-    h.update(profile_settings(yaml.safe_load(exp_text).get("profile")).encode())
+    h.update(profile_settings(profile).encode())
     h.update((ROOT / robot).read_bytes())
     h.update(str(seed).encode())
     return h.hexdigest()[:16]
