@@ -1,7 +1,7 @@
 """The full-reproduction estimate of results/REPORT.md normalised by the
 speed reference (tools/sweep/report.py): a trial time scales by the
 reference measured here, under the load of the sweep's workers, against
-the one of its own session; old trials without one count as measured;
+the trial's own; old trials without one count as measured;
 and the last full run is found in the sweeps' sessions.json: one
 `make reproduce` session, or the sessions that ran every trial held."""
 from __future__ import annotations
