@@ -58,7 +58,7 @@ $$($(1)_STAGE)/sources.stamp: $$($(1)_FILES)
 $$($(1)_STAGE)/binaries/linux64/$(1).so: $$($(1)_STAGE)/sources.stamp | $(PY)
 	@mkdir -p $$(@D)
 	@echo "CC   $$@"
-	$(Q)$(CC) $(CSTD) $(WARN) -Wpedantic $(CFLAGS) $(SAN) $(FMU_PREFIX_MAP) -fPIC -fvisibility=hidden -shared -static-libgcc \
+	$(Q)$(CC) $(CSTD) $(WARN) -Wpedantic $(CFLAGS) $(SAN) $$(FMU_PREFIX_MAP) -fPIC -fvisibility=hidden -shared -static-libgcc \
 	  -Wl,--no-undefined -Wl,-rpath,'$$$$ORIGIN' -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) \
 	  -o $$@ $$(addprefix $$($(1)_STAGE)/sources/,$$(notdir $$($(1)_SRCS))) -lm
 

@@ -2,8 +2,9 @@
 # distributed, figures and results/REPORT.md.  QUICK=1 shrinks trials and
 # durations (outputs under results/<fig>-quick/, marked QUICK).
 # SCHEDULER=tcp://host:port runs on an existing Dask cluster; WORKERS=N sets
-# the local cluster's size (default: all cores).
-SWEEP      := env PYTHONPATH=tools $(PY) -m sweep
+# the local cluster's size (default: all cores).  The sweep tool is a package
+# of the venv (pyproject.toml, installed by `make deps`).
+SWEEP      := $(PY) -m sweep
 SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
 
 .PHONY: fig3 fig3-rebuild fig4 fig5 fig6 fig-cpg fig-links reproduce report sweep-ready bench-sweep

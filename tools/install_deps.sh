@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every system and Python dependency of the project on Debian 12.
 # Idempotent and quick when everything is already there: apt runs only for
-# missing packages, pip only when requirements.txt changed.
+# missing packages, pip only when requirements.txt or pyproject.toml changed
+# or the venv's tools are not this checkout's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,5 +44,16 @@ if [ ! -f "$stamp" ] || ! cmp -s requirements.txt "$stamp"; then
   echo "deps: installing Python packages from requirements.txt"
   "$VENV/bin/pip" install -q --disable-pip-version-check -r requirements.txt
   cp requirements.txt "$stamp"
+fi
+# The project's tools as an editable package of the venv (pyproject.toml), so
+# `python -m sweep` and `dask worker` find them with no PYTHONPATH. The venv
+# holds this checkout's path (the package is its tools/ folder); nothing the
+# tools write does.
+pkg_stamp="$VENV/.pyproject.stamp"
+if ! cmp -s pyproject.toml "$pkg_stamp" || ! "$VENV/bin/python" -I -c 'import os, sys, sweep
+sys.exit(os.path.realpath(sweep.__file__) != os.path.realpath(sys.argv[1]))' tools/sweep/__init__.py 2>/dev/null; then
+  echo "deps: installing the project's tools into $VENV (pip install -e .)"
+  "$VENV/bin/pip" install -q --disable-pip-version-check -e .
+  cp pyproject.toml "$pkg_stamp"
 fi
 echo "deps: ok"

@@ -1,11 +1,15 @@
-"""The Dask path as a cluster of machines uses it: a `dask scheduler` and two
-`dask worker` processes started from the command line on 127.0.0.1, a QUICK
-sweep sent to them with SCHEDULER=tcp://127.0.0.1:PORT, both workers running
-trials, and the trials byte-identical to the same sweep run locally."""
+"""The Dask path as a cluster of machines uses it: the README's three
+commands ("A Dask cluster of your own") run as written, on a free port of
+127.0.0.1 and with no extra environment (no PYTHONPATH: the sweep tool is a
+package of the venv): a `dask scheduler`, two `dask worker` processes, and
+`SCHEDULER=... make fig3 QUICK=1`; both workers run trials, and the trials
+are byte-identical to the same sweep run locally."""
 from __future__ import annotations
 
 import json
 import os
+import re
+import shlex
 import socket
 import subprocess
 import sys
@@ -15,7 +19,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-DASK = Path(sys.executable).parent / "dask"
+MARK = "<!-- dask-cluster:"
 
 
 def free_port() -> int:
@@ -24,13 +28,27 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def sweep(args, results: Path, scheduler: str | None = None) -> str:
-    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
-    env.pop("SCHEDULER", None)
-    if scheduler:
-        env["SCHEDULER"] = scheduler
-    p = subprocess.run([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=env, capture_output=True,
-                       text=True, timeout=600)
+def readme_commands(port: int) -> list[str]:
+    """The README's scheduler, worker and sweep lines, on `port`."""
+    text = (ROOT / "README.md").read_text()
+    block = re.search(re.escape(MARK) + r".*?\n```sh\n(.*?)```", text, re.S)
+    assert block, f"README.md: no {MARK} block"
+    lines = block.group(1).strip().splitlines()
+    assert len(lines) == 3 and all("8786" in line for line in lines), lines
+    return [line.replace("8786", str(port)) for line in lines]
+
+
+def plain_env(**extra) -> dict:
+    """This environment without what would make the commands pass by
+    accident: no PYTHONPATH, no SCHEDULER, no outer make's job server."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "SCHEDULER", "MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
+    return {**env, **extra}
+
+
+def sweep(args, results: Path) -> str:
+    p = subprocess.run([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=plain_env(RESULTS=str(results)),
+                       capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     return p.stdout
 
@@ -41,20 +59,17 @@ def trial_files(folder: Path) -> dict:
 
 @pytest.fixture
 def cluster(tmp_path):
-    """A scheduler and two single-threaded workers, separate processes as on
-    separate machines; the workers see the repository at the same path."""
+    """The README's scheduler and two of its workers, separate processes as
+    on separate machines; yields the address and the sweep's command."""
     port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "tools"))
+    scheduler, worker, run = readme_commands(port)
     logs = [open(tmp_path / f"{n}.log", "w") for n in ("scheduler", "worker-a", "worker-b")]
-    procs = [subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], cwd=ROOT, env=env, stdout=logs[0], stderr=subprocess.STDOUT)]
+    procs = []
     try:
-        for name, log in zip(("worker-a", "worker-b"), logs[1:]):
-            procs.append(subprocess.Popen([str(DASK), "worker", address, "--name", name, "--nthreads", "1",
-                                           "--nworkers", "1", "--host", "127.0.0.1", "--no-dashboard"],
-                                          cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT))
-        yield address
+        for line, log in zip((scheduler, worker, worker), logs):
+            procs.append(subprocess.Popen(shlex.split(line), cwd=ROOT, env=plain_env(), stdout=log,
+                                          stderr=subprocess.STDOUT))
+        yield f"tcp://127.0.0.1:{port}", run
     finally:
         for p in reversed(procs):
             p.terminate()
@@ -67,20 +82,23 @@ def cluster(tmp_path):
             log.close()
 
 
-def test_two_dask_worker_processes_share_a_quick_sweep(cluster, tmp_path):
+def test_the_readme_cluster_shares_a_quick_sweep(cluster, tmp_path):
     from dask.distributed import Client
-    with Client(cluster, timeout="60s") as client:
+    address, run = cluster
+    with Client(address, timeout="60s") as client:
         client.wait_for_workers(2, timeout=120)
+        workers = set(client.scheduler_info()["workers"])
         client.get_task_stream()  # installs the scheduler's task-stream record
         t0 = time.time()
-        out = sweep(["run", "fig3", "--quick"], tmp_path / "cluster", scheduler=cluster)
+        p = subprocess.run(["sh", "-c", run], cwd=ROOT, env=plain_env(RESULTS=str(tmp_path / "cluster")),
+                           capture_output=True, text=True, timeout=900)
+        assert p.returncode == 0, p.stdout + p.stderr
         stream = [t for t in client.get_task_stream(start=t0) if "run_trial" in t["key"]]
-        names = {a: w["name"] for a, w in client.scheduler_info()["workers"].items()}
-    assert "4 to run" in out, out
+    assert "4 to run" in p.stdout, p.stdout
     ran_on = {}
     for t in stream:
-        ran_on.setdefault(names.get(t["worker"], t["worker"]), set()).add(t["key"])
-    assert len(stream) == 4 and sorted(ran_on) == ["worker-a", "worker-b"], ran_on
+        ran_on.setdefault(t["worker"], set()).add(t["key"])
+    assert len(stream) == 4 and set(ran_on) == workers and len(workers) == 2, ran_on
     local = tmp_path / "local"
     sweep(["run", "fig3", "--quick", "--workers", "1"], local)
     there = trial_files(tmp_path / "cluster" / "fig3-quick")

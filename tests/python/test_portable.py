@@ -121,6 +121,7 @@ print(json.dumps({"folder": str(group.folder(root, 0)), "outcome": rec["outcome"
 
 
 def sweep_trial(clone: Path, sweep_file: Path) -> Path:
+    # the shared venv's sweep package is ROOT's tools/: the clone's own first
     r = sh([VENV / "bin/python", "-c", SWEEP_TRIAL, sweep_file, clone / "results-test"], clone,
            env={**os.environ, "PYTHONPATH": str(clone / "tools")})
     return Path(json.loads(r.stdout.splitlines()[-1])["folder"]) / "run.lcmlog"

@@ -26,7 +26,7 @@ TIMEOUT = 10  # --trial-timeout: the hanging trial's wall-time limit, s
 
 
 def sweep(args, results: Path) -> str:
-    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    env = dict(os.environ, RESULTS=str(results))
     p = subprocess.run([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=env, capture_output=True,
                        text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
@@ -130,7 +130,7 @@ def test_ctrl_c_while_a_trial_hangs_leaves_no_process(tmp_path):
     hang = [c for c in FAULTS if c["sweep"]["outcome"] == "timed_out"]
     spec = sweep_file(tmp_path, hang)
     results = tmp_path / "results"
-    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    env = dict(os.environ, RESULTS=str(results))
     p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "2"], cwd=ROOT,
                          env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     part = results / "faults-quick" / "trials" / hang[0]["name"] / "atron-crawler" / "00" / "run.lcmlog.part"
@@ -157,7 +157,7 @@ def test_a_killed_sweep_keeps_its_session_on_record(tmp_path):
     spec = sweep_file(tmp_path, [])
     results = tmp_path / "results"
     sessions = results / "faults-quick" / "sessions.json"
-    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    env = dict(os.environ, RESULTS=str(results))
     p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "1"],
                          cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                          start_new_session=True)

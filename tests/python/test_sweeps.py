@@ -22,7 +22,7 @@ TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
 
 
 def sweep_cmd(args, results: Path, **kw):
-    env = dict(os.environ, RESULTS=str(results), PYTHONPATH=str(ROOT / "tools"))
+    env = dict(os.environ, RESULTS=str(results))
     return subprocess.Popen([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
 

@@ -1,4 +1,4 @@
-"""Command line: python -m sweep (PYTHONPATH=tools), see `--help`.
+"""Command line: python -m sweep (a package of the venv, pyproject.toml), see `--help`.
 
     run fig3 [fig4 ...] [--quick]   run what is missing, then results, figures, report
     report [--quick]                results, figures and report from the trials on disk
