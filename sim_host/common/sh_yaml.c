@@ -56,7 +56,7 @@ static FILE *open_bounded(const char *file, sh_err *err)
     return f;
 }
 
-/* The first document's events, before libyaml builds it: nesting and node
+/* The file's events, before libyaml builds its document: nesting and node
  * count are refused as soon as they pass their bounds, so a hostile file
  * costs neither time (libyaml's simple-key bookkeeping is quadratic in the
  * depth) nor memory (the document's nodes). */
@@ -68,12 +68,17 @@ static int check_bounds(FILE *f, const char *text, const char *file, sh_err *err
         yaml_parser_set_input_file(&p, f);
     else
         yaml_parser_set_input_string(&p, (const unsigned char *)text, strlen(text));
-    int depth = 0, rc = 0;
+    int depth = 0, rc = 0, documents = 0;
+    bool ended = false; /* the first document is over */
     long nodes = 0;
     for (bool done = false; !done && rc == 0;) {
         yaml_event_t ev;
         if (!yaml_parser_parse(&p, &ev)) {
-            rc = parse_error(&p, file, err);
+            rc = ended && p.error != YAML_MEMORY_ERROR
+                     ? sh_err_set(err, file, (int)p.problem_mark.line + 1, "text after the end of "
+                                  "the YAML document (fix: one document per file; remove the "
+                                  "'...' and what follows it)")
+                     : parse_error(&p, file, err);
             break;
         }
         int line = (int)ev.start_mark.line + 1;
@@ -87,12 +92,24 @@ static int check_bounds(FILE *f, const char *text, const char *file, sh_err *err
             rc = sh_err_set(err, file, line, "more than %d YAML nodes (values, lists, mappings) "
                             "(fix: the largest robot needs far fewer; check that this is the "
                             "right file)", SH_YAML_MAX_NODES);
+        /* A "\0" escape makes a NUL inside a string: C would read a shorter one. */
+        else if (ev.type == YAML_SCALAR_EVENT &&
+                 strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length)
+            rc = sh_err_set(err, file, line, "a NUL character after \"%s\" in a string "
+                            "(fix: remove the \\0 or the NUL byte)", ev.data.scalar.value);
+        /* Only one document is read: a second one (after --- or ...) would
+         * be silently ignored, so it is refused. */
+        else if (ev.type == YAML_DOCUMENT_START_EVENT && ++documents > 1)
+            rc = sh_err_set(err, file, line, "a second YAML document (fix: one document per "
+                            "file; remove the '---' or '...' and what follows it)");
         switch (ev.type) {
         case YAML_SEQUENCE_END_EVENT:
         case YAML_MAPPING_END_EVENT:
             depth--;
             break;
-        case YAML_DOCUMENT_END_EVENT: /* only the first document is read */
+        case YAML_DOCUMENT_END_EVENT:
+            ended = true;
+            break;
         case YAML_STREAM_END_EVENT:
             done = true;
             break;

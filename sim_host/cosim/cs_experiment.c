@@ -66,6 +66,9 @@ static int str_field(sh_yaml *y, yaml_node_t *map, const char *key, char *out, s
         return 0;
     if (sh_yaml_str(y, n, key, &s, err))
         return -1;
+    if (!*s) /* profile: "" would silently mean the default */
+        return sh_err_set(err, y->file, sh_yaml_line(n), "%s is empty (fix: give a value, or "
+                          "leave the key out for the default)", key);
     if (strlen(s) >= len)
         return sh_err_set(err, y->file, sh_yaml_line(n), "%s is longer than %zu characters (fix: "
                           "shorten it)", key, len - 1);
@@ -111,6 +114,13 @@ static int read_links(sh_yaml *y, yaml_node_t *map, cs_links *l, sh_err *err)
         num_field(y, map, "baud", 0, 1e9, &l->baud, err) ||
         num_field(y, map, "delay_steps", 0, 1000, &delay, err))
         return -1;
+    /* A message takes 60 bits / baud: below 1 bit/s its time in us overflows
+     * the bus's integer clock (1e-300 would be 6e307 us). */
+    if (l->baud > 0 && l->baud < 1)
+        return sh_err_set(err, y->file, sh_yaml_line(sh_yaml_get(y, map, "baud")), "baud = %g is "
+                          "below 1 bit/s: one message would take %.3g s (fix: 0 for an unlimited "
+                          "link, or a rate of at least 1 bit/s, e.g. 19200 as the ATRON's IR link)",
+                          l->baud, 60 / l->baud);
     if (delay != floor(delay))
         return sh_err_set(err, y->file, sh_yaml_line(map), "delay_steps = %g must be a whole number "
                           "(fix: a whole number of communication steps, e.g. 2)", delay);

@@ -15,6 +15,7 @@
 #include <jansson.h>
 
 #include "cs_bus.h"
+#include "cs_conflicts.h"
 #include "cs_controller.h"
 #include "cs_falls.h"
 #include "cs_geometry.h"
@@ -225,7 +226,7 @@ static int check_events(run *r, sh_err *err)
                               ev->connector, t->name, males);
         }
     }
-    return 0;
+    return cs_conflicts_check(e, r->model, r->seqs, err);
 }
 
 /* One run at a time per folder: two runs into one --out would interleave
@@ -743,13 +744,17 @@ static json_t *reconfs_json(const run *r)
 {
     static const char *const ends[] = {"running", "running", "done", "failed"};
     json_t *a = json_array();
-    for (int i = 0; a && i < r->n_reconf; i++)
+    for (int i = 0; a && i < r->n_reconf; i++) {
+        /* one still running when the run ended: the time it had */
+        double s = r->reconfs[i].end == RC_RUNNING
+                       ? round(rc_exec_elapsed(&r->reconf, r->world) * 1e3) / 1e3
+                       : r->reconfs[i].duration_s;
         if (json_array_append_new(a, json_pack("{s:i, s:s, s:f}", "iteration", r->reconfs[i].iteration,
-                                               "outcome", ends[r->reconfs[i].end], "duration_s",
-                                               r->reconfs[i].duration_s))) {
+                                               "outcome", ends[r->reconfs[i].end], "duration_s", s))) {
             json_decref(a);
             return NULL;
         }
+    }
     return a;
 }
 

@@ -74,6 +74,11 @@ static int link_field(rc_ctx *c, yaml_node_t *n, rc_link *l)
             return -1;
     int m0 = mt_get(c->m->mod[l->mod[0]].type)->conn[l->con[0]].male;
     int m1 = mt_get(c->m->mod[l->mod[1]].type)->conn[l->con[1]].male;
+    if (l->mod[0] == l->mod[1])
+        return sh_err_set(c->err, c->y->file, l->line, "connection %s.%d - %s.%d latches module "
+                          "%s to itself (fix: a latch joins two modules)", c->m->mod[l->mod[0]].name,
+                          l->con[0], c->m->mod[l->mod[1]].name, l->con[1],
+                          c->m->mod[l->mod[0]].name);
     if (m0 == m1)
         return sh_err_set(c->err, c->y->file, l->line, "connection %s.%d - %s.%d joins two %s "
                           "connectors (fix: a latch joins a male and a female connector)",
@@ -264,4 +269,36 @@ int rc_sequence_load(const char *file, const rb_model *m, rc_sequence *s, sh_err
     int rc = read_root(&c, sh_yaml_root(&y), s);
     sh_yaml_free(&y);
     return rc;
+}
+
+bool rc_sequence_drives(const rc_sequence *s, int mod)
+{
+    for (int i = 0; i < s->n_hold; i++)
+        if (s->hold[i] == mod)
+            return true;
+    for (int k = 0; k < s->n_step; k++) {
+        const rc_step *st = &s->step[k];
+        for (int i = 0; i < st->n_turn; i++)
+            if (st->turn_mod[i] == mod)
+                return true;
+        if ((st->kind == RC_CONNECT_ALL || st->kind == RC_RELEASE) && st->mod == mod)
+            return true;
+    }
+    return false;
+}
+
+double rc_sequence_min_s(const rc_sequence *s, const rb_model *m)
+{
+    double t = 0;
+    for (int k = 0; k < s->n_step; k++) {
+        const rc_step *st = &s->step[k];
+        if (st->kind == RC_WAIT)
+            t += st->wait_s;
+        double longest = 0;
+        for (int i = 0; i < st->n_turn; i++)
+            longest = fmax(longest, fabs(st->turn_rad[i]));
+        if (st->n_turn)
+            t += longest / mt_get(m->mod[st->turn_mod[0]].type)->joint[0].max_vel;
+    }
+    return t;
 }

@@ -7,6 +7,8 @@
 #ifndef RC_SEQUENCE_H
 #define RC_SEQUENCE_H
 
+#include <stdbool.h>
+
 #include "rb_model.h"
 #include "sh_err.h"
 
@@ -52,5 +54,11 @@ typedef struct {
 /* Reads and checks the file against the robot model m (module names,
  * connector indices, male sides).  Error: "file:line: what (fix: ...)". */
 int rc_sequence_load(const char *file, const rb_model *m, rc_sequence *s, sh_err *err);
+/* Whether the sequence drives module `mod` (holds, turns, latches or
+ * releases it), as rc_exec_start takes them over. */
+bool rc_sequence_drives(const rc_sequence *s, int mod);
+/* Seconds the sequence takes at the least: its waits and its turns at the
+ * joints' full speed (latching and slowing down only add to it). */
+double rc_sequence_min_s(const rc_sequence *s, const rb_model *m);
 
 #endif

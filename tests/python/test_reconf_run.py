@@ -75,3 +75,11 @@ def test_a_failing_sequence_is_logged_and_the_run_goes_on(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"] == "completed" and summary["iterations"] == 5
     assert summary["reconfigurations"][0]["outcome"] == "failed"
+
+
+def test_a_sequence_still_running_at_the_end_records_the_time_it_had(tmp_path):
+    """Started at iteration 2 of 3 (7 s left), the sequence needs about 9.5 s:
+    it is recorded as running for the 7 s it had, not as 0.0 s."""
+    out = run(tmp_path, SEQUENCE, iterations=3)
+    [rc] = json.loads((out / "summary.json").read_text())["reconfigurations"]
+    assert rc == {"iteration": 2, "outcome": "running", "duration_s": 7.0}

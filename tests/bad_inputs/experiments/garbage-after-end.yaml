@@ -1,0 +1,4 @@
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
+...
+garbage: [

@@ -1,0 +1,5 @@
+robot: ../../../robots/atron-crawler.yaml
+fmu: ../../../build/fmus/atron_basic.fmu
+iterations: 10
+events:
+  - {iteration: 10, sequence: ../../../robots/sequences/crawler-to-quadruped.yaml}

@@ -1,0 +1,6 @@
+name: two
+lattice: 0.08
+modules:
+  - {name: a, type: atron, pos: [0, 0, 0]}
+---
+name: other
