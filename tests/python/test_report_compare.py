@@ -1,5 +1,5 @@
 """The report's units and paper/previous/new table (tools/sweep/compare.py),
-and Fig. 6's two fall rates (tools/sweep/analysis.py)."""
+and Fig. 6's two fall rates (tools/sweep/experiments/fig6.py)."""
 from __future__ import annotations
 
 import json
@@ -9,7 +9,8 @@ import sys
 from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import analysis, compare, report  # noqa: E402
+from sweep import compare, records, report  # noqa: E402
+from sweep.experiments import fig6  # noqa: E402
 
 
 def _root(tmp_path):
@@ -65,7 +66,7 @@ def test_fig6_gives_both_fall_rates():
                                                   _trial("completed", False, False), _trial("completed", False, False)])
     old = _group("mtran-mini-walker", "learning", [_trial("fell", True, None), _trial("completed", False, None)])
     cat = _group("mtran-caterpillar", "learning", [_trial("completed", False, None)])
-    robots = analysis._fig6([walker, old, cat], None, None)["robots"]
+    robots = fig6.metrics([walker, old, cat], None, None)["robots"]
     w = robots["mtran-walker"]["learning"]
     assert (w["fall_rate"], w["fall_rate_tilt"], w["fall_rate_authors"], w["paper_fall_rate"]) == (0.25, 0.5, 0.25, 0.47)
     o = robots["mtran-mini-walker"]["learning"]
@@ -74,8 +75,8 @@ def test_fig6_gives_both_fall_rates():
 
 
 def test_older_records_count_an_ended_trial_as_a_tilt_fall():
-    assert analysis.tilt_fell({"outcome": "fell"}) is True
-    assert analysis.tilt_fell({"outcome": "completed"}) is False
+    assert records.tilt_fell({"outcome": "fell"}) is True
+    assert records.tilt_fell({"outcome": "completed"}) is False
     new = {"outcome": "completed", "stop_on_fall": "authors", "tilt_fell_at_s": 12.5}
-    assert analysis.tilt_fell(new) is True
-    assert analysis.tilt_fell({**new, "tilt_fell_at_s": None}) is False
+    assert records.tilt_fell(new) is True
+    assert records.tilt_fell({**new, "tilt_fell_at_s": None}) is False

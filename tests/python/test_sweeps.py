@@ -16,7 +16,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import analysis, figures, runner, spec  # noqa: E402
+from sweep import runner, spec  # noqa: E402
+from sweep.experiments import fig3, fig4, fig5, fig6  # noqa: E402
 
 TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
 
@@ -91,20 +92,20 @@ def labels(ax) -> list[str]:
 
 
 def test_figures_hold_the_expected_series(quick):
-    f3 = figures.fig3(load(quick, "fig3-quick"))
+    f3 = fig3.fig3(load(quick, "fig3-quick"))
     ax = f3.axes[0]
     assert labels(ax) == ["learning (n=2)", "random movement (n=2)"]
     assert len([ln for ln in ax.lines if ln.get_linestyle() == "--"]) == 3  # the three events
     assert "QUICK" in ax.get_title()
     r4 = load(quick, "fig4-quick")
-    assert any(lb.startswith("paper: 52 s/module + 182 s") for lb in labels(figures.fig4a(r4).axes[0]))
-    assert labels(figures.fig4b(r4).axes[0]) == ["divergences per hour"]
-    f5 = figures.fig5(load(quick, "fig5-quick"))
+    assert any(lb.startswith("paper: 52 s/module + 182 s") for lb in labels(fig4.fig4a(r4).axes[0]))
+    assert labels(fig4.fig4b(r4).axes[0]) == ["divergences per hour"]
+    f5 = fig5.fig5(load(quick, "fig5-quick"))
     assert [a.get_title() for a in f5.axes] == ["atron-snake7", "atron-millipede2", "atron-millipede3",
                                                 "atron-quadrupedal-gt"]
     for a in f5.axes:
         assert labels(a) == ["learning (n=2)", "random movement (n=2)", "blind random search (n=2)"]
-    f6 = figures.fig6(load(quick, "fig6-quick"))
+    f6 = fig6.fig6(load(quick, "fig6-quick"))
     assert len(f6.axes) == 3 and all(labels(a)[0].startswith("learning") for a in f6.axes)
 
 
@@ -241,9 +242,9 @@ def test_existing_cluster_via_scheduler_gives_the_same_trials(quick, tmp_path, m
 def test_convergence_and_divergence_definitions():
     import numpy as np
     c = np.array([0, 0.5, 0.8, 0.85, 0.9, 0.55, 0.45, 0.3, 0.6, 0.9, 0.4, 0.2])
-    assert analysis.converged_at(c) == 3
-    assert analysis.divergences(c) == 2          # 0.45 after 0.9, 0.4 after 0.9 again
-    assert analysis.divergences(np.array([0.4, 0.3, 0.8, 0.2])) == 0  # never converged
-    assert analysis.converged_at(np.array([0.84, 0.8])) is None
-    f = analysis.fit([(10, 702.0), (20, 1222.0), (30, 1742.0)])
+    assert fig4.converged_at(c) == 3
+    assert fig4.divergences(c) == 2          # 0.45 after 0.9, 0.4 after 0.9 again
+    assert fig4.divergences(np.array([0.4, 0.3, 0.8, 0.2])) == 0  # never converged
+    assert fig4.converged_at(np.array([0.84, 0.8])) is None
+    f = fig4.fit([(10, 702.0), (20, 1222.0), (30, 1742.0)])
     assert f["per_module_s"] == 52.0 and f["offset_s"] == 182.0 and f["r2"] == 1.0

@@ -12,7 +12,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
-from sweep import analysis, figures, report, runner, spec  # noqa: E402
+from sweep import analysis, plots, records, report, runner, spec, stats  # noqa: E402
+from sweep.experiments import cpg, links  # noqa: E402
 
 
 def test_conditions_override_controller_and_links():
@@ -47,22 +48,22 @@ def test_bad_overrides_are_refused_with_file_and_fix(tmp_path, override, message
 def test_time_to_90_percent_of_the_final_velocity():
     # 100 iterations, windows of 1: 0.01 m/s until 40, then 0.02 m/s.
     v = [0.01] * 40 + [0.02] * 60
-    assert analysis.final_velocity(v) == pytest.approx(2.0)
-    assert analysis.time_to_90(v, 7.0, 100) == 41 * 7.0
-    assert analysis.time_to_90([0.0] * 100, 7.0, 100) is None, "no velocity: no time"
+    assert records.final_velocity(v) == pytest.approx(2.0)
+    assert records.time_to_90(v, 7.0, 100) == 41 * 7.0
+    assert records.time_to_90([0.0] * 100, 7.0, 100) is None, "no velocity: no time"
     # 300 iterations: windows of 3; the first window at >= 1.8 cm/s ends at 3 k.
     v = list(np.linspace(0, 0.02, 300))
-    t = analysis.time_to_90(v, 1.5, 300)
+    t = records.time_to_90(v, 1.5, 300)
     assert t == pytest.approx((np.argmax(np.convolve(v, np.ones(3) / 3, "valid")[::3] * 100 >= 0.9 *
-                                          analysis.final_velocity(v)) + 1) * 3 * 1.5)
+                                          records.final_velocity(v)) + 1) * 3 * 1.5)
 
 
 def test_verdicts_need_a_clear_difference():
     a = {"mean": 5.0, "std": 0.5, "n": 10}
-    assert analysis._verdict(a, {"mean": 3.0, "std": 0.5, "n": 10}) == "better"
-    assert analysis._verdict(a, {"mean": 4.8, "std": 0.5, "n": 10}) == "no clear difference"
-    assert analysis._verdict(a, {"mean": 3.0, "std": 0.5, "n": 10}, higher_better=False) == "worse"
-    assert analysis._verdict(a, {"mean": 3.0, "std": 0.5, "n": 1}) == "not enough trials"
+    assert stats.versus(a, {"mean": 3.0, "std": 0.5, "n": 10}) == "better"
+    assert stats.versus(a, {"mean": 4.8, "std": 0.5, "n": 10}) == "no clear difference"
+    assert stats.versus(a, {"mean": 3.0, "std": 0.5, "n": 10}, higher_better=False) == "worse"
+    assert stats.versus(a, {"mean": 3.0, "std": 0.5, "n": 1}) == "not enough trials"
 
 
 def scripted(sweep, root: Path, level) -> list:
@@ -93,7 +94,7 @@ def test_links_results_figures_and_report_from_scripted_trials(tmp_path, monkeyp
     assert rows[4]["final_velocity_cms"]["mean"] < rows[0]["final_velocity_cms"]["mean"]
     (tmp_path / "links-quick").mkdir(exist_ok=True)
     (tmp_path / "links-quick" / "results.json").write_text(json.dumps(res))
-    paths = figures.write(res, "links", tmp_path / "links-quick")
+    paths = plots.write(res, links.FIGURES, tmp_path / "links-quick")
     assert [p.name for p in paths] == ["links-velocity.png", "links-time.png"]
     text = "\n".join(report.extra_sections(tmp_path, quick=True))
     assert "**QUICK: reduced trials and iterations, a smoke test, not a result.**" in text
@@ -113,9 +114,9 @@ def test_cpg_results_compare_with_the_papers_trials_on_disk(tmp_path, monkeypatc
     row = res["metrics"]["robots"]["mtran-walker"]
     assert row["paper"] is None and "hill_vs_paper" not in row, "no fig6 results in this folder"
     assert row["hill"]["completed"] == 2 and row["hill"]["t90_s"]["mean"] is not None
-    fig = figures.cpg(res)
+    fig = cpg.cpg(res)
     assert len(fig.axes) == 8
-    text = "\n".join(report._cpg(res))
+    text = "\n".join(cpg.table(res))
     assert "no paper results on disk" in text
 
 
@@ -131,9 +132,9 @@ def test_falls_are_counted_timed_and_shown_where_no_trial_completed(tmp_path, mo
     row = res["metrics"]["robots"]["mtran-walker"]
     assert (row["spsa"]["fell"], row["spsa"]["completed"], row["spsa"]["trials"]) == (4, 0, 4), "QUICK max_trials 4"
     assert row["spsa"]["fall_median_s"] == 16 * 1.5 and row["hill"]["fall_median_s"] is None
-    line = next(x for x in report._cpg(res) if x.startswith("| mtran-walker |"))
+    line = next(x for x in cpg.table(res) if x.startswith("| mtran-walker |"))
     assert f"0/{row['hill']['trials']}, 4/4 (median 0.4 min)" in line, line
-    ax = figures.cpg(res).axes[list(res["metrics"]["robots"]).index("mtran-walker")]
+    ax = cpg.cpg(res).axes[list(res["metrics"]["robots"]).index("mtran-walker")]
     assert any("CPG, SPSA: no trial completed" in t.get_text() for t in ax.texts)
 
 
@@ -146,7 +147,7 @@ def test_links_figure_says_why_a_family_has_no_curve(tmp_path, monkeypatch):
             for r in g.records.values():
                 r.update(outcome="fell", velocity_mps=r["velocity_mps"][:5])
     res = analysis.results(sweep, groups, runner.module_names)
-    fig = figures.links_velocity(res)
+    fig = links.links_velocity(res)
     walker = list(res["metrics"]["robots"]).index("walker")
     message, reward = fig.axes[2 * walker], fig.axes[2 * walker + 1]
     assert [t.get_text() for t in message.texts] == ["CPG, hill climbing: no trial completed (10/10 fell)"]
@@ -156,10 +157,10 @@ def test_links_figure_says_why_a_family_has_no_curve(tmp_path, monkeypatch):
 
 def test_fall_rates_are_judged_like_the_other_measures():
     def rate(fell, trials):
-        return analysis._fall_rate({"fell": fell, "trials": trials})
-    assert analysis._verdict(rate(40, 40), rate(4, 14), higher_better=False) == "worse"
-    assert analysis._verdict(rate(0, 10), rate(0, 10), higher_better=False) == "no clear difference"
-    assert analysis._verdict(rate(1, 10), rate(2, 10), higher_better=False) == "no clear difference"
-    assert analysis._verdict(rate(0, 10), rate(8, 10), higher_better=False) == "better"
-    assert analysis._verdict({"mean": None, "std": None, "n": 0}, {"mean": 2.5, "std": 0.3, "n": 10}) == \
+        return stats.fall_share({"fell": fell, "trials": trials})
+    assert stats.versus(rate(40, 40), rate(4, 14), higher_better=False) == "worse"
+    assert stats.versus(rate(0, 10), rate(0, 10), higher_better=False) == "no clear difference"
+    assert stats.versus(rate(1, 10), rate(2, 10), higher_better=False) == "no clear difference"
+    assert stats.versus(rate(0, 10), rate(8, 10), higher_better=False) == "better"
+    assert stats.versus({"mean": None, "std": None, "n": 0}, {"mean": 2.5, "std": 0.3, "n": 10}) == \
         "no completed trial"

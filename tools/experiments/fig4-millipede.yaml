@@ -8,7 +8,7 @@
 #   for the largest robot (90 modules), so every size has time to converge
 #   and then to diverge.
 # - convergence and divergence are computed from the LEARNER channel by
-#   tools/sweep/analysis.py (definitions in results/REPORT.md).
+#   tools/sweep/experiments/fig4.py (definitions in results/REPORT.md).
 # - poses_every 0: run alone, no poses; tools/sweep runs every trial with
 #   --poses-every 1 (one sample a second) so any trial can be viewed.
 name: fig4-millipede

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import analysis, figures, report, runner
+from . import analysis, experiments, plots, report, runner
 from . import spec as sp
 from .trial import TrialError, reference_record, write_json_atomic
 
@@ -23,7 +23,7 @@ def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
     res = analysis.results(sweep, groups, runner.module_names)
     folder = root / sweep.tag
     write_json_atomic(folder / "results.json", res)
-    figures.write(res, sweep.analysis, folder)
+    plots.write(res, experiments.ALL[sweep.analysis].FIGURES, folder)
     return res
 
 
@@ -91,7 +91,7 @@ def cmd_run(args) -> int:
 
 def cmd_report(args) -> int:
     root = sp.results_root()
-    for name in report.NAMES + list(report.EXTRA):
+    for name in experiments.ALL:
         s = sp.load(name, args.quick)
         groups = runner.groups_of(s, root, True)
         if any(g.records for g in groups):

@@ -10,11 +10,11 @@ import statistics
 import subprocess
 from pathlib import Path
 
-from . import spec as sp
+from . import compare, experiments, spec as sp
+from .experiments import fig3, fig5
+from .text import ms as _ms
 
-NAMES = ["fig3", "fig4", "fig5", "fig6"]
-# Beyond the paper (issue 18): their own section, after the paper's.
-EXTRA = {"cpg": "fig-cpg", "links": "fig-links"}
+NAMES = list(experiments.PAPER)
 CHOICES = """\
 | setting the paper leaves open | chosen | why |
 |---|---|---|
@@ -38,22 +38,6 @@ CHOICES = """\
 | initial poses | robot files: ATRON 0 deg, mini walker (-45, 45), walker ring (-30, 30) | the authors' M-TRAN offsets (robots/README.md) |
 | seeds | sha256(experiment name / robot / trial) mod 2^31-1, + 1 | same on every machine; recorded per trial |
 """
-
-
-def _fmt(x, nd=1):
-    return "-" if x is None else f"{x:.{nd}f}"
-
-
-def _ms(d, nd=1):
-    if not d or d.get("mean") is None:
-        return "-"
-    return f"{d['mean']:.{nd}f} +- {d['std']:.{nd}f}"
-
-
-def _diff(measured, paper, nd=1):
-    if measured is None or paper is None:
-        return "-"
-    return f"{measured - paper:+.{nd}f}"
 
 
 def machine() -> str:
@@ -127,222 +111,6 @@ def _groups_table(res: dict) -> list[str]:
                    f"{', '.join(f'{k} {v}' for k, v in sorted(oc.items()))} | {_ms(g['final_velocity_cms'], 2)} | "
                    f"{_ms(g.get('final_distance_cm_per_iteration'), 1)} | {g.get('upside_down_trials', 'not recorded')} |")
     return out
-
-
-def _phases(res):
-    return {p["phase"]: p for p in res["metrics"]["phases"]}
-
-
-def _phase(res, name, c="learning", when="late_cms"):
-    return _phases(res).get(name, {}).get(c, {}).get(when, {})
-
-
-def fig3_claims(res) -> list[tuple[str, str, str, dict, dict]]:
-    """The paper's qualitative points on Fig. 3 (V-A) as (text, paper, got,
-    a, b): got is "yes" when mean a < mean b."""
-    ph = _phases(res)
-    out = []
-
-    def claim(text, a, b, paper="yes"):
-        ok = a.get("mean") is not None and b.get("mean") is not None
-        got = ("yes" if a["mean"] < b["mean"] else "no") if ok else "-"
-        out.append((text, paper, got, a, b))
-    early = lambda n: _phase(res, n, when="early_cms")  # noqa: E731
-    late = lambda n, c="learning": _phase(res, n, c)  # noqa: E731
-    if {"crawler", "quadruped"} <= ph.keys():
-        claim("velocity drops after self-reconfiguration (first 10 % of quadruped < end of crawler)",
-              early("quadruped"), late("crawler"))
-        claim("learning regains velocity as a quadruped (first 10 % < last 20 %)", early("quadruped"), late("quadruped"))
-    if {"quadruped", "fault"} <= ph.keys():
-        claim("velocity drops after the fault", early("fault"), late("quadruped"))
-        claim("learning regains velocity with the fault", early("fault"), late("fault"))
-    if {"fault", "reactivated"} <= ph.keys():
-        claim("velocity drops on reactivation (first 10 % reactivated < end of fault)",
-              early("reactivated"), late("fault"), paper="no")
-        claim("velocity rises again after reactivation", late("fault"), late("reactivated"))
-    for name in ph:
-        claim(f"learning beats random movement, end of {name}", late(name, "random"), late(name))
-    return out
-
-
-def _fig3(res):
-    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
-    T = res["groups"][0].get("period_s") if res["groups"] else None
-    for name in _phases(res):
-        for c in ("learning", "random"):
-            ms = _phase(res, name, c)
-            per_it = f" = {_ms({k: v * T if v is not None else None for k, v in ms.items() if k != 'n'}, 1)} cm per iteration" \
-                if T and ms.get("mean") is not None else ""
-            rows.append(f"| {c}, end of {name} phase (last 20 %) | not stated | {_ms(ms, 2)} cm/s{per_it} | - |")
-    for text, paper, got, a, b in fig3_claims(res):
-        rows.append(f"| {text} | {paper} | {got} ({_fmt(a.get('mean'), 2)} vs {_fmt(b.get('mean'), 2)} cm/s) | "
-                    f"{'same' if got == paper else 'differs' if got != '-' else '-'} |")
-    return rows + _fig3_reconf(res["metrics"].get("reconfiguration") or {})
-
-
-def _fig3_reconf(rc: dict) -> list[str]:
-    """The reconfiguration as motion: its outcome, duration and the velocity
-    around it (iteration k is the one it runs in)."""
-    if not rc:
-        return []
-    k = rc["iteration"]
-    rows = ["", f"Self-reconfiguration as motion (robots/sequences/, iteration {k}):", "",
-            "| condition | target reached | duration, s | velocity it. {0}, cm/s | during it. {1} | after it. {2} |"
-            .format(k - 1, k, k + 1), "|---|---|---|---|---|---|"]
-    for label, c in rc.items():
-        if label == "iteration":
-            continue
-        rows.append(f"| {label} | {c['done']} / {c['trials']} | {_ms(c['duration_s'], 2)} | {_ms(c['before_cms'], 2)} | "
-                    f"{_ms(c['during_cms'], 2)} | {_ms(c['after_cms'], 2)} |")
-    return rows
-
-
-def _fig3_compare(root: Path, quick: bool) -> list[str]:
-    """Fig. 3 with the motion (fig3) against the world rebuilt (fig3-rebuild),
-    phase by phase, learning trials."""
-    tag = "-quick" if quick else ""
-    paths = [root / f"fig3{tag}" / "results.json", root / f"fig3-rebuild{tag}" / "results.json"]
-    if not all(p.is_file() for p in paths):
-        return [f"## Fig. 3: reconfiguration as motion against the world rebuilt", "",
-                f"Not both run (`make fig3 fig3-rebuild{' QUICK=1' if quick else ''}`).", ""]
-    motion, rebuild = [{p["phase"]: p for p in json.loads(x.read_text())["metrics"]["phases"]} for x in paths]
-    rows = ["## Fig. 3: reconfiguration as motion against the world rebuilt", "",
-            "Learning trials, cm/s (mean +- sd); the motion is the default (`make fig3`), the rebuilt world "
-            f"the option (`make fig3-rebuild`).", "",
-            "| phase | motion, first 10 % | rebuilt, first 10 % | motion, last 20 % | rebuilt, last 20 % |",
-            "|---|---|---|---|---|"]
-    for name in motion:
-        a, b = motion[name].get("learning", {}), rebuild.get(name, {}).get("learning", {})
-        rows.append(f"| {name} | {_ms(a.get('early_cms', {}), 2)} | {_ms(b.get('early_cms', {}), 2)} | "
-                    f"{_ms(a.get('late_cms', {}), 2)} | {_ms(b.get('late_cms', {}), 2)} |")
-    return rows + [""]
-
-
-def _fig4(res):
-    m = res["metrics"]
-    rows = ["| quantity | paper | measured | difference |", "|---|---|---|---|"]
-    for key, text in (("fit_to_60_modules", "10-60 modules (the paper's interval)"), ("fit_all", "all sizes")):
-        f = m[key]
-        if f:
-            rows.append(f"| convergence time per module, fit over {text}, s | 52 | {f['per_module_s']:.1f} "
-                        f"(R^2 {f['r2']:.2f}, {f['n']} trials) | {f['per_module_s'] - 52:+.1f} |")
-            rows.append(f"| convergence time offset, fit over {text}, s | 182 | {f['offset_s']:.0f} | {f['offset_s'] - 182:+.0f} |")
-        else:
-            rows.append(f"| fit over {text} | 52 s/module + 182 s | not enough converged sizes | - |")
-    rows += ["", "| legs | modules | trials | converged | convergence time (s) | paper fit (s) | divergences per hour |",
-             "|---|---|---|---|---|---|---|"]
-    for g in sorted(res["groups"], key=lambda g: g["modules"]):
-        rows.append(f"| {g['legs']} | {g['modules']} | {g['trials_done']} | {g['converged']} | "
-                    f"{_ms(g['convergence_s'], 0)} | {52 * g['modules'] + 182} | {_ms(g['divergences_per_hour'], 2)} |")
-    return rows
-
-
-def _fig5(res):
-    m = res["metrics"]
-    fv, per_it = m["final_velocity_cms"], m.get("final_distance_cm_per_iteration", {})
-    rows = ["| robot | learning, cm/s (cm per iteration) | random | blind random search (ours) | paper |",
-            "|---|---|---|---|---|"]
-    for robot, c in fv.items():
-        paper = ("learning 13.3, blind 9.9 \"cm/sec\" (most likely cm per iteration)"
-                 if robot == "atron-millipede3" else "not stated (better than random)")
-        cells = [f"{_ms(c.get(k), 2)} ({_ms(per_it.get(robot, {}).get(k), 1)})" for k in ("learning", "random", "blind")]
-        rows.append(f"| {robot} | {' | '.join(cells)} | {paper} |")
-    good = m.get("learning_above_random", {})
-    total = [sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())]
-    each = ", ".join(f"{r}: {v['above']}/{v['of']}" for r, v in good.items())
-    rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
-             f"| learning trials ending above random movement (mean + 2 sd) | 40 of 40 | {total[0]} of {total[1]} "
-             f"({each}) | {total[0] - total[1]} |"]
-    for cond, paper in (("learning", 13.3), ("blind", 9.9)):
-        got = ((per_it.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
-        v = ((fv.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
-        name = cond if cond == "learning" else "blind random search (ours)"
-        rows.append(f"| millipede-3, {name}, cm per 7-s iteration (hypothesis: the paper's \"cm/sec\") | {paper} | "
-                    f"{_fmt(got, 1)} | {_diff(got, paper, 1)} |")
-        rows.append(f"| millipede-3, {name}, cm/s (the paper's unit taken literally) | {paper} | {_fmt(v, 2)} | "
-                    f"{_diff(v, paper, 2)} |")
-    return rows
-
-
-def _pct(rate):
-    return "-" if rate is None else f"{rate * 100:.0f} %"
-
-
-def _fig6(res):
-    rows = ["| robot | fall-over rate, paper | ended by a fall (fell / trials run) | tilt test | authors' test | "
-            "learning, cm/s (cm per 1.5-s iteration) | random |",
-            "|---|---|---|---|---|---|---|"]
-    for robot, c in res["metrics"]["robots"].items():
-        lr, rn = c.get("learning", {}), c.get("random") or {}
-        auth = (f"{_pct(lr.get('fall_rate_authors'))} ({lr.get('authors_fell')} / {lr.get('authors_known')})"
-                if lr.get("authors_known") else "not recorded" if robot != "mtran-caterpillar" else "none (the authors' code has none)")
-        rows.append(f"| {robot} | {_pct(lr.get('paper_fall_rate'))} | {_pct(lr.get('fall_rate'))} "
-                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | {_pct(lr.get('fall_rate_tilt'))} | {auth} | "
-                    f"{_ms(lr.get('final_velocity_cms'), 2)} ({_ms(lr.get('final_distance_cm_per_iteration'), 1)}) | "
-                    f"{_ms(rn.get('final_velocity_cms'), 2)} ({_ms(rn.get('final_distance_cm_per_iteration'), 1)}) |")
-    return rows
-
-
-def _st(row: dict | None, key: str, nd=1) -> str:
-    return _ms(row[key], nd) if row else "-"
-
-
-def _falls(row: dict | None) -> str:
-    if not row:
-        return "-"
-    when = f" (median {row['fall_median_s'] / 60:.1f} min)" if row.get("fall_median_s") is not None else ""
-    return f"{row['fell']}/{row['trials']}{when}"
-
-
-def _cpg(res):
-    rows = ["| robot | iterations | final velocity (cm/s): paper / CPG hill / CPG SPSA | "
-            "time to 90 % (s): paper / hill / SPSA | fell/trials (median robot time of the falls): paper, hill, SPSA | "
-            "hill vs paper (velocity; time; falls) | SPSA vs paper (velocity; time; falls) |",
-            "|---|---|---|---|---|---|---|"]
-    for robot, r in res["metrics"]["robots"].items():
-        p, h, sp_ = r.get("paper"), r.get("hill"), r.get("spsa")
-
-        def vs(fam):
-            v = r.get(f"{fam}_vs_paper")
-            return f"{v['final_velocity']}; {v['t90']}; {v['falls']}" if v else "no paper results on disk"
-        src = f" (from {r['paper_source']})" if r.get("paper_source") else ""
-        rows.append(f"| {robot} | {r['iterations']} | {_st(p, 'final_velocity_cms', 2)}{src} / "
-                    f"{_st(h, 'final_velocity_cms', 2)} / {_st(sp_, 'final_velocity_cms', 2)} | "
-                    f"{_st(p, 't90_s', 0)} / {_st(h, 't90_s', 0)} / {_st(sp_, 't90_s', 0)} | "
-                    f"{_falls(p)}, {_falls(h)}, {_falls(sp_)} | {vs('hill')} | {vs('spsa')} |")
-    rows += ["", "Better or worse: the means differ by more than twice the standard error of their "
-             "difference (velocity and time over completed trials, falls as the share of all trials); "
-             "a shorter time to 90 % and fewer falls are better. The paper's strategy is "
-             "its figure's trials on disk, cut to the same number of iterations."]
-    return rows
-
-
-def _links(res):
-    rows = ["| robot | strategy | message loss | reward loss | final velocity (cm/s) | time to 90 % (s) | "
-            "fell/trials (median robot time of the falls) | completed |", "|---|---|---|---|---|---|---|---|"]
-    for robot, fams in res["metrics"]["robots"].items():
-        for fam, settings in fams.items():
-            base = next((x for x in settings if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
-            for x in settings:
-                rel = ""
-                if base and base["final_velocity_cms"]["mean"] and x["final_velocity_cms"]["mean"] is not None \
-                        and x is not base:
-                    rel = (f" ({100 * x['final_velocity_cms']['mean'] / base['final_velocity_cms']['mean']:.0f} % "
-                           f"of no loss; {x['vs_no_loss']})")
-                rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
-                            f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
-                            f"{_ms(x['final_velocity_cms'], 2)}{rel} | {_ms(x['t90_s'], 0)} | "
-                            f"{_falls(x)} | {x['completed']} |")
-    rows += ["", "Against no loss: better or worse when the means differ by more than twice the standard "
-             "error of their difference (completed trials), otherwise no clear difference.",
-             "", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
-             "broadcast is missed): with every reward received, message loss cannot change it, so its "
-             "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
-             "every message."]
-    return rows
-
-
-TABLES = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig6": _fig6, "cpg": _cpg, "links": _links}
 
 
 def reference_here(workers: int, rounds: int = 3) -> float | None:
@@ -493,7 +261,7 @@ def extra_sections(root: Path, quick: bool) -> list[str]:
     """Issue 18's sweeps, beyond the paper: each marked complete, PARTIAL,
     QUICK or not run, like the paper's."""
     out = ["# Beyond the paper: CPG learners, and learning when the links fail (issue 18)", ""]
-    for name, target in EXTRA.items():
+    for name, target in experiments.EXTRA_TARGETS.items():
         tag = f"{name}-quick" if quick else name
         path = root / tag / "results.json"
         cmd = f"make {target}{' QUICK=1' if quick else ''}"
@@ -504,7 +272,7 @@ def extra_sections(root: Path, quick: bool) -> list[str]:
                 res = json.loads(smoke.read_text())
                 out += [f"**QUICK smoke test only** (`make {target} QUICK=1`, {res['trials_done']} trials, "
                         "reduced trials and iterations; its files are not committed): it shows the sweep "
-                        "runs end to end. These numbers are not a result.", ""] + TABLES[name](res) + [""]
+                        "runs end to end. These numbers are not a result.", ""] + experiments.ALL[name].table(res) + [""]
             continue
         res = json.loads(path.read_text())
         t = timings(root / tag)
@@ -512,7 +280,7 @@ def extra_sections(root: Path, quick: bool) -> list[str]:
         out += [f"## {res['title']}", "", f"Status: {_status(res)}.{mark} Command: `{cmd}`. Trial time "
                 f"{t['trial_s']:.0f} s over {t['trials']} trials (sum of per-trial wall times); code of the "
                 f"trials: {_versions(t['versions'])}.", ""]
-        out += TABLES[name](res) + [""]
+        out += experiments.ALL[name].table(res) + [""]
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     return out
@@ -551,12 +319,11 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
                 f"(a session that ran several sweeps together counts for each){_killed(t['sessions'])}. "
                 f"Code of the trials "
                 f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
-        out += TABLES[name](res) + [""] + _groups_table(res) + _failed(res)
+        out += experiments.ALL[name].table(res) + [""] + _groups_table(res) + _failed(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
-    from .compare import blind_note, table, units  # compare imports this module
-    out += units(root, quick) + [blind_note(), ""] + table(root, quick)
-    out += _fig3_compare(root, quick)
+    out += fig5.units(root, quick) + [fig5.blind_note(), ""] + compare.table(root, quick)
+    out += fig3.rebuild_section(root, quick)
     out += extra_sections(root, quick)
     if not quick:
         out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here(workers))

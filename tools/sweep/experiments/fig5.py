@@ -1,0 +1,133 @@
+"""Fig. 5 (paper V-C): gait tables on joint-limited ATRON robots (snake,
+millipedes, quadruped); learning against random movement and blind random
+search; and the paper's unit, "cm/sec" (UNITS)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .. import plots
+from ..records import rnd
+from ..text import diff, fmt, ms as ms_text
+
+# The paper's "cm/sec" (V-C); most likely cm per 7-s iteration (UNITS)
+PAPER_MILLIPEDE3 = {"learning": 13.3, "blind": 9.9}
+PAPER_ALL_GOOD = 40                   # "all the 40 experimental trials converged to good performing gaits"
+PERIOD_S = 7.0                        # the fig5 experiments' T
+
+
+def metrics(groups, objs, sweep) -> dict:
+    """Final velocities, and how many learning trials ended clearly above
+    random movement (final velocity > random mean + 2 sd): the paper's "all
+    the 40 experimental trials converged to good performing gaits"."""
+    out, per_it, good = {}, {}, {}
+    for g in groups:
+        out.setdefault(g["robot"], {})[g["condition"]] = g["final_velocity_cms"]
+        per_it.setdefault(g["robot"], {})[g["condition"]] = g["final_distance_cm_per_iteration"]
+    for robot, c in out.items():
+        rn = c.get("random") or {}
+        lrn = next((g for g in groups if g["robot"] == robot and g["condition"] == "learning"), None)
+        if rn.get("mean") is not None and lrn:
+            bar = rn["mean"] + 2 * rn["std"]
+            fins = [t["final_velocity_cms"] for t in lrn["trials"] if t["outcome"] == "completed"]
+            good[robot] = {"above": sum(f > bar for f in fins), "of": len(fins), "threshold_cms": rnd(bar, 4)}
+    return {"final_velocity_cms": out, "final_distance_cm_per_iteration": per_it,
+            "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good}
+
+
+def table(res):
+    m = res["metrics"]
+    fv, per_it = m["final_velocity_cms"], m.get("final_distance_cm_per_iteration", {})
+    rows = ["| robot | learning, cm/s (cm per iteration) | random | blind random search (ours) | paper |",
+            "|---|---|---|---|---|"]
+    for robot, c in fv.items():
+        paper = (f"learning {PAPER_MILLIPEDE3['learning']}, blind {PAPER_MILLIPEDE3['blind']} \"cm/sec\" "
+                 "(most likely cm per iteration)" if robot == "atron-millipede3" else "not stated (better than random)")
+        cells = [f"{ms_text(c.get(k), 2)} ({ms_text(per_it.get(robot, {}).get(k), 1)})" for k in ("learning", "random", "blind")]
+        rows.append(f"| {robot} | {' | '.join(cells)} | {paper} |")
+    good = m.get("learning_above_random", {})
+    total = [sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())]
+    each = ", ".join(f"{r}: {v['above']}/{v['of']}" for r, v in good.items())
+    rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
+             f"| learning trials ending above random movement (mean + 2 sd) | {PAPER_ALL_GOOD} of {PAPER_ALL_GOOD} | "
+             f"{total[0]} of {total[1]} ({each}) | {total[0] - total[1]} |"]
+    for cond, paper in PAPER_MILLIPEDE3.items():
+        got = ((per_it.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        v = ((fv.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
+        name = cond if cond == "learning" else "blind random search (ours)"
+        rows.append(f"| millipede-3, {name}, cm per 7-s iteration (hypothesis: the paper's \"cm/sec\") | {paper} | "
+                    f"{fmt(got, 1)} | {diff(got, paper, 1)} |")
+        rows.append(f"| millipede-3, {name}, cm/s (the paper's unit taken literally) | {paper} | {fmt(v, 2)} | "
+                    f"{diff(v, paper, 2)} |")
+    return rows
+
+
+def rows(res):
+    m = res["metrics"]
+    fv, per_it = m["final_velocity_cms"].get("atron-millipede3", {}), \
+        m.get("final_distance_cm_per_iteration", {}).get("atron-millipede3", {})
+    for cond, paper in PAPER_MILLIPEDE3.items():
+        v = (fv.get(cond) or {}).get("mean")
+        d = (per_it.get(cond) or {}).get("mean")
+        d = d if d is not None else (v * PERIOD_S if v is not None else None)
+        name = "learning" if cond == "learning" else "blind random search (ours; the authors' code has none)"
+        yield f"fig5.millipede3.{cond}", f"Fig. 5: millipede-3, {name} (paper \"{paper} cm/sec\")", \
+            f"{paper}", f"{fmt(v, 2)} cm/s = {fmt(d, 1)} cm per iteration"
+    good = m.get("learning_above_random", {})
+    yield "fig5.above-random", "Fig. 5: learning trials ending above random movement", \
+        f"{PAPER_ALL_GOOD} of {PAPER_ALL_GOOD}", \
+        f"{sum(v['above'] for v in good.values())} of {sum(v['of'] for v in good.values())}"
+
+
+UNITS = """\
+## Units: what the paper's "cm/sec" most likely is
+
+Hypothesis (the authors' plotting scripts are not public, so this is an
+inference): the paper's ATRON velocities, and the curves of its Fig. 6
+(M-TRAN, T = 1.5 s), are the authors' logged reward, the distance in cm the
+robot's centre moved in one learning iteration, not divided by T. The
+authors' code (`JonKjaersgaard/alt-ussr` at 84fea846,
+`home/davidc/onlineLearning/`):
+
+- `locomoton/MotionRewardSystem.java:33-45`: each skill's reward is
+  `cm.distance(oldCM)`, the centroid's displacement over the period, with no
+  division by its duration.
+- `SkillLearner.java:132-133`: `updateSkills(currentSkill, myRole,
+  controller.getTime() - startTime)` hands the raw reward and the period to
+  the learner; `logReward(reward, ...)` logs the raw reward.
+- `skills/SkillQ.java:190-191`: only the learner's update divides, `r =
+  reward / evalTime`: the Q estimates are in m/s, the log is not.
+- `SkillLearner.java:179-183`: module 0 writes the time and the raw reward
+  to `rewards.txt`, the file a convergence graph would be drawn from.
+
+The M-TRAN learner goes through the same `SkillLearner`, so its log is in
+distance per 1.5-s iteration. Every table here gives cm/s and cm per
+iteration (cm/s x T); the paper's numbers are compared in cm per iteration.
+"""
+
+
+def units(root: Path, quick: bool = False) -> list[str]:
+    """The hypothesis, with today's millipede-3 numbers in both units."""
+    out = [UNITS]
+    path = root / ("fig5-quick" if quick else "fig5") / "results.json"
+    if path.is_file():
+        for key, quantity, paper, value in rows(json.loads(path.read_text())):
+            if key.startswith("fig5.millipede3."):
+                out.append(f"- {quantity}: measured {value}.")
+    return out + [""]
+
+
+def blind_note() -> str:
+    """Searched in the authors' code: no blind random search."""
+    return ("The authors' code at 84fea846 has no blind random search: its `RANDOM` strategies "
+            "(`skills/SkillRandom.java`, `SkillQ` `RANDOM`) draw a new random action every "
+            "iteration, i.e. random movement; `SkillPSO` is a particle swarm, `SkillSystematic` a "
+            "scripted test. Our blind random search (best whole table replayed, a fresh random "
+            "table with probability 0.2) is therefore ours, labelled so.")
+
+
+def fig5(res: dict):
+    return plots.per_robot(res, "Fig. 5: gait tables on joint-limited ATRON")
+
+
+FIGURES = {"fig5": fig5}

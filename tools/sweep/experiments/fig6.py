@@ -1,0 +1,89 @@
+"""Fig. 6 (paper V-D): gait tables on M-TRAN (caterpillar, mini walker,
+walker); final velocity and how often the walkers fall over."""
+from __future__ import annotations
+
+from .. import plots
+from ..records import rate
+from ..text import ms as ms_text, pct
+
+PAPER_FALL = {"mtran-mini-walker": 0.23, "mtran-caterpillar": 0.08, "mtran-walker": 0.47}
+PERIOD_S = 1.5                        # the fig6 experiments' T
+
+
+def metrics(groups, objs, sweep) -> dict:
+    """Per robot and condition: trials ended by a fall (fall_rate, of all
+    trials run), and each fall test's rate over those trials."""
+    out = {}
+    for g in groups:
+        trials = g["trials"]
+        outcomes = [t["outcome"] for t in trials]
+        n_tilt = sum(t["tilt_fell"] for t in trials)
+        known = [t for t in trials if t["authors_fell"] is not None]
+        n_auth = sum(t["authors_fell"] for t in known)
+        row = {"trials_run": len(outcomes), "completed": outcomes.count("completed"),
+               "fell": outcomes.count("fell"), "physics_failure": outcomes.count("physics_failure"),
+               "fall_rate": rate(outcomes.count("fell"), len(outcomes)),
+               "tilt_fell": n_tilt, "fall_rate_tilt": rate(n_tilt, len(trials)),
+               "authors_fell": n_auth if known else None, "authors_known": len(known),
+               "fall_rate_authors": rate(n_auth, len(known)),
+               "final_velocity_cms": g["final_velocity_cms"],
+               "final_distance_cm_per_iteration": g["final_distance_cm_per_iteration"]}
+        if g["condition"] == "learning":
+            row["paper_fall_rate"] = PAPER_FALL.get(g["robot"])
+        out.setdefault(g["robot"], {})[g["condition"]] = row
+    return {"robots": out}
+
+
+def table(res):
+    rows = ["| robot | fall-over rate, paper | ended by a fall (fell / trials run) | tilt test | authors' test | "
+            "learning, cm/s (cm per 1.5-s iteration) | random |",
+            "|---|---|---|---|---|---|---|"]
+    for robot, c in res["metrics"]["robots"].items():
+        lr, rn = c.get("learning", {}), c.get("random") or {}
+        auth = (f"{pct(lr.get('fall_rate_authors'))} ({lr.get('authors_fell')} / {lr.get('authors_known')})"
+                if lr.get("authors_known") else "not recorded" if robot != "mtran-caterpillar" else "none (the authors' code has none)")
+        rows.append(f"| {robot} | {pct(lr.get('paper_fall_rate'))} | {pct(lr.get('fall_rate'))} "
+                    f"({lr.get('fell', 0)} / {lr.get('trials_run', 0)}) | {pct(lr.get('fall_rate_tilt'))} | {auth} | "
+                    f"{ms_text(lr.get('final_velocity_cms'), 2)} ({ms_text(lr.get('final_distance_cm_per_iteration'), 1)}) | "
+                    f"{ms_text(rn.get('final_velocity_cms'), 2)} ({ms_text(rn.get('final_distance_cm_per_iteration'), 1)}) |")
+    return rows
+
+
+def rows(res):
+    for robot, c in res["metrics"]["robots"].items():
+        lr = c.get("learning", {})
+        paper = pct(PAPER_FALL.get(robot))
+        got = f"{pct(lr.get('fall_rate'))} ended by a fall ({lr.get('fell', 0)} / {lr.get('trials_run', 0)})"
+        if lr.get("fall_rate_tilt") is not None:
+            got += f"; tilt test {pct(lr['fall_rate_tilt'])}"
+        if lr.get("authors_known"):
+            got += f"; authors' test {pct(lr.get('fall_rate_authors'))}"
+        yield f"fig6.{robot}.falls", f"Fig. 6: {robot} falls over while learning", paper, got
+        v = lr.get("final_velocity_cms") or {}
+        d = lr.get("final_distance_cm_per_iteration") or {}
+        if d.get("mean") is None and v.get("mean") is not None:
+            d = {"mean": v["mean"] * PERIOD_S, "std": v["std"] * PERIOD_S}
+        yield f"fig6.{robot}.velocity", f"Fig. 6: {robot} learning, final velocity", "curve only", \
+            f"{ms_text(v, 2)} cm/s = {ms_text(d, 1)} cm per 1.5-s iteration"
+
+
+def _falls_note(res: dict, robot: str) -> str:
+    """The fall rates of the robot's learning trials, both tests."""
+    lr = (res["metrics"].get("robots", {}).get(robot) or {}).get("learning")
+    if not lr:
+        return ""
+    text = f"fell (ended the trial) {pct(lr.get('fall_rate'))} of {lr['trials_run']}"
+    if lr.get("fall_rate_tilt") is not None:
+        text += f"; tilt test {pct(lr['fall_rate_tilt'])}"
+    if lr.get("authors_known"):
+        text += f"; authors' test {pct(lr.get('fall_rate_authors'))}"
+    if lr.get("paper_fall_rate") is not None:
+        text += f"; paper {pct(lr['paper_fall_rate'])}"
+    return f"  [learning: {text}]"
+
+
+def fig6(res: dict):
+    return plots.per_robot(res, "Fig. 6: gait tables on M-TRAN (completed trials)", _falls_note)
+
+
+FIGURES = {"fig6": fig6}
