@@ -266,8 +266,9 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
             return -1;
         if (strcmp(s, "true") && strcmp(s, "false") && strcmp(s, "authors"))
             return sh_err_set(err, y->file, sh_yaml_line(n), "stop_on_fall \"%s\" is not true, "
-                              "false or authors (fix: true ends the trial on our tilt test, "
-                              "authors on the robot file's falls: test)", s);
+                              "false or authors (fix: true ends the trial on our fall test: the "
+                              "tilt test, for ATRON robots upside down; authors on the robot "
+                              "file's falls: test)", s);
         e->stop_on_fall = !strcmp(s, "true") ? CS_STOP_TILT
                         : !strcmp(s, "authors") ? CS_STOP_AUTHORS : CS_STOP_NONE;
     }

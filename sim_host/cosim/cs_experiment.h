@@ -35,7 +35,8 @@ typedef struct {
     int line;
 } cs_event;
 
-/* stop_on_fall: false, true (our tilt test, ph_world_health), or authors
+/* stop_on_fall: false, true (our fall test: ph_world_health's tilt test, for
+ * robots with endless joints upside down, cs_falls_ours), or authors
  * (the robot file's falls: test, cs_falls.h). */
 typedef enum { CS_STOP_NONE, CS_STOP_TILT, CS_STOP_AUTHORS } cs_stop;
 

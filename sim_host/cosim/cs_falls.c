@@ -16,6 +16,16 @@ void cs_falls_init(cs_falls *f, const rb_model *m)
         snprintf(f->module, sizeof f->module, "%s", m->mod[f->rule.mod].name);
     f->next_sample_us = llround(f->rule.every * 1e6);
     f->fell_us = f->tilt_fell_us = f->over_since_us = -1;
+    for (int i = 0; i < m->n_mod; i++) {
+        const mt_type *t = mt_get(m->mod[i].type);
+        for (int j = 0; j < t->n_joint; j++)
+            f->endless |= !t->joint[j].limited;
+    }
+}
+
+int cs_falls_ours(const cs_falls *f, int health)
+{
+    return f->endless ? f->upside : (health & PH_HEALTH_FALLEN) != 0;
 }
 
 /* jME's Quaternion.toAngles()[0] (bank, about x, of R = Ry Rz Rx) of a

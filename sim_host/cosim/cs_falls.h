@@ -36,6 +36,7 @@ typedef struct {
     int episodes;
     int64_t upside_us;       /* upside-down time of ended episodes */
     double max_tilt;         /* rad */
+    int endless;             /* a module's joint turns endlessly (ATRON) */
 } cs_falls;
 
 void cs_falls_init(cs_falls *f, const rb_model *m);
@@ -44,6 +45,12 @@ void cs_falls_init(cs_falls *f, const rb_model *m);
  * "fell", else 0. */
 int cs_falls_watch(cs_falls *f, const ph_world *w, int health, cs_bus *bus, int64_t now_us,
                    int log_tilt_fall);
+/* Our fall test, the one stop_on_fall: true ends a trial on: the tilt test
+ * (health's PH_HEALTH_FALLEN), but for a robot with a joint that turns
+ * endlessly (ATRON) upside down as the watch above holds it: a hemisphere
+ * turned half round points its up axis down in the normal gait, so the
+ * mean up axis is past 60 deg within seconds (the crawler: 1.9 s). */
+int cs_falls_ours(const cs_falls *f, int health);
 /* Adds the summary.json members to obj, counting an episode still open at
  * end_us; -1 if out of memory. */
 int cs_falls_summary(const cs_falls *f, int64_t end_us, json_t *obj);

@@ -845,9 +845,11 @@ static bool fall_ends_trial(run *r, int health, int64_t now, cs_result *res)
 {
     cs_stop stop = r->exp->stop_on_fall;
     int authors = cs_falls_watch(&r->falls, r->world, health, r->bus, now, stop == CS_STOP_AUTHORS);
-    if (stop == CS_STOP_TILT && (health & PH_HEALTH_FALLEN)) {
-        cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FALL, -1, "the robot fell over");
-        snprintf(res->detail, sizeof res->detail, "the robot fell over");
+    if (stop == CS_STOP_TILT && cs_falls_ours(&r->falls, health)) {
+        const char *what = r->falls.endless ? "the robot is upside down (our fall test for "
+                                              "endless joints)" : "the robot fell over";
+        cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_FALL, -1, what);
+        snprintf(res->detail, sizeof res->detail, "%s", what);
         return true;
     }
     if (stop == CS_STOP_AUTHORS && authors) {

@@ -44,6 +44,33 @@ def test_an_atron_robot_on_its_back_is_reported_upside_down(tmp_path):
     assert s["max_up_tilt_deg"] > 170 and s["outcome"] == "completed"
 
 
+def test_stop_on_fall_ends_an_atron_trial_when_it_is_upside_down(tmp_path):
+    """stop_on_fall: true on a robot with endless joints is the upside-down
+    test: the quadruped on its back ends "fell" when the watch holds it
+    upside down (3.05 s), with the FALL event saying which test."""
+    robot = on_its_back(ROOT / "robots" / "atron-quadruped.yaml", tmp_path / "on-its-back.yaml")
+    exp = experiment(tmp_path, robot=robot, iterations=3, poses_every=0, stop_on_fall="true")
+    r = sim_host("--experiment", exp, "--out", tmp_path / "run", "--quiet", check=False)
+    assert r.returncode == 3, r.stderr
+    s = summary(tmp_path / "run")
+    assert s["outcome"] == "fell" and s["iterations"] == 0 and s["stop_on_fall"] == "true", s
+    [fall] = events(tmp_path / "run", "FALL")
+    assert fall["sim_utime"] == 3_050_000, fall
+    assert fall["detail"] == "the robot is upside down (our fall test for endless joints)"
+
+
+def test_stop_on_fall_does_not_end_the_crawlers_gait(tmp_path):
+    """Issue 31 item 10: the tilt test saw the crawler "fallen" at 2.6 s (its
+    hemispheres turn all the way round) and stop_on_fall: true ended every
+    trial there, after 0 iterations; the upside-down test lets it learn."""
+    exp = experiment(tmp_path, iterations=30, poses_every=0, stop_on_fall="true", profile="ussr-asran")
+    sim_host("--experiment", exp, "--seed", 1, "--out", tmp_path / "run", "--quiet")
+    s = summary(tmp_path / "run")
+    assert s["outcome"] == "completed" and s["iterations"] == 30, s
+    assert s["tilt_fell_at_s"] is not None and s["tilt_fell_at_s"] < 7, s  # what used to end it
+    assert not events(tmp_path / "run", "FALL")
+
+
 def test_the_crawlers_make_run_is_never_upside_down(tmp_path):
     """`make run` (crawler-learning.yaml, 250 iterations): the crawler's body
     rolls, its hemispheres turn all the way round, and it is not upside down.
