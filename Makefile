@@ -60,6 +60,7 @@ include tests/fuzz/fuzz.mk
 include tests/leak/leak.mk
 include tools/experiments.mk
 include tools/reconf/reconf.mk
+include tools/mutate/mutate.mk
 
 test: deps
 	@$(MAKE) --no-print-directory test-c

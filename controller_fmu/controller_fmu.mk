@@ -96,7 +96,9 @@ $(foreach f,$(TEST_FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/test-fmus)))
 UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/test_*.c))
 C_TESTS += $(UNIT_TESTS)
 
-$(BUILD)/tests/test_fmi: tests/unit/test_fmi.c $(FMUS) $(LEARNER_HDR)
+# The suites that dlopen the built FMUs (test_fmi*.c).
+FMI_UNIT_TESTS := $(filter $(BUILD)/tests/test_fmi%,$(UNIT_TESTS))
+$(FMI_UNIT_TESTS): $(BUILD)/tests/%: tests/unit/%.c $(FMUS) $(LEARNER_HDR)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< -ldl -lcriterion

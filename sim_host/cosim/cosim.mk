@@ -89,7 +89,9 @@ $(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
 	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<
 
 # The fall watch on real worlds; shares the physics tests' helpers.
-$(BUILD)/tests/test_falls: tests/cosim/test_falls.c tests/physics/tp_util.c $(CO_LIBA) \
+# The fall watch on real worlds (test_fall*.c); shares the physics tests' helpers.
+CO_WORLD_TESTS := $(filter $(BUILD)/tests/test_fall%,$(CO_TESTS))
+$(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(CO_LIBA) \
                            $(BUILD)/lib/libsimhost.a $(LCM_C_OBJ)
 	@mkdir -p $(@D)
 	@echo "CC   $@"

@@ -1,0 +1,42 @@
+# The C mutation campaign (tools/mutate/README.md): which folders, which
+# goals each mutant rebuilds and which fast suites it must fail.
+# `run` entries are test binaries ("{build}" is the scratch tree's build
+# folder) or "pytest FILES"; a test source glob stands for the binaries
+# built from it, "!" drops some.  `make` lists extra goals rebuilt before the suites run (the
+# FMU binaries the FMI suites dlopen).
+seed: 34
+per_folder: 20          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
+goal: 0.85              # the share of non-equivalent mutants to kill in each folder
+timeout_factor: 4       # a suite's limit: 4x its unmutated time + timeout_extra_s
+timeout_extra_s: 10
+criterion_args: ["--jobs", "2", "--fail-fast", "--quiet"]
+folders:
+  controller_fmu/learner:
+    make: []
+    run: ["tests/unit/test_*.c", "!tests/unit/test_fmi*.c"]
+  controller_fmu/fmi:
+    make: ["{build}/stage/atron_basic/binaries/linux64/atron_basic.so",
+           "{build}/tests/test_state_corpus_atron_basic",
+           "{build}/stage/atron_gait_table/binaries/linux64/atron_gait_table.so"]
+    run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic"]
+    build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
+  sim_host/cosim:
+    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu"]
+    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py"]
+  # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
+  sim_host/robot:
+    make: []
+    run: ["{build}/tests/test_physics --filter @(model|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*"]
+  sim_host/physics:
+    make: []
+    run: ["{build}/tests/test_physics --filter !(robots|gaits|cli)/*"]
+# The Python campaign (cosmic-ray): a target is a module and the functions
+# of it that hold logic; each mutant of them must fail the target's tests.
+python:
+  per_target: 50        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
+  targets:
+    tools/sweep:
+      module: tools/sweep/analysis.py
+      functions: [_verdict, _fall_rate, final_velocity, window_of, converged_at, divergences, time_to_90]
+      tests: [tests/python/test_analysis_rules.py]
+      timeout_s: 60
