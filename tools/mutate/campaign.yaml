@@ -21,7 +21,7 @@ folders:
     run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
-    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu"]
+    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "lcm-types"]
     run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
@@ -36,7 +36,9 @@ python:
   per_target: 50        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
   targets:
     tools/sweep:
-      module: tools/sweep/analysis.py
-      functions: [_verdict, _fall_rate, final_velocity, window_of, converged_at, divergences, time_to_90]
+      modules:
+        tools/sweep/stats.py: [verdict, sign_verdict, comparison, versus, fall_share]
+        tools/sweep/records.py: [window_of, final_velocity, time_to_90]
+        tools/sweep/experiments/fig4.py: [converged_at, divergences]
       tests: [tests/python/test_analysis_rules.py]
       timeout_s: 60

@@ -54,25 +54,54 @@ def function_of(tree_src: str):
 
 
 def run_target(name, spec, tree, work, seed, per, equivalents, venv_py):
-    from cosmic_ray.work_db import use_db, WorkDB
-    from cosmic_ray.work_item import WorkResult, WorkerOutcome
+    """Every module of a target; the sample is spread over them by their
+    share of the target's mutants."""
+    sizes = {m: count_in_scope(m, fns, spec, tree, work, venv_py) for m, fns in spec["modules"].items()}
+    total = sum(sizes.values())
+    n_all, n_chosen, results = 0, 0, []
+    for m, fns in spec["modules"].items():
+        share = None if per is None else max(1, round(per * sizes[m] / total))
+        n, c, res = run_module(name, m, fns, spec, tree, work, seed, share, equivalents, venv_py)
+        n_all, n_chosen, results = n_all + n, n_chosen + c, results + res
+    return n_all, n_chosen, results
 
-    module = spec["module"]
-    cfg = work / f"{name.replace('/', '_')}.toml"
-    session = work / f"{name.replace('/', '_')}.sqlite"
+
+def _paths(work, module):
+    stem = module.replace("/", "_").removesuffix(".py")
+    return work / f"{stem}.toml", work / f"{stem}.sqlite"
+
+
+def init_session(module, spec, tree, work, venv_py):
+    cfg, session = _paths(work, module)
     tests = " ".join(spec["tests"])
     cfg.write_text(
         "[cosmic-ray]\n"
         f'module-path = "{module}"\n'
         f"timeout = {float(spec.get('timeout_s', 60))}\n"
         "excluded-modules = []\n"
-        f'test-command = "{venv_py} -m pytest -x -q -p no:cacheprovider {tests}"\n'
+        f'test-command = "env PYTHONPATH=tools {venv_py} -m pytest -x -q -p no:cacheprovider {tests}"\n'
         "[cosmic-ray.distributor]\n"
         'name = "local"\n')
     if session.exists():
         session.unlink()
     subprocess.run([str(Path(venv_py).parent / "cosmic-ray"), "init", str(cfg), str(session)],
                    cwd=tree, check=True)
+    return cfg, session
+
+
+def count_in_scope(module, functions, spec, tree, work, venv_py):
+    from cosmic_ray.work_db import use_db, WorkDB
+    _, session = init_session(module, spec, tree, work, venv_py)
+    at, _ = function_of((tree / module).read_text())
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        return sum(1 for it in db.work_items if at(it.mutations[0].start_pos[0]) in functions)
+
+
+def run_module(name, module, functions, spec, tree, work, seed, per, equivalents, venv_py):
+    from cosmic_ray.work_db import use_db, WorkDB
+    from cosmic_ray.work_item import WorkResult, WorkerOutcome
+
+    cfg, session = init_session(module, spec, tree, work, venv_py)
     src = (tree / module).read_text()
     lines = src.split("\n")
     at, in_annotation = function_of(src)
@@ -83,7 +112,7 @@ def run_target(name, spec, tree, work, seed, per, equivalents, venv_py):
         for it in items:
             m = it.mutations[0]
             fn = at(m.start_pos[0])
-            if fn not in spec["functions"]:
+            if fn not in functions:
                 continue
             text = " ".join(lines[m.start_pos[0] - 1].split())
             k = (fn, m.operator_name, text)
@@ -92,7 +121,7 @@ def run_target(name, spec, tree, work, seed, per, equivalents, venv_py):
             key = f"{module}::{fn}::{m.operator_name}::{text}#{occ}"
             keys[it.job_id] = (key, m.start_pos[0], fn)
             keep.append(it.job_id)
-        rng = random.Random(f"{seed}:{name}")
+        rng = random.Random(f"{seed}:{module}")
         chosen = set(keep if per is None or per >= len(keep) else rng.sample(sorted(keep), per))
         for it in items:
             if it.job_id not in chosen:
