@@ -20,9 +20,12 @@
  * global.  The run loop polls it and ends the trial cleanly. */
 static volatile int interrupted;
 
-static void on_signal(int sig)
+/* SIGINT or SIGTERM: from outside, the run ends cleanly; sent by an FMU to
+ * its own process, the watchdog names the call and ends the run as failed. */
+static void on_signal(int sig, siginfo_t *si, void *uc)
 {
-    (void)sig;
+    (void)uc;
+    cs_watchdog_signal(sig, si);
     interrupted = 1;
 }
 
@@ -211,8 +214,10 @@ int cs_cli_run(int argc, char **argv)
     int rc = run_setup(argc, argv, &a, &e);
     if (rc != SH_CLI_GO)
         return rc;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+    struct sigaction sa = {.sa_sigaction = on_signal, .sa_flags = SA_SIGINFO};
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     /* Over a file-size limit a write must fail (EFBIG) like a full disk,
      * so the run reports it, instead of the signal killing the process. */
     signal(SIGXFSZ, SIG_IGN);

@@ -608,7 +608,9 @@ static void start_sequence(run *r, int k, int64_t now)
     r->reconfs[r->n_reconf].iteration = r->exp->events[k].iteration;
     r->reconfs[r->n_reconf++].end = RC_RUNNING;
     withhold_driven(r);
-    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_START, -1, r->exp->events[k].sequence);
+    char seq[512]; /* as logs name files: relative to the checkout, never absolute */
+    cs_path_record(r->exp->events[k].sequence, seq, sizeof seq);
+    cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_START, -1, seq);
 }
 
 /* After each communication step: the sequence's progress goes to the log;

@@ -1,13 +1,16 @@
 /* cs_watchdog: a deadline on every call into an FMU. */
-#define _POSIX_C_SOURCE 200809L
+/* sigaltstack() and SA_ONSTACK are XSI. */
+#define _XOPEN_SOURCE 700
 #include "cs_watchdog.h"
 
 #include <pthread.h>
 #include <signal.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -176,6 +179,27 @@ static const char *signal_name(int sig)
     }
 }
 
+/* " during fmi2DoStep of module x1 (0)" into crash_line at `at`. */
+static size_t put_call(size_t at)
+{
+    at = put(put(at, " during "), W.what);
+    if (W.name && W.module >= 0) {
+        at = put(put(at, " of module "), W.name);
+        at = put(put_int(put(at, " ("), W.module), ")");
+    }
+    return at;
+}
+
+/* A fault at an address just below the main thread's stack: the stack ran
+ * out (the handler runs on its own stack, so it can still say so). */
+static uintptr_t stack_base, stack_limit;
+
+static bool stack_overflow(int sig, const siginfo_t *si)
+{
+    uintptr_t a = (uintptr_t)si->si_addr;
+    return sig == SIGSEGV && si->si_code > 0 && a < stack_base && stack_base - a <= stack_limit;
+}
+
 static void on_crash(int sig, siginfo_t *si, void *uc)
 {
     (void)uc;
@@ -187,12 +211,8 @@ static void on_crash(int sig, siginfo_t *si, void *uc)
         at = put(at, W.o.fmu);
         at = put(at, ": the FMU crashed (");
         at = put(at, signal_name(sig));
-        at = put(at, ") during ");
-        at = put(at, W.what);
-        if (W.name && W.module >= 0) {
-            at = put(put(at, " of module "), W.name);
-            at = put(put_int(put(at, " ("), W.module), ")");
-        }
+        at = put(at, stack_overflow(sig, si) ? ", a stack overflow)" : ")");
+        at = put_call(at);
         at = put(at, "; the run did not finish, the log so far is ");
         at = put(at, log_note());
         at = put(at, " and no summary was written (fix: correct the FMU)\n");
@@ -207,12 +227,40 @@ static void on_crash(int sig, siginfo_t *si, void *uc)
         raise(sig);
 }
 
+void cs_watchdog_signal(int sig, const siginfo_t *si)
+{
+    /* si_code <= 0: sent by kill(), raise() or sigqueue(), not the kernel */
+    if (!(W.active && W.in_call && W.what) || si->si_code > 0 || si->si_pid != getpid())
+        return;
+    size_t at = put(put(0, "sim_host: error: "), W.o.fmu);
+    at = put(put(put(at, ": the FMU sent "), sig == SIGINT ? "SIGINT" : "SIGTERM"),
+             " to the host's own process");
+    at = put_call(at);
+    at = put(at, "; the run did not finish (exit ");
+    at = put(put_int(at, CS_EXIT_FMU_SIGNAL), "), the log so far is ");
+    at = put(at, log_note());
+    at = put(at, " and no summary was written (fix: correct the FMU: it must return fmi2Error "
+                 "rather than signal its host)\n");
+    ssize_t ignored = write(STDERR_FILENO, crash_line, at);
+    (void)ignored;
+    _exit(CS_EXIT_FMU_SIGNAL);
+}
+
+/* The crash handler's own stack: one that overflowed cannot run it. */
+static char alt_stack[64 * 1024];
+
 static void catch_crashes(void)
 {
+    stack_t ss = {.ss_sp = alt_stack, .ss_size = sizeof alt_stack};
+    int here;
+    struct rlimit rl;
+    stack_base = (uintptr_t)&here;
+    stack_limit = getrlimit(RLIMIT_STACK, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY
+                      ? (uintptr_t)rl.rlim_cur + 65536 : (uintptr_t)1 << 30;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_sigaction = on_crash;
-    sa.sa_flags = SA_SIGINFO;
+    sa.sa_flags = SA_SIGINFO | (sigaltstack(&ss, NULL) == 0 ? SA_ONSTACK : 0);
     sigemptyset(&sa.sa_mask);
     for (int k = 0; k < N_CRASH; k++)
         sigaction(CRASH_SIGNALS[k], &sa, &previous[k]);

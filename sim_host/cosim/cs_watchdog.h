@@ -13,8 +13,11 @@
 #ifndef CS_WATCHDOG_H
 #define CS_WATCHDOG_H
 
+#include <signal.h>
+
 #define CS_EXIT_FMU_HUNG 4   /* an FMU call did not return within --fmu-timeout */
 #define CS_EXIT_FMU_EXITED 5 /* an FMU ended the process (exit) during a call */
+#define CS_EXIT_FMU_SIGNAL 6 /* an FMU sent SIGINT or SIGTERM to the host's process */
 #define CS_FMU_TIMEOUT_DEFAULT 60.0
 #define CS_FMU_TIMEOUT_MAX 86400.0
 
@@ -35,6 +38,11 @@ void cs_watchdog_set_log(const char *log_part, void (*flush)(void *ctx), void *c
 /* Around each call: `what` (e.g. "fmi2DoStep") of module `name` (index). */
 void cs_watchdog_enter(const char *what, const char *name, int module);
 void cs_watchdog_leave(void);
+/* For the host's SIGINT/SIGTERM handler (async-signal-safe): a signal this
+ * process sent itself during an FMU call came from the FMU, so the call is
+ * named and the process ends with CS_EXIT_FMU_SIGNAL; any other returns (an
+ * interruption from outside). */
+void cs_watchdog_signal(int sig, const siginfo_t *si);
 /* The run is over: later exits are the host's own. */
 void cs_watchdog_stop(void);
 

@@ -155,6 +155,7 @@ def test_a_sweep_trial_is_the_same_at_two_checkouts_and_viewable(clones, tmp_pat
     assert r.returncode == 0, r.stderr
     meta = json.loads((view / "run.json").read_text())
     assert meta["frames"]["rate"] == 1.0 and meta["frames"]["frames"] >= 28
-    assert meta["experiment"] == "results-test/short-quick/experiments/learning.yaml"
+    # named from the results folder (its marker), not through it from the checkout
+    assert meta["experiment"] == "short-quick/experiments/learning.yaml"
     assert any(e["kind"] == "RECONFIGURATION" and e["detail"] == "robots/atron-quadruped.yaml"
                for e in meta["events"])

@@ -176,3 +176,146 @@ def test_a_killed_sweep_keeps_its_session_on_record(tmp_path):
     from sweep import report  # the per-sweep line of results/REPORT.md
     assert "1 of them ended without closing their record (killed)" in report._killed([first, second])
     assert report._killed([second]) == ""
+
+
+# ---- issue 31: signals and exits inside a trial, the user's signals, the
+# results folder's lock, a full disk, Dask's scratch files ----------------
+
+# fail_kind of the fault-injection FMU -> what the trial's record must say
+IN_TRIAL = {
+    "exit1": (8, "sim_host ended (exit 1) without a word and without writing summary.json: the FMU "
+                 "build/test-fmus/fault_injector.fmu ended the process (_exit or the like) inside one of its calls, "
+                 "after iteration 0 (t = 7 s, the last its log records)"),
+    "exit0": (9, "sim_host ended (exit 0) without a word and without writing summary.json: the FMU "
+                 "build/test-fmus/fault_injector.fmu ended the process (_exit or the like) inside one of its calls, "
+                 "after iteration 0 (t = 7 s, the last its log records)"),
+    "overflow": (10, "sim_host was killed by SIGSEGV"),
+    "sigterm": (11, "the FMU sent SIGINT or SIGTERM to sim_host's own process during the run"),
+    "sigint": (12, "the FMU sent SIGINT or SIGTERM to sim_host's own process during the run"),
+}
+SAID = {
+    "overflow": "the FMU crashed (SIGSEGV, a stack overflow) during fmi2DoStep of module x4 (3)",
+    "sigterm": "the FMU sent SIGTERM to the host's own process during fmi2DoStep of module x4 (3)",
+    "sigint": "the FMU sent SIGINT to the host's own process during fmi2DoStep of module x4 (3)",
+}
+
+
+def started(args, results: Path, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "sweep", *args], cwd=ROOT,
+                            env=dict(os.environ, RESULTS=str(results), **kw), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+
+def wait_for(cond, p: subprocess.Popen, timeout: float = 300) -> None:
+    deadline = time.monotonic() + timeout
+    while not cond():
+        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
+        time.sleep(0.05)
+
+
+def records(results: Path) -> list[Path]:
+    return sorted(results.glob("*/trials/*/*/*/trial.json"))
+
+
+def test_a_signal_or_exit_inside_a_trial_is_a_crash_that_names_the_fmu(tmp_path):
+    """An FMU that signals its own process, calls _exit(0 or 1) or overflows
+    its stack: the trial is crashed (not interrupted: the rerun does not end
+    at it), and the record names the FMU and the call or the iteration."""
+    faults = [{"name": n, "fail_kind": k} for n, (k, _) in IN_TRIAL.items()]
+    spec = sweep_file(tmp_path, faults)
+    results = tmp_path / "results"
+    for args in ([], ["--rerun-failed"]):
+        out = sweep(["run", str(spec), "--quick", "--workers", "2", *args], results)
+        assert f"{len(faults)} failed trials" in out, out
+        for name, (_, reason) in IN_TRIAL.items():
+            rec = json.loads((results / "faults-quick" / "trials" / name / "atron-crawler" / "00" /
+                              "trial.json").read_text())
+            assert rec["outcome"] == "crashed" and rec["failure"]["reason"].startswith(reason), rec["failure"]
+            if name in SAID:
+                assert SAID[name] in rec["failure"]["message"] and SAID[name] in out
+
+
+def test_ctrl_c_counts_the_trials_on_disk_and_leaves_no_dask_files(tmp_path):
+    """The count said after Ctrl-C is the count of records on disk once the
+    workers are gone; Dask's scratch and lock files go with the cluster."""
+    spec = tmp_path / "many.yaml"
+    spec.write_text("name: many\nanalysis: fig5\nconditions:\n  - {label: learning, experiment: "
+                    f"tools/experiments/crawler-learning.yaml, robots: [{ROBOT}], trials: 12}}\n"
+                    "quick: {iterations: 3}\n")
+    results, scratch = tmp_path / "results", tmp_path / "tmpdir"
+    scratch.mkdir()
+    p = started(["run", str(spec), "--quick", "--workers", "2"], results, TMPDIR=str(scratch))
+    wait_for(lambda: len(records(results)) >= 2, p)
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 130 and "Traceback" not in out, out
+    n = len(records(results))
+    assert f"many-quick: interrupted; {n} finished trials are kept, rerun to go on" in out, (n, out)
+    assert list(scratch.iterdir()) == []
+    (session,) = json.loads((results / "many-quick" / "sessions.json").read_text())
+    assert session["state"] == "interrupted" and session["new_trials"] == n
+
+
+def test_sigterm_to_a_sweep_says_what_happened(tmp_path):
+    spec = sweep_file(tmp_path, [])
+    results = tmp_path / "results"
+    p = started(["run", str(spec), "--quick", "--workers", "1"], results)
+    wait_for(lambda: len(records(results)) >= 1, p)
+    p.send_signal(signal.SIGTERM)  # the sweep alone, as a process manager does
+    out, _ = p.communicate(timeout=120)
+    n = len(records(results))
+    assert p.returncode == 143 and f"faults-quick: stopped by SIGTERM; {n} finished trials are kept" in out, out
+    assert "Traceback" not in out
+
+
+def test_a_hanging_fmu_that_ignores_signals_does_not_outlive_its_sweep(tmp_path):
+    spec = sweep_file(tmp_path, [{"name": "deaf", "fail_kind": 13}])
+    results = tmp_path / "results"
+    part = results / "faults-quick" / "trials" / "deaf" / "atron-crawler" / "00" / "run.lcmlog.part"
+    p = started(["run", str(spec), "--quick", "--workers", "2"], results)
+    wait_for(lambda: part.is_file() and part.stat().st_size > 0, p)
+    time.sleep(2)  # inside the hanging call by now (it starts at t = 10 s of 21)
+    assert sim_hosts_under(results)
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 130, out
+    deadline = time.monotonic() + 5
+    while sim_hosts_under(results) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert sim_hosts_under(results) == []
+
+
+def test_a_second_sweep_on_the_same_folder_waits_and_says_who_holds_it(tmp_path):
+    spec = sweep_file(tmp_path, [])
+    results = tmp_path / "results"
+    first = started(["run", str(spec), "--quick", "--workers", "1"], results)
+    wait_for(lambda: (results / "faults-quick" / ".sweep.lock").is_file(), first)
+    time.sleep(1)
+    second = started(["run", str(spec), "--quick", "--workers", "1"], results)
+    out1, _ = first.communicate(timeout=300)
+    out2, _ = second.communicate(timeout=300)
+    assert first.returncode == 0 and second.returncode == 0, out1 + out2
+    assert f"is in use by sweep pid {first.pid} on " in out2, out2
+    assert "faults-quick: all 2 trials already done" in out2, out2
+    sessions = json.loads((results / "faults-quick" / "sessions.json").read_text())
+    assert [s["new_trials"] for s in sessions] == [2], sessions
+
+
+def test_a_session_ended_by_a_full_disk_is_not_left_running(tmp_path):
+    """RESULTS on a 140 kB file system: the first trial (an 81 kB log) fits,
+    the second does not; the session's record ends as error."""
+    results = tmp_path / "small"
+    results.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=140k", "tmpfs", str(results)],
+                      capture_output=True).returncode:
+        pytest.skip("cannot mount a small tmpfs here (needs root)")
+    try:
+        spec = sweep_file(tmp_path, [])
+        p = subprocess.run([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "1"],
+                           cwd=ROOT, env=dict(os.environ, RESULTS=str(results)), capture_output=True, text=True,
+                           timeout=300)
+        assert p.returncode == 1 and "Traceback" not in p.stderr, p.stdout + p.stderr
+        (session,) = json.loads((results / "faults-quick" / "sessions.json").read_text())
+        assert session["state"] == "error" and session["new_trials"] == 1, session
+    finally:
+        subprocess.run(["umount", str(results)], check=True)

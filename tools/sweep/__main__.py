@@ -10,18 +10,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import time
 from pathlib import Path
 
-from . import analysis, experiments, plots, report, runner
+from . import lock, runner
 from . import spec as sp
 from .trial import TrialError, reference_record, write_json_atomic
 
 
 def finish(sweep: sp.Sweep, groups: list, root: Path) -> dict:
+    from . import analysis, experiments, plots  # matplotlib: only once trials are to be analysed
     res = analysis.results(sweep, groups, runner.module_names)
-    folder = root / sweep.tag
+    folder = sp.inside(root, root / sweep.tag)
     write_json_atomic(folder / "results.json", res)
     plots.write(res, experiments.ALL[sweep.analysis].FIGURES, folder)
     return res
@@ -48,19 +50,73 @@ class Sessions:
                 self._write(self.root / s.tag, n_new, state)
 
     def _write(self, folder: Path, n_new: int, state: str) -> None:
-        path = folder / "sessions.json"
+        path = sp.inside(self.root, folder / "sessions.json")
         sessions = [e for e in (json.loads(path.read_text()) if path.is_file() else [])
                     if e.get("id") != self.id]
         sessions.append({"id": self.id, "state": state,
                          "elapsed_s": round(time.monotonic() - self.t0, 1), "workers": self.workers,
                          "new_trials": n_new, "sweeps_run_together": [x.tag for x in self.sweeps],
                          "reference": self.reference, "started_utc": self.started})
-        write_json_atomic(path, sessions)
+        text = json.dumps(sessions, indent=1, sort_keys=True) + "\n"
+        spare = folder / SPARE
+        try:
+            write_json_atomic(path, sessions)
+        except OSError:
+            # A full disk: the room kept for this moment takes the last word
+            # (state error), so the session does not stay "running".
+            if not (spare.is_file() and len(text.encode()) <= spare.stat().st_size):
+                raise
+            with open(spare, "r+b") as f:
+                f.write(text.encode())
+                f.truncate()
+            os.replace(spare, path)
+            return
+        if state == "running":
+            _reserve(spare, 2 * len(text.encode()) + 4096)
+        else:
+            spare.unlink(missing_ok=True)
+
+
+SPARE = ".sessions.json.spare"
+
+
+def _reserve(path: Path, size: int) -> None:
+    """Disk room for the session's last sessions.json (allocated, so a full
+    disk can still take it)."""
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            if os.fstat(fd).st_size < size:
+                os.posix_fallocate(fd, 0, size)
+        finally:
+            os.close(fd)
+    except OSError:
+        pass  # no room for it: the disk is already full
+
+
+def _stop_on(signum, _frame):
+    """SIGTERM and SIGHUP end a sweep as Ctrl-C does, saying so."""
+    signal.signal(signum, signal.SIG_IGN)  # once: the shutdown must not be cut short
+    raise runner.Stopped(f"stopped by {signal.Signals(signum).name}", 128 + signum)
 
 
 def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _stop_on)
+    try:
+        with lock.held([sp.inside(root, root / s.tag) for s in sweeps]):
+            return _run_locked(args, root, sweeps)
+    except KeyboardInterrupt as exc:  # Ctrl-C or a signal before or after the trials ran
+        stop = exc if isinstance(exc, runner.Stopped) else runner.Stopped()
+        if not stop.told:
+            print(f"sweep: {stop.why} before any trial ran or after all had finished; nothing is lost",
+                  flush=True)
+        return stop.code
+
+
+def _run_locked(args, root: Path, sweeps: list) -> int:
     # As the run counts them: with --rerun-failed, failed trials are not done.
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
               for s in sweeps}
@@ -69,16 +125,15 @@ def cmd_run(args) -> int:
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
                             trial_timeout=args.trial_timeout, on_trial=log.update)
-        interrupted = False
-    except KeyboardInterrupt:  # finished trials are on disk: count them, write no results
-        groups, interrupted = [g for s in sweeps for g in runner.groups_of(s, root, True)], True
+    except runner.Stopped:  # finished trials are on disk: count them, write no results
+        log.update([g for s in sweeps for g in runner.groups_of(s, root, True)], "interrupted")
+        raise
     except (TrialError, OSError):  # the sweep ends: the trials it finished still get their session
         log.update([g for s in sweeps for g in runner.groups_of(s, root, True, args.rerun_failed)],
                    "error")
         raise
-    log.update(groups, "interrupted" if interrupted else "finished")
-    if interrupted:
-        return 130
+    log.update(groups, "finished")
+    from . import report
     for s in sweeps:
         res = finish(s, [g for g in groups if g.sweep is s], root)
         state = "complete" if res["complete"] else "PARTIAL"
@@ -90,6 +145,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_report(args) -> int:
+    from . import experiments, report
     root = sp.results_root()
     for name in experiments.ALL:
         s = sp.load(name, args.quick)

@@ -13,16 +13,17 @@ results.json, and run again only with rerun_failed (`--rerun-failed`).
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
+import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from . import spec as sp
 from .progress import Progress
-from .trial import FAILED, TrialError, TrialInterrupted, read_record, run_trial
+from .trial import FAILED, POLL_S, TrialError, TrialInterrupted, read_record, run_trial
 
 # A trial's wall-time limit, from its expected cost (module-steps): one
 # module for one communication step costs 24-27 us of a trial on this
@@ -56,7 +57,8 @@ class Group:
         return self.cond.until_completed > 0
 
     def folder(self, root: Path, trial: int) -> Path:
-        return root / self.sweep.tag / "trials" / self.cond.label / Path(self.robot).stem / f"{trial:02d}"
+        return sp.inside(root, root / self.sweep.tag / "trials" / self.cond.label / Path(self.robot).stem
+                         / f"{trial:02d}")
 
     def task(self, root: Path, trial: int, keep_logs: bool) -> dict:
         name = self.cond.experiment_doc.get("name", Path(self.cond.experiment).stem)
@@ -116,19 +118,20 @@ class Group:
 
 
 def module_names(robot: str) -> list[str]:
-    return [m["name"] for m in yaml.safe_load((sp.ROOT / robot).read_text())["modules"]]
+    return sp.robot_modules(sp.ROOT / robot)
 
 
 def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool, rerun_failed: bool = False,
               trial_timeout: float | None = None) -> list[Group]:
     """The sweep's groups with the records on disk; with rerun_failed, a
     failed trial's record is left out, so the trial runs again."""
-    exp_dir = root / sweep.tag / "experiments"
+    exp_dir = sp.inside(root, root / sweep.tag / "experiments")
     exp_dir.mkdir(parents=True, exist_ok=True)
+    sp.mark_results(root)
     out = []
     for cond in sweep.conditions:
         text = sp.derived_experiment_text(sweep, cond)
-        exp_file = exp_dir / f"{cond.label}.yaml"
+        exp_file = sp.inside(root, exp_dir / f"{cond.label}.yaml")
         file_text = sp.derived_experiment_file(sweep, cond, exp_dir)
         if not exp_file.is_file() or exp_file.read_text() != file_text:
             exp_file.write_text(file_text)
@@ -146,34 +149,53 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool, rerun_failed: bool =
     return out
 
 
+@contextlib.contextmanager
 def local_cluster(n_workers: int):
     """n single-threaded worker processes on 127.0.0.1.  Ctrl-C in a
     terminal reaches every process of its group: the workers inherit SIGINT
     ignored (no KeyboardInterrupt tracebacks from each of them) and this
-    process, which sees it, shuts them down."""
+    process, which sees it, shuts them down.  Their scratch space (Dask's
+    lock files) is a folder of this sweep's, removed with the cluster."""
+    import dask
     from dask.distributed import LocalCluster
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                            dashboard_address="127.0.0.1:0", silence_logs=50)
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    with tempfile.TemporaryDirectory(prefix="sweep-dask-") as scratch, \
+            dask.config.set({"temporary-directory": scratch}):
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address="127.0.0.1:0", silence_logs=50, local_directory=scratch)
+        finally:
+            signal.signal(signal.SIGINT, previous)
+        try:
+            yield cluster
+        finally:
+            cluster.close()
 
 
-def client_for(workers: int | None):
-    """A Dask client: SCHEDULER's cluster, or a LocalCluster of one worker
-    process per core (or `workers`)."""
+class Stopped(KeyboardInterrupt):
+    """The sweep was stopped: Ctrl-C, or a signal (`why` says which; `code`
+    is the exit status, 128 + the signal).  `told`: the user has been told
+    how many trials are kept."""
+
+    def __init__(self, why: str = "interrupted", code: int = 130):
+        super().__init__(why)
+        self.why, self.code, self.told = why, code, False
+
+
+def client_for(workers: int | None, stack: contextlib.ExitStack):
+    """A Dask client, closed with `stack`: SCHEDULER's cluster, or a
+    LocalCluster of one worker process per core (or `workers`)."""
     from dask.distributed import Client
     address = os.environ.get("SCHEDULER")
     if address:
         try:
-            return Client(address, timeout="20s"), None
+            return stack.enter_context(Client(address, timeout="20s"))
         except (OSError, ValueError, TypeError) as exc:  # unreachable, or not an address
             raise sp.SpecError(f"SCHEDULER={address}: cannot reach a Dask scheduler there: {exc} (fix: set "
                                "SCHEDULER=tcp://HOST:PORT of a running `dask scheduler` whose `dask worker`s see "
                                "this repository at the same path, or unset it to run on this machine)") from None
-    cluster = local_cluster(workers or os.cpu_count() or 1)
-    return Client(cluster), cluster
+    cluster = stack.enter_context(local_cluster(workers or os.cpu_count() or 1))
+    return stack.enter_context(Client(cluster))
 
 
 def _running(client, pending: int) -> int:
@@ -186,6 +208,15 @@ def _running(client, pending: int) -> int:
         return pending
 
 
+def _wait_cancelled(futures, timeout_s: float = 5.0) -> None:
+    """Until the cancelled trials have stopped (a trial asks every
+    trial.POLL_S), so the trials counted on disk afterwards are all."""
+    t_end = time.monotonic() + timeout_s
+    while time.monotonic() < t_end and any(f.status == "pending" for f in futures):
+        time.sleep(0.2)
+    time.sleep(2 * POLL_S)
+
+
 def report_failed(groups: list[Group]) -> None:
     """One line per failed trial that is part of the result."""
     failed = [r for g in groups for r in g.failed()]
@@ -193,7 +224,8 @@ def report_failed(groups: list[Group]) -> None:
         return
     print(f"{len(failed)} failed trials (kept as failed; `--rerun-failed` runs them again):")
     for r in failed:
-        print(f"  {r['id']}: {r['outcome']}: {r['failure']['reason']}")
+        said = r["failure"].get("message")  # sim_host's line naming the FMU and the call
+        print(f"  {r['id']}: {r['outcome']}: {r['failure']['reason']}" + (f"\n    {said}" if said else ""))
 
 
 def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
@@ -203,7 +235,6 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
     order the sweeps are given), so a partial run covers every robot.  A
     given client is used and left open (the benchmark).  on_trial(groups)
     is called after every finished trial."""
-    from dask.distributed import wait
     groups = [g for s in sweeps for g in groups_of(s, root, keep_logs, rerun_failed, trial_timeout)]
     todo = [(g, t) for g in groups for t in g.next_trials()]
     n_done = sum(len(g.records) for g in groups)
@@ -212,12 +243,25 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
         print(f"{label}: all {n_done} trials already done")
         report_failed(groups)
         return groups
-    print(f"{label}: {n_done} trials already done, {len(todo)} to run")
-    own = client is None
-    if own:
-        client, cluster = client_for(workers)
+    print(f"{label}: {n_done} trials already done, {len(todo)} to run", flush=True)
+    stack = contextlib.ExitStack()
+    try:
+        return _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial,
+                    client or client_for(workers, stack))
+    except Stopped as stop:
+        stack.close()  # the cluster's workers are gone, or the trials cancelled: nothing more is written
+        kept = sum(len(g.records) for s in sweeps for g in groups_of(s, root, keep_logs))
+        print(f"{label}: {stop.why}; {kept} finished trials are kept, rerun to go on", flush=True)
+        stop.told = True
+        raise
+    finally:
+        stack.close()
+
+
+def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client) -> list[Group]:
+    from dask.distributed import wait
     prog = Progress(label, sum(g.cost for g, _ in todo), len(todo), n_done)
-    futures, order, new = {}, 0, 0
+    futures, order = {}, 0
 
     def submit(g: Group, t: int):
         nonlocal order
@@ -240,7 +284,6 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
                 g.running.discard(t)
                 g.records[t] = f.result()  # a TrialError ends the sweep
                 prog.finished(g.cost)
-                new += 1
                 if on_trial:
                     on_trial(groups)
                 for t2 in g.next_trials():
@@ -248,25 +291,24 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
                     submit(g, t2)
             prog.show(_running(client, len(futures)))
         prog.show(0, force=True)
-    except (KeyboardInterrupt, TrialInterrupted):
-        # Ctrl-C reaches the trials' sim_host processes too, which may report
-        # it before this process sees it: either way it is an interruption.
+    except Stopped:
         prog.close()
-        # Counted on disk: trials may have finished after the last result
-        # this process took.
-        kept = sum(len(g.records) for s in sweeps for g in groups_of(s, root, keep_logs))
-        print(f"{label}: interrupted; {kept} finished trials are kept, rerun to go on")
-        raise KeyboardInterrupt from None
+        raise
+    except KeyboardInterrupt:
+        prog.close()
+        raise Stopped() from None
+    except TrialInterrupted as exc:  # a trial's sim_host was killed from outside
+        prog.close()
+        raise Stopped(f"interrupted ({exc})") from None
     except TrialError:
         prog.close()
         raise
     finally:
-        for f in futures:
-            f.cancel()
-        if own:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+        # Running trials see their task cancelled and kill their sim_host
+        # (trial._cancelled), on this machine's workers or a cluster's.
+        client.cancel(list(futures))
+        if futures:
+            _wait_cancelled(list(futures))
     prog.close()
     report_failed(groups)
     return groups

@@ -14,6 +14,7 @@ import functools
 import hashlib
 import json
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,6 +29,17 @@ CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", 
 LINK_KEYS = {"loss", "delay_steps", "baud", "reward_loss"}
 QUICK_KEYS = {"trials", "iterations", "robots", "until_completed", "max_trials"}
 ANALYSES = {"fig3", "fig4", "fig5", "fig6", "cpg", "links"}
+# Bounds of a sweep file, far above the paper's sweeps (at most 6
+# conditions, 10 robots, 40 trials per robot), so that a typo fails at once
+# instead of spinning through 10^9 empty trial slots.
+MAX_CONDITIONS = 200
+MAX_ROBOTS = 100
+MAX_TRIALS = 1000           # per condition and robot (until_completed: max_trials)
+MAX_SWEEP_TRIALS = 20000    # all conditions and robots together
+MAX_ITERATIONS = 10_000_000  # sim_host's own bound (cs_experiment.c)
+# A sweep's name and its conditions' labels become folder names under the
+# results folder: plain names only.
+PLAIN_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}")
 # Every trial's log carries the part poses at least this often (s), so any
 # trial of a sweep can be viewed (`make view LOG=...`); an experiment that
 # samples more often keeps its rate.  Poses change no result: the spec hash
@@ -69,10 +81,43 @@ def _fail(path: Path, where: str, what: str, fix: str):
     raise SpecError(f"{path}: {where}: {what} (fix: {fix})")
 
 
-def _int(path, where, value, low=1):
+def _int(path, where, value, low=1, high=None):
     if not isinstance(value, int) or isinstance(value, bool) or value < low:
         _fail(path, where, f"{value!r} is not an integer >= {low}", f"give a whole number >= {low}")
+    if high is not None and value > high:
+        _fail(path, where, f"{value} is more than {high:,}", f"give a whole number in {low}..{high:,}")
     return value
+
+
+def plain_name(path, where, value) -> str:
+    """A name that is used as one folder name: letters, digits, '_', '.',
+    '+', '-', no path separator, no '..', no control character."""
+    if not isinstance(value, str) or not PLAIN_NAME.fullmatch(value) or ".." in value:
+        _fail(path, where, f"{value!r} is not a plain name (it names a folder under the results folder)",
+              "use letters, digits and _ . + - only (no '/', no '..', no control characters), at most 64")
+    return value
+
+
+def read_yaml(path: Path, what: str):
+    """A YAML file's document, or a SpecError naming the file."""
+    try:
+        return yaml.safe_load(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"{path}: not a text file (byte {exc.start} is not UTF-8) (fix: name {what})") from None
+    except yaml.YAMLError as exc:
+        raise SpecError(f"{path}: not valid YAML: {exc} (fix: correct the syntax, or name {what})") from None
+    except OSError as exc:
+        raise SpecError(f"{path}: cannot read it: {exc.strerror} (fix: name {what})") from None
+
+
+def inside(root: Path, path: Path) -> Path:
+    """path, refused unless it lies inside the results folder root (a
+    symbolic link that leads out is refused too)."""
+    real, top = Path(os.path.realpath(path)), Path(os.path.realpath(root))
+    if real != top and top not in real.parents:
+        raise SpecError(f"{path}: outside the results folder {root} (fix: plain sweep names and labels; "
+                        "no symbolic link inside the results folder that leads out of it)")
+    return path
 
 
 def sweep_path(name: str) -> Path:
@@ -88,28 +133,41 @@ def load(name: str, quick: bool) -> Sweep:
     if not path.is_file():
         known = ", ".join(sorted(p.stem for p in SWEEPS.glob("*.yaml")))
         raise SpecError(f"{path}: no such sweep file (fix: use one of {known})")
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise SpecError(f"{path}: not valid YAML: {exc} (fix: correct the syntax)") from None
+    doc = read_yaml(path, "a sweep file (tools/experiments/sweeps/*.yaml)")
     if not isinstance(doc, dict):
         _fail(path, "top level", "not a mapping", "write name:, analysis:, conditions:")
     for key in doc:
         if key not in SWEEP_KEYS:
-            _fail(path, f"key '{key}'", "unknown key", f"use only {', '.join(sorted(SWEEP_KEYS))}")
+            _fail(path, f"key '{key}'", "unknown key", f"use only {', '.join(sorted(map(str, SWEEP_KEYS)))}")
     for key in ("name", "analysis", "conditions"):
         if key not in doc:
             _fail(path, "top level", f"'{key}' is missing", f"add {key}:")
-    if doc["analysis"] not in ANALYSES:
+    plain_name(path, "name", doc["name"])
+    if not isinstance(doc["analysis"], str) or doc["analysis"] not in ANALYSES:
         _fail(path, "analysis", f"unknown analysis {doc['analysis']!r}", f"use one of {sorted(ANALYSES)}")
+    if not isinstance(doc.get("title", ""), str):
+        _fail(path, "title", f"{doc['title']!r} is not a text", "write title: \"...\"")
     q = doc.get("quick") or {}
+    if not isinstance(q, dict):
+        _fail(path, "quick", "not a mapping", "write quick: {trials: N, iterations: N}")
     for key in q:
         if key not in QUICK_KEYS:
             _fail(path, f"quick.{key}", "unknown key", f"use only {', '.join(sorted(QUICK_KEYS))}")
-    conds = [_condition(path, i, c, q if quick else {}) for i, c in enumerate(doc["conditions"])]
+    cs = doc["conditions"]
+    if not isinstance(cs, list) or not cs:
+        _fail(path, "conditions", "not a list of conditions, or an empty one",
+              "list at least one {label: ..., experiment: ..., robots: [...], trials: N}")
+    if len(cs) > MAX_CONDITIONS:
+        _fail(path, "conditions", f"{len(cs):,} conditions, more than {MAX_CONDITIONS}",
+              "split the sweep into several files")
+    conds = [_condition(path, i, c, q if quick else {}) for i, c in enumerate(cs)]
     labels = [c.label for c in conds]
     if len(set(labels)) != len(labels):
         _fail(path, "conditions", "two conditions share a label", "give each a distinct label")
+    total = sum(len(c.robots) * (c.max_trials if c.until_completed else c.trials) for c in conds)
+    if total > MAX_SWEEP_TRIALS:
+        _fail(path, "conditions", f"{total:,} trials in all (conditions x robots x trials), more than "
+              f"{MAX_SWEEP_TRIALS:,}", "fewer trials, or split the sweep into several files")
     return Sweep(doc["name"], doc.get("title", doc["name"]), doc["analysis"], quick, conds, path)
 
 
@@ -125,29 +183,79 @@ def _condition(path: Path, i: int, c, quick: dict) -> Condition:
             _fail(path, where, f"'{key}' is missing", f"add {key}:")
     if ("trials" in c) == ("until_completed" in c):
         _fail(path, where, "needs exactly one of trials and until_completed", "give one of them")
+    label = plain_name(path, f"{where}.label", c["label"])
+    if not isinstance(c["experiment"], str) or not (ROOT / c["experiment"]).is_file():
+        _fail(path, f"{where}.experiment", f"{c['experiment']!r} does not exist",
+              "name an experiment file under tools/experiments/ (relative to the top of the checkout)")
     exp = ROOT / c["experiment"]
-    if not exp.is_file():
-        _fail(path, f"{where}.experiment", f"{c['experiment']} does not exist", "name an experiment file under tools/experiments/")
     robots = quick.get("robots", c["robots"])
+    rwhere = "quick.robots" if "robots" in quick else f"{where}.robots"
+    if not isinstance(robots, list) or not robots:
+        _fail(path, rwhere, "not a list of robot files, or an empty one", "list at least one, e.g. [robots/atron-crawler.yaml]")
+    if len(robots) > MAX_ROBOTS:
+        _fail(path, rwhere, f"{len(robots):,} robots, more than {MAX_ROBOTS}", "split the condition")
     for r in robots:
-        if not (ROOT / r).is_file():
-            _fail(path, f"{where}.robots", f"{r} does not exist", "name a robot file under robots/")
-    until = _int(path, f"{where}.until_completed", quick.get("until_completed", c.get("until_completed", 0)), 0)
-    max_trials = _int(path, f"{where}.max_trials", quick.get("max_trials", c.get("max_trials", 4 * until)), 0)
-    trials = until if until else _int(path, f"{where}.trials", quick.get("trials", c.get("trials")))
-    doc = _paths_from(yaml.safe_load(exp.read_text()), exp.parent, ROOT)
+        if not isinstance(r, str) or not (ROOT / r).is_file():
+            _fail(path, rwhere, f"{r!r} does not exist", "name a robot file under robots/")
+        plain_name(path, rwhere, Path(r).stem)
+        robot_modules(ROOT / r)
+    until = _int(path, f"{where}.until_completed", quick.get("until_completed", c.get("until_completed", 0)), 0,
+                 MAX_TRIALS)
+    max_trials = _int(path, f"{where}.max_trials", quick.get("max_trials", c.get("max_trials", 4 * until)), 0,
+                      MAX_TRIALS)
+    if until and max_trials < until:
+        _fail(path, f"{where}.max_trials", f"{max_trials} is fewer than until_completed {until}",
+              f"give max_trials >= {until}")
+    trials = until if until else _int(path, f"{where}.trials", quick.get("trials", c.get("trials")), 1, MAX_TRIALS)
+    doc = _experiment(exp)
+    doc = _paths_from(doc, exp.parent, ROOT)
     _overrides(path, where, c, doc)
     try:
         profile_settings(doc.get("profile"))
     except SpecError as exc:
         raise SpecError(f"{exp}: profile: {exc}") from None
-    full = _int(exp, "iterations", doc.get("iterations", 0))
-    iters = min(full, _int(path, "quick.iterations", quick.get("iterations", full)))
+    full = _int(exp, "iterations", doc.get("iterations", 0), 1, MAX_ITERATIONS)
+    iters = full
+    if "iterations" in quick:
+        iters = _int(path, "quick.iterations", quick["iterations"], 1, MAX_ITERATIONS)
+        if iters > full:
+            _fail(path, "quick.iterations", f"{iters:,} is more than the {full} iterations of {c['experiment']} "
+                  "(QUICK shrinks a sweep)", f"give at most {full}")
     doc["iterations"] = iters
     if iters != full:
         for ev in doc.get("events", []):
             ev["iteration"] = max(1, round(ev["iteration"] * iters / full))
-    return Condition(c["label"], c["experiment"], list(robots), trials, until, max_trials, iters, doc)
+    return Condition(label, c["experiment"], list(robots), trials, until, max_trials, iters, doc)
+
+
+def _experiment(exp: Path) -> dict:
+    """The experiment file's document, refused unless it is one (a mapping
+    with the keys a sweep reads; sim_host checks the rest)."""
+    doc = read_yaml(exp, "a sim_host experiment file (tools/experiments/*.yaml)")
+    if not isinstance(doc, dict):
+        raise SpecError(f"{exp}: not an experiment file: its top level is not a mapping (fix: name a sim_host "
+                        "experiment file, tools/experiments/*.yaml)")
+    for key, kind in (("period", (int, float)), ("comm_step", (int, float)), ("iterations", int)):
+        if not isinstance(doc.get(key), kind) or isinstance(doc.get(key), bool) or doc[key] <= 0:
+            raise SpecError(f"{exp}: not an experiment file a sweep can run: '{key}' is missing or not a "
+                            f"positive number (fix: give {key}:, as tools/experiments/*.yaml do)")
+    events = doc.get("events", [])
+    if not isinstance(events, list) or not all(isinstance(e, dict) and isinstance(e.get("iteration"), int)
+                                               for e in events):
+        raise SpecError(f"{exp}: events: not a list of events with an iteration each (fix: write "
+                        "events: [{iteration: N, ...}], as sim_host/cosim/README.md shows)")
+    return doc
+
+
+def robot_modules(robot: Path) -> list[str]:
+    """The robot file's module names, refused unless it is one."""
+    doc = read_yaml(robot, "a robot file (robots/*.yaml)")
+    mods = doc.get("modules") if isinstance(doc, dict) else None
+    if not isinstance(mods, list) or not mods or not all(isinstance(m, dict) and isinstance(m.get("name"), str)
+                                                         for m in mods):
+        raise SpecError(f"{robot}: not a robot file: no list of modules with names (fix: name a robot file, "
+                        "robots/*.yaml; `build/bin/sim_host --check FILE` checks one)")
+    return [m["name"] for m in mods]
 
 
 def _overrides(path: Path, where: str, c: dict, doc: dict) -> None:
@@ -258,3 +366,19 @@ def spec_hash(exp_text: str, profile: str | None, robot: str, seed: int) -> str:
 
 def results_root() -> Path:
     return Path(os.environ.get("RESULTS", ROOT / "results"))
+
+
+MARKER = ".gaitlearn-root"  # sim_host/cosim/cs_path.h
+
+
+def mark_results(root: Path) -> None:
+    """The results folder as a top that sim_host records paths from, so a
+    trial's log names its derived experiment as <tag>/experiments/<label>.yaml
+    wherever the results are (inside the checkout or not)."""
+    marker = root / MARKER
+    if not marker.is_file():
+        root.mkdir(parents=True, exist_ok=True)
+        marker.write_text("This file marks a results folder of the gait-learning sweeps (tools/sweep):\n"
+                          "sim_host records the paths of files in it relative to this folder\n"
+                          "(sim_host/cosim/cs_path.h), so a trial's log does not depend on where the\n"
+                          "results are kept.\n")

@@ -30,10 +30,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
 ENDED = {0: "completed", 3: "ended early"}
-EXIT_FMU_HUNG, EXIT_FMU_EXITED = 4, 5          # sim_host/cosim/cs_watchdog.h
+EXIT_FMU_HUNG, EXIT_FMU_EXITED, EXIT_FMU_SIGNAL = 4, 5, 6  # sim_host/cosim/cs_watchdog.h
 FAILED = ("crashed", "timed_out")              # outcomes of a failed trial
-STOPPED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)  # an interruption, not a crash
+STOPPED = (signal.SIGINT, signal.SIGTERM)  # from outside the trial: an interruption, not a crash
 STDERR_TAIL = 2000                             # characters kept in the record
+POLL_S = 0.5                                   # how often a running trial asks whether it is still wanted
 HOME_STOP, RIGHT_ROTATE, LEFT_ROTATE = 0, 1, 2
 # The best-known millipede gait (robots/gaits/millipede-best.yaml): xleg
 # joints turn +60 deg/s (LeftRotate), yleg -60 deg/s (RightRotate).  Walking
@@ -51,9 +52,23 @@ class TrialInterrupted(RuntimeError):
 
 
 def _die_with_parent():
-    """A sim_host whose worker dies must stop too (it leaves .part files)."""
+    """A sim_host whose worker dies must stop too, even when its FMU
+    ignores SIGTERM and SIGINT: SIGKILL (its .part files stay)."""
     libc = ctypes.CDLL("libc.so.6", use_errno=True)
-    libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+
+
+def _cancelled() -> bool:
+    """Whether the sweep no longer wants this trial: on a Dask worker, its
+    task was cancelled or released (the sweep was stopped, or its client
+    is gone); False outside a worker.  Dask cannot stop a running task, so
+    the trial asks, and kills its sim_host."""
+    try:
+        from distributed.worker import get_worker, thread_state
+        ts = get_worker().state.tasks.get(thread_state.key)
+    except (ImportError, ValueError, AttributeError):
+        return False
+    return ts is None or ts.state in ("cancelled", "released", "forgotten")
 
 
 def write_json_atomic(path: Path, obj) -> None:
@@ -155,18 +170,25 @@ def _run_limited(cmd: list[str], limit_s: float) -> tuple[int, str, bool]:
     limit is killed with everything it started; (exit, stderr, timed out)."""
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             errors="replace", preexec_fn=_die_with_parent, start_new_session=True)
-    timed_out = False
+    timed_out, deadline = False, time.monotonic() + limit_s
     try:
-        _, stderr = proc.communicate(timeout=limit_s)
-    except subprocess.TimeoutExpired:
-        timed_out = True
-        _kill_group(proc.pid)
-        _, stderr = proc.communicate()
+        while True:
+            try:
+                _, stderr = proc.communicate(timeout=min(POLL_S, max(0.0, deadline - time.monotonic())))
+                break
+            except subprocess.TimeoutExpired:
+                if _cancelled():
+                    raise TrialInterrupted("the sweep stopped: its sim_host was killed") from None
+                if time.monotonic() >= deadline:
+                    timed_out = True
+                    _kill_group(proc.pid)
+                    _, stderr = proc.communicate()
+                    break
     finally:
-        if proc.poll() is None:  # this worker is being stopped: take sim_host along
+        if proc.poll() is None:  # this worker or its sweep is being stopped: take sim_host along
             _kill_group(proc.pid)
             proc.wait()
-    _kill_group(proc.pid)  # anything sim_host left behind in its group
+        _kill_group(proc.pid)  # anything sim_host left behind in its group
     return proc.returncode, stderr, timed_out
 
 
@@ -186,8 +208,9 @@ def _failure(task: dict, cmd: list[str], rc: int, stderr: str, timed_out: bool, 
     """None for a trial that ran to its end (or ended early as a trial may);
     the failure for a crashed or timed-out one; raises for an interruption
     (no record) and for an error (a refused input ends the sweep)."""
+    said = _last_error(stderr)  # sim_host's own word: the FMU and the call, where it knows them
     base = {"exit": rc, "signal": None, "stderr_tail": _tail(stderr), "limit_s": task["limit_s"],
-            "partial_log": (folder / "run.lcmlog.part").is_file()}
+            "partial_log": (folder / "run.lcmlog.part").is_file(), "message": said}
     if timed_out:
         return {**base, "outcome": "timed_out",
                 "reason": f"still running after its wall-time limit of {task['limit_s']:g} s; its process group was killed"}
@@ -195,16 +218,61 @@ def _failure(task: dict, cmd: list[str], rc: int, stderr: str, timed_out: bool, 
         return {**base, "outcome": "timed_out", "reason": "an FMU call did not return within sim_host's --fmu-timeout"}
     if rc == EXIT_FMU_EXITED:
         return {**base, "outcome": "crashed", "reason": "the FMU ended sim_host (exit) during the run"}
+    if rc == EXIT_FMU_SIGNAL:
+        return {**base, "outcome": "crashed",
+                "reason": "the FMU sent SIGINT or SIGTERM to sim_host's own process during the run"}
     if rc == 130 or -rc in STOPPED:
-        raise TrialInterrupted(f"{task['id']}: sim_host stopped by a signal")
+        # sim_host runs in a session of its own: a terminal's Ctrl-C does not
+        # reach it, and a signal its FMU sends itself is exit 5; this one came
+        # from outside (the sweep stopping, or someone's kill)
+        raise TrialInterrupted(f"{task['id']}: sim_host was stopped by a signal from outside the trial")
     if rc < 0:
         name = signal.Signals(-rc).name if -rc in signal.Signals._value2member_map_ else f"signal {-rc}"
         return {**base, "outcome": "crashed", "signal": name, "reason": f"sim_host was killed by {name}"}
-    if rc not in ENDED:
-        raise TrialError(f"{task['id']}: sim_host exit {rc}: {' '.join(cmd)}\n{stderr.strip()}")
-    if not (folder / "summary.json").is_file():
-        return {**base, "outcome": "crashed", "reason": f"sim_host exited {rc} without writing summary.json"}
-    return None
+    if rc in ENDED and (folder / "summary.json").is_file():
+        return None
+    if rc in ENDED or (rc == 1 and not said):
+        # sim_host itself always says why it stops (a refused input: exit 1
+        # and an error line); only code that ends the process on the spot
+        # (_exit inside an FMU call) leaves no word and no summary
+        return {**base, "outcome": "crashed",
+                "reason": f"sim_host ended (exit {rc}) without a word and without writing summary.json: the "
+                          f"FMU {_fmu_of(task)} ended the process (_exit or the like) inside one of its calls, "
+                          f"{_last_logged(folder)} (fix: correct the FMU: it must return fmi2Error rather than "
+                          "exit)"}
+    raise TrialError(f"{task['id']}: sim_host exit {rc}: {' '.join(cmd)}\n{stderr.strip()}")
+
+
+def _last_error(stderr: str) -> str:
+    """sim_host's last error line without its prefix, or ''."""
+    lines = [x for x in stderr.splitlines() if x.startswith("sim_host: error: ")]
+    return lines[-1][len("sim_host: error: "):] if lines else ""
+
+
+def _fmu_of(task: dict) -> str:
+    """The FMU the trial's experiment names, as the repository names it."""
+    try:
+        import yaml
+        exp = ROOT / task["experiment_file"]
+        fmu = yaml.safe_load(exp.read_text()).get("fmu", "?")
+        return os.path.relpath(os.path.normpath(exp.parent / fmu), ROOT)
+    except (OSError, ValueError, AttributeError, TypeError):
+        return "(unknown)"
+
+
+def _last_logged(folder: Path) -> str:
+    """Where the run was, from the log it left (its last full iteration)."""
+    part = folder / "run.lcmlog.part"
+    try:
+        lcm_log = _lcm_log_module()
+        last = None
+        for _, _, m in lcm_log.events(part, {"REWARD"}, on_cut=lambda what: None):
+            last = m
+        if last is not None:
+            return f"after iteration {last.iteration} (t = {last.sim_utime / 1e6:g} s, the last its log records)"
+    except Exception:  # a cut log: say what is known
+        pass
+    return "in its first iteration (the log records none)" if part.is_file() else "before its log was open"
 
 
 def _failed_record(task: dict, failure: dict, wall: float) -> dict:

@@ -9,7 +9,10 @@
  *
  * The kinds a host cannot survive in-process, which it must report rather
  * than take for success or wait on forever: 4 a segmentation fault, 5
- * abort(), 6 fmi2DoStep never returns, 7 exit(0) inside fmi2DoStep.  And
+ * abort(), 6 fmi2DoStep never returns, 7 exit(0) inside fmi2DoStep, 8
+ * _exit(1) and 9 _exit(0) (no atexit handler runs), 10 a stack overflow,
+ * 11 raise(SIGTERM) and 12 raise(SIGINT) to its own process, 13 a hang
+ * that ignores SIGINT and SIGTERM first.  And
  * an instance named `hang_in_instantiate` never returns from
  * fmi2Instantiate (before any parameter can be set).  A hang sleeps, so it
  * costs no CPU, and ignores the signals that end the sleep. */
@@ -18,6 +21,7 @@
 #include "model_common.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,8 +46,10 @@ static const fmu_var_group groups[] = {
     PARAM_INT("seed", OFF(seed), 1, 0, 2147483647, "unused"),
     PARAM_INT("connectors", OFF(connectors), 8, 0, GL_MAX_CONNECTORS, "unused"),
     PARAM_INT("fail_module", OFF(fail_module), -1, -1, 65535, "module that fails; -1 = none"),
-    PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 7,
-              "0 error, 1 discard, 2 NaN command, 3 NaN q, 4 segfault, 5 abort, 6 hang, 7 exit(0)"),
+    PARAM_INT("fail_kind", OFF(fail_kind), 0, 0, 13,
+              "0 error, 1 discard, 2 NaN command, 3 NaN q, 4 segfault, 5 abort, 6 hang, 7 exit(0), "
+              "8 _exit(1), 9 _exit(0), 10 stack overflow, 11 raise SIGTERM, 12 raise SIGINT, "
+              "13 hang ignoring SIGINT/SIGTERM"),
     PARAM_REAL("period", OFF(period), 7.0, MIN_PERIOD, 1e6, "s", "learning iteration T"),
     PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
@@ -92,6 +98,19 @@ static void crash(void)
     *nowhere = 1;
 }
 
+/* Recursion without end (the depth is volatile, so the compiler can
+ * neither see that nor turn the calls into a loop). */
+static volatile int never = -1;
+
+static int deep(int n)
+{
+    volatile char frame[1024];
+    frame[0] = (char)n;
+    if (n == never)
+        return 0;
+    return deep(n + 1) + frame[0];
+}
+
 /* No state outside the variable table. */
 static int validate(const void *p, char *msg, size_t len)
 {
@@ -123,6 +142,23 @@ static int step(void *p, double time, double h, char *msg, size_t len)
         return 0;
     case 7:
         exit(0);
+    case 8:
+        _exit(1);
+    case 9:
+        _exit(0);
+    case 10:
+        return deep(0);
+    case 11:
+        raise(SIGTERM);
+        return 0;
+    case 12:
+        raise(SIGINT);
+        return 0;
+    case 13:
+        signal(SIGINT, SIG_IGN);
+        signal(SIGTERM, SIG_IGN);
+        hang();
+        return 0;
     default:
         snprintf(msg, len, "injected %s of module %d", d->fail_kind ? "discard" : "failure",
                  (int)d->module_id);
