@@ -45,7 +45,7 @@ def rot_seq(seq):
         r = mul(rot(AX[ax], deg), r)
     return r
 
-# --- module geometry (must match sim_host/robot/mt_types.c) -----------------------
+# --- module geometry (must match sim_host/module/mt_types.c) -----------------------
 
 AU, AS = 0.0282843, 0.04
 XY = [(1, 1), (-1, 1), (-1, -1), (1, -1)]

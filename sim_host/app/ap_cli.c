@@ -1,5 +1,5 @@
-/* sh_cli: the usage, option parsing and messages of the command line. */
-#include "sh_cli.h"
+/* ap_cli: the usage, option parsing and messages of the command line. */
+#include "app/ap_cli.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -8,13 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The Makefile passes the build's `git describe`; a build without it (the
- * fuzzers') has no version to tell. */
-#ifndef SH_VERSION
-#define SH_VERSION "unknown"
-#endif
+#include "common/sh_version.h"
 
-void sh_cli_usage(FILE *f)
+void ap_cli_usage(FILE *f)
 {
     fputs("usage: sim_host --experiment E.yaml [--robot R.yaml] [--fmu F.fmu] [--seed N]\n"
           "                [--iterations N | --duration S] [--poses-every S] [--out DIR [--overwrite]]\n"
@@ -33,7 +29,7 @@ void sh_cli_usage(FILE *f)
           f);
 }
 
-int sh_cli_bad(const char *fmt, ...)
+int ap_cli_bad(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -41,16 +37,16 @@ int sh_cli_bad(const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
-    sh_cli_usage(stderr);
+    ap_cli_usage(stderr);
     return 2;
 }
 
 /* One mode's options; getopt_long's val of opts[i] is i + 1, then come
  * --help (n + 1) and --version (n + 2). */
 typedef struct {
-    const sh_cli_opt *opts;
+    const ap_cli_opt *opts;
     int n;
-    sh_cli_take *take;
+    ap_cli_take *take;
     void *ctx;
 } parser;
 
@@ -74,39 +70,34 @@ static int matches(const struct option *lo, const char *name, size_t n, char *bu
 static int refused(const parser *p, const struct option *lo, const char *word)
 {
     if (optopt > 0 && optopt <= p->n + 2)
-        return sh_cli_bad("--%s takes no value (fix: write just --%s)", lo[optopt - 1].name,
+        return ap_cli_bad("--%s takes no value (fix: write just --%s)", lo[optopt - 1].name,
                           lo[optopt - 1].name);
     if (optopt)
-        return sh_cli_bad("unknown option -%c (fix: sim_host's options are long, e.g. --help)",
+        return ap_cli_bad("unknown option -%c (fix: sim_host's options are long, e.g. --help)",
                           optopt);
     int len = (int)strcspn(word, "=");
     char names[256];
     if (len > 2 && matches(lo, word + 2, (size_t)len - 2, names, sizeof names) > 1)
-        return sh_cli_bad("ambiguous option %.*s (fix: write out one of %s)", len, word, names);
-    return sh_cli_bad("unknown option %.*s (fix: see the usage below)", len, word);
+        return ap_cli_bad("ambiguous option %.*s (fix: write out one of %s)", len, word, names);
+    return ap_cli_bad("unknown option %.*s (fix: see the usage below)", len, word);
 }
 
-static int missing(const sh_cli_opt *o)
+static int missing(const ap_cli_opt *o)
 {
-    return sh_cli_bad("--%s needs %s (fix: e.g. --%s %s)", o->name, o->value, o->name,
+    return ap_cli_bad("--%s needs %s (fix: e.g. --%s %s)", o->name, o->value, o->name,
                       o->example);
-}
-
-const char *sh_cli_version(void)
-{
-    return SH_VERSION;
 }
 
 static int help_or_version(int help)
 {
     if (help)
-        sh_cli_usage(stdout);
+        ap_cli_usage(stdout);
     else
-        puts("sim_host " SH_VERSION);
+        printf("sim_host %s\n", sh_version());
     return 0;
 }
 
-/* One answer of getopt_long: SH_CLI_GO, or the exit code.  getopt_long
+/* One answer of getopt_long: AP_CLI_GO, or the exit code.  getopt_long
  * takes the next word as an option's value even when it is an option: a
  * value spelled like one is a missing value, except --help and --version,
  * which are honoured ("sim_host --dump-geometry --help" asks for help). */
@@ -118,7 +109,7 @@ static int answer(const parser *p, const struct option *lo, int c, char **argv)
         return missing(&p->opts[optopt - 1]);
     if (c > p->n)
         return help_or_version(c == p->n + 1);
-    const sh_cli_opt *o = &p->opts[c - 1];
+    const ap_cli_opt *o = &p->opts[c - 1];
     if (optarg && strncmp(optarg, "--", 2) == 0 && optarg == argv[optind - 1]) {
         if (!strcmp(optarg, "--help") || !strcmp(optarg, "--version"))
             return help_or_version(optarg[2] == 'h');
@@ -126,9 +117,9 @@ static int answer(const parser *p, const struct option *lo, int c, char **argv)
     }
     int rc = p->take ? p->take(p->ctx, o->id, optarg) : 0;
     if (rc < 0)
-        return sh_cli_bad("--%s %s: expected %s (fix: e.g. --%s %s)", o->name, optarg, o->value,
+        return ap_cli_bad("--%s %s: expected %s (fix: e.g. --%s %s)", o->name, optarg, o->value,
                           o->name, o->example);
-    return rc ? rc : SH_CLI_GO;
+    return rc ? rc : AP_CLI_GO;
 }
 
 static void long_options(const parser *p, struct option *lo)
@@ -141,7 +132,7 @@ static void long_options(const parser *p, struct option *lo)
     lo[p->n + 2] = (struct option){NULL, 0, NULL, 0};
 }
 
-int sh_cli_parse(int argc, char **argv, const sh_cli_opt *opts, sh_cli_take *take, void *ctx,
+int ap_cli_parse(int argc, char **argv, const ap_cli_opt *opts, ap_cli_take *take, void *ctx,
                  int operands)
 {
     parser p = {opts, 0, take, ctx};
@@ -154,16 +145,16 @@ int sh_cli_parse(int argc, char **argv, const sh_cli_opt *opts, sh_cli_take *tak
      * all ours. */
     optind = 0;
     opterr = 0;
-    int c, rc = SH_CLI_GO;
-    while (rc == SH_CLI_GO && (c = getopt_long(argc, argv, ":", lo, NULL)) != -1)
+    int c, rc = AP_CLI_GO;
+    while (rc == AP_CLI_GO && (c = getopt_long(argc, argv, ":", lo, NULL)) != -1)
         rc = answer(&p, lo, c, argv);
-    if (rc == SH_CLI_GO && !operands && optind < argc)
-        return sh_cli_bad("unexpected argument '%s' (fix: remove it, or put its option before it)",
+    if (rc == AP_CLI_GO && !operands && optind < argc)
+        return ap_cli_bad("unexpected argument '%s' (fix: remove it, or put its option before it)",
                           argv[optind]);
     return rc;
 }
 
-int sh_cli_long(const char *s, long lo, long hi, long *out)
+int ap_cli_long(const char *s, long lo, long hi, long *out)
 {
     char *end;
     errno = 0;
@@ -174,7 +165,7 @@ int sh_cli_long(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
-int sh_cli_double(const char *s, double *out)
+int ap_cli_double(const char *s, double *out)
 {
     char *end;
     errno = 0;
@@ -185,13 +176,13 @@ int sh_cli_double(const char *s, double *out)
     return 0;
 }
 
-int sh_cli_files(int argc, char **argv, const char *mode, const char *what,
+int ap_cli_files(int argc, char **argv, const char *mode, const char *what,
                  const char *example)
 {
-    const sh_cli_opt opts[] = {{mode, 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
-    int rc = sh_cli_parse(argc, argv, opts, NULL, NULL, 1);
-    if (rc == SH_CLI_GO && optind == argc)
-        return sh_cli_bad("--%s needs at least one %s (fix: e.g. --%s %s)", mode, what, mode,
+    const ap_cli_opt opts[] = {{mode, 'c', NULL, NULL}, {NULL, 0, NULL, NULL}};
+    int rc = ap_cli_parse(argc, argv, opts, NULL, NULL, 1);
+    if (rc == AP_CLI_GO && optind == argc)
+        return ap_cli_bad("--%s needs at least one %s (fix: e.g. --%s %s)", mode, what, mode,
                           example);
     return rc;
 }

@@ -1,5 +1,5 @@
-/* cs_cli: argument parsing, signals and printing for the co-simulation. */
-#include "cs_cli.h"
+/* ap_cosim: argument parsing, signals and printing for the co-simulation. */
+#include "app/ap_cosim.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -10,11 +10,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cs_replay.h"
-#include "fi_fmu.h"
-#include "cs_run.h"
-#include "cs_watchdog.h"
-#include "sh_cli.h"
+#include "app/ap_cli.h"
+#include "cosim/cs_replay.h"
+#include "cosim/cs_run.h"
+#include "cosim/cs_watchdog.h"
+#include "fmu/fi_fmu.h"
 
 /* The one piece of process-wide state: a signal handler can only reach a
  * global.  The run loop polls it and ends the trial cleanly. */
@@ -67,7 +67,7 @@ typedef struct {
     int quiet, overwrite;
 } run_args;
 
-static const sh_cli_opt run_opts[] = {
+static const ap_cli_opt run_opts[] = {
     {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
     {"robot", 'r', "a robot file", "robots/atron-crawler.yaml"},
     {"fmu", 'f', "an FMU", EXAMPLE_FMU},
@@ -85,7 +85,7 @@ static const sh_cli_opt run_opts[] = {
 /* --fmu-timeout: how long one FMU call may take before the run is ended. */
 static int take_timeout(const char *v, double *out)
 {
-    return sh_cli_double(v, out) || !(*out > 0 && *out <= CS_FMU_TIMEOUT_MAX) ? -1 : 0;
+    return ap_cli_double(v, out) || !(*out > 0 && *out <= CS_FMU_TIMEOUT_MAX) ? -1 : 0;
 }
 
 /* The watchdog of every FMU call (cs_watchdog.h), for the run or replay. */
@@ -109,11 +109,11 @@ static int run_take(void *ctx, int id, const char *v)
     case 'o': a->out = v; break;
     case 'w': a->overwrite = 1; break;
     case 'q': a->quiet = 1; break;
-    case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
-    case 'i': return sh_cli_long(v, 1, 10000000L, &a->iterations);
-    case 'p': return sh_cli_double(v, &a->poses_every) || a->poses_every < 0 || a->poses_every > 1e4 ? -1 : 0;
+    case 's': return ap_cli_long(v, 0, 2147483647L, &a->seed);
+    case 'i': return ap_cli_long(v, 1, 10000000L, &a->iterations);
+    case 'p': return ap_cli_double(v, &a->poses_every) || a->poses_every < 0 || a->poses_every > 1e4 ? -1 : 0;
     case 'T': return take_timeout(v, &a->fmu_timeout);
-    default: return sh_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
+    default: return ap_cli_double(v, &a->duration) || a->duration <= 0 ? -1 : 0;
     }
     return 0;
 }
@@ -124,7 +124,7 @@ static int duration_iterations(const run_args *a, cs_experiment *e)
 {
     double n = a->duration / e->period;
     if (n > 10000000.0) {
-        sh_cli_bad("--duration %g: %g iterations of %g s, more than 10000000 (fix: "
+        ap_cli_bad("--duration %g: %g iterations of %g s, more than 10000000 (fix: "
                    "a shorter duration)", a->duration, n, e->period);
         return -1;
     }
@@ -138,24 +138,24 @@ static int duration_iterations(const run_args *a, cs_experiment *e)
     if (lo >= 1)
         snprintf(lower, sizeof lower, "--duration %g (%ld iterations) or ", (double)lo * e->period,
                  lo);
-    sh_cli_bad("--duration %g s is not a whole number of iterations of T = %g s (fix: give %s"
+    ap_cli_bad("--duration %g s is not a whole number of iterations of T = %g s (fix: give %s"
                "--duration %g (%ld iterations), or --iterations N)", a->duration, e->period, lower,
                (double)hi * e->period, hi);
     return -1;
 }
 
 /* The command line, then the experiment it names with its overrides:
- * SH_CLI_GO, or the exit code. */
+ * AP_CLI_GO, or the exit code. */
 static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
 {
-    int rc = sh_cli_parse(argc, argv, run_opts, run_take, a, 0);
-    if (rc != SH_CLI_GO)
+    int rc = ap_cli_parse(argc, argv, run_opts, run_take, a, 0);
+    if (rc != AP_CLI_GO)
         return rc;
     if (!a->experiment)
-        return sh_cli_bad("no experiment file (fix: give one, e.g. --experiment "
+        return ap_cli_bad("no experiment file (fix: give one, e.g. --experiment "
                           EXAMPLE_EXPERIMENT ")");
     if (a->iterations && a->duration > 0)
-        return sh_cli_bad("--iterations and --duration both given (fix: give one of them)");
+        return ap_cli_bad("--iterations and --duration both given (fix: give one of them)");
     sh_err err = {0};
     if (cs_experiment_load(a->experiment, e, &err)) {
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
@@ -163,7 +163,7 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
     }
     if ((a->robot && set_path(e->robot, sizeof e->robot, a->robot)) ||
         (a->fmu && set_path(e->fmu, sizeof e->fmu, a->fmu)))
-        return sh_cli_bad("--robot or --fmu: the path is longer than %zu characters (fix: give a "
+        return ap_cli_bad("--robot or --fmu: the path is longer than %zu characters (fix: give a "
                           "shorter one)", sizeof e->robot - 1);
     if (a->robot)
         e->robot_line = 0;
@@ -181,7 +181,7 @@ static int run_setup(int argc, char **argv, run_args *a, cs_experiment *e)
                 e->robot[0] ? "FILE.fmu" : "FILE.yaml", e->robot[0] ? "--fmu" : "--robot");
         return 2;
     }
-    return SH_CLI_GO;
+    return AP_CLI_GO;
 }
 
 /* The trial's end: its line on stdout, anything short of done on stderr. */
@@ -206,13 +206,13 @@ static int run_report(const cs_result *r, const run_args *a)
     return r->outcome == CS_OUTCOME_COMPLETED ? 0 : 3;
 }
 
-int cs_cli_run(int argc, char **argv)
+int ap_cosim_run(int argc, char **argv)
 {
     run_args a = {.out = "runs/latest", .seed = 1, .poses_every = -1,
                   .fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
     cs_experiment e;
     int rc = run_setup(argc, argv, &a, &e);
-    if (rc != SH_CLI_GO)
+    if (rc != AP_CLI_GO)
         return rc;
     struct sigaction sa = {.sa_sigaction = on_signal, .sa_flags = SA_SIGINFO};
     sigemptyset(&sa.sa_mask);
@@ -248,10 +248,10 @@ static int parse_set(const char *v, cs_param *p)
         return -1;
     memcpy(p->name, v, (size_t)(eq - v));
     p->name[eq - v] = 0;
-    return sh_cli_double(eq + 1, &p->value);
+    return ap_cli_double(eq + 1, &p->value);
 }
 
-static const sh_cli_opt replay_opts[] = {
+static const ap_cli_opt replay_opts[] = {
     {"replay", 'l', "a run log", "runs/crawler/run.lcmlog"},
     {"fmu", 'f', "an FMU", EXAMPLE_FMU},
     {"experiment", 'e', "an experiment file", EXAMPLE_EXPERIMENT},
@@ -276,18 +276,18 @@ static int replay_take(void *ctx, int id, const char *v)
     case 'e': o->experiment = v; break;
     default:
         if (o->n_set == CS_MAX_PARAMS)
-            return sh_cli_bad("--set %s: more than %d --set options (fix: change at most %d "
+            return ap_cli_bad("--set %s: more than %d --set options (fix: change at most %d "
                               "parameters in one replay)", v, CS_MAX_PARAMS, CS_MAX_PARAMS);
         return parse_set(v, &o->set[o->n_set++]);
     }
     return 0;
 }
 
-int cs_cli_replay(int argc, char **argv)
+int ap_cosim_replay(int argc, char **argv)
 {
     replay_args a = {.fmu_timeout = CS_FMU_TIMEOUT_DEFAULT};
-    int rc = sh_cli_parse(argc, argv, replay_opts, replay_take, &a, 0);
-    if (rc != SH_CLI_GO)
+    int rc = ap_cli_parse(argc, argv, replay_opts, replay_take, &a, 0);
+    if (rc != AP_CLI_GO)
         return rc;
     const cs_replay_opts o = a.o;
     cs_replay_result r;
@@ -366,10 +366,10 @@ static int check_in_child(const char *path)
     return 1;
 }
 
-int cs_cli_check_fmu(int argc, char **argv)
+int ap_cosim_check_fmu(int argc, char **argv)
 {
-    int rc = sh_cli_files(argc, argv, "check-fmu", "FMU", EXAMPLE_FMU);
-    if (rc != SH_CLI_GO)
+    int rc = ap_cli_files(argc, argv, "check-fmu", "FMU", EXAMPLE_FMU);
+    if (rc != AP_CLI_GO)
         return rc;
     int bad = 0;
     for (int i = optind; i < argc; i++)

@@ -1,12 +1,12 @@
-/* sh_dump: JSON writer for world geometry, through jansson (names and paths
+/* ap_dump: JSON writer for world geometry, through jansson (names and paths
  * from the robot file are escaped). */
-#include "sh_dump.h"
+#include "app/ap_dump.h"
 
 #include <jansson.h>
 #include <math.h>
 #include <stdbool.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 /* Face corners to 10 um: the pictures need no more, and the file stays small. */
 static json_t *coarse(double x)
@@ -22,7 +22,7 @@ static json_t *vec(const double *v, int n, bool round_it)
     return a;
 }
 
-static json_t *sh_dump_face(const mg_poly *pl, const unsigned *face, const double pos[3],
+static json_t *ap_dump_face(const mt_poly *pl, const unsigned *face, const double pos[3],
                             const double R[9])
 {
     json_t *f = json_array();
@@ -35,17 +35,17 @@ static json_t *sh_dump_face(const mg_poly *pl, const unsigned *face, const doubl
     return f;
 }
 
-static void sh_dump_part(json_t *shapes, const ph_world *w, int m, int p)
+static void ap_dump_part(json_t *shapes, const ph_world *w, int m, int p)
 {
     const rb_model *md = ph_world_model(w);
     const mt_part *pt = &mt_get(md->mod[m].type)->part[p];
     double pos[3], R[9];
     ph_world_part_pose(w, m, p, pos, R);
     for (int s = 0; s < pt->n_shape; s++) {
-        const mg_poly *pl = &md->poly[md->mod[m].type][p][s];
+        const mt_poly *pl = &md->poly[md->mod[m].type][p][s];
         json_t *faces = json_array();
         for (int k = 0, at = 0; faces && k < pl->n_faces; k++) {
-            json_array_append_new(faces, sh_dump_face(pl, &pl->polys[at], pos, R));
+            json_array_append_new(faces, ap_dump_face(pl, &pl->polys[at], pos, R));
             at += 1 + (int)pl->polys[at];
         }
         /* The part pose lets readers recover the shape in the part's frame
@@ -56,7 +56,7 @@ static void sh_dump_part(json_t *shapes, const ph_world *w, int m, int p)
     }
 }
 
-static json_t *sh_dump_connectors(const ph_world *w)
+static json_t *ap_dump_connectors(const ph_world *w)
 {
     const rb_model *md = ph_world_model(w);
     json_t *out = json_array();
@@ -75,16 +75,16 @@ static json_t *sh_dump_connectors(const ph_world *w)
     return out;
 }
 
-int sh_dump_geometry(FILE *f, const ph_world *w)
+int ap_dump_geometry(FILE *f, const ph_world *w)
 {
     const rb_model *md = ph_world_model(w);
     json_t *shapes = json_array();
     for (int m = 0; shapes && m < md->n_mod; m++)
         for (int p = 0; p < mt_get(md->mod[m].type)->n_part; p++)
-            sh_dump_part(shapes, w, m, p);
+            ap_dump_part(shapes, w, m, p);
     /* NULL (and nothing printed) if a string is not UTF-8 or memory ran out. */
     json_t *root = json_pack("{s:s, s:s, s:s, s:o, s:o}", "robot", md->name, "file", md->file,
-                             "up", "y", "shapes", shapes, "connectors", sh_dump_connectors(w));
+                             "up", "y", "shapes", shapes, "connectors", ap_dump_connectors(w));
     int rc = root && json_dumpf(root, f, JSON_COMPACT | JSON_REAL_PRECISION(9)) == 0 &&
                      fputc('\n', f) != EOF ? 0 : -1;
     json_decref(root);

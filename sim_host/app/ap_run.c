@@ -1,10 +1,10 @@
-/* sh_run: physics-only runner shared by the CLI, the tests and the bench. */
-#include "sh_run.h"
+/* ap_run: physics-only runner shared by the CLI, the tests and the bench. */
+#include "app/ap_run.h"
 
 #include <math.h>
 #include <time.h>
 
-#include "ph_world.h"
+#include "physics/ph_world.h"
 
 double sh_wall_time(void)
 {
@@ -20,15 +20,15 @@ double sh_cpu_time(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void sh_run_trace(FILE *f, const ph_world *w, double t)
+static void ap_run_trace(FILE *f, const ph_world *w, double t)
 {
     double c[3];
     ph_world_com(w, c);
     fprintf(f, "%.3f,%.9g,%.9g,%.9g\n", t, c[0], c[1], c[2]);
 }
 
-int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
-                   const sh_run_opts *o, sh_run_result *res, sh_err *err)
+int ap_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
+                   const ap_run_opts *o, ap_run_result *res, sh_err *err)
 {
     double start = sh_wall_time();
     res->health = 0;
@@ -54,7 +54,7 @@ int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
         double t = (double)i * p->dt;
         if (i % trace_every == 0) {
             if (o->trace)
-                sh_run_trace(o->trace, w, t);
+                ap_run_trace(o->trace, w, t);
             res->health |= ph_world_health(w) & PH_HEALTH_FAILED;
             double gap = ph_world_max_latch_gap(w);
             res->max_latch_gap = gap > res->max_latch_gap ? gap : res->max_latch_gap;

@@ -1,21 +1,21 @@
-/* sh_run: the physics-only run: build a world, hold the pose for the
+/* ap_run: the physics-only run: build a world, hold the pose for the
  * robot's settle time, then drive it with a scripted gait for a duration,
  * as fast as the machine allows, and report the centre-of-mass velocity. */
-#ifndef SH_RUN_H
-#define SH_RUN_H
+#ifndef AP_RUN_H
+#define AP_RUN_H
 
 #include <stdint.h>
 #include <stdio.h>
 
-#include "gt_gait.h"
-#include "ph_profile.h"
-#include "rb_model.h"
+#include "gait/gt_gait.h"
+#include "physics/ph_profile.h"
+#include "robot/rb_model.h"
 
 typedef struct {
     double duration;   /* s of gait after settling */
     uint64_t seed;     /* 0 = the gait file's seed */
     FILE *trace;       /* CSV of t and COM every 0.1 s, or NULL */
-} sh_run_opts;
+} ap_run_opts;
 
 typedef struct {
     double com0[3], com1[3]; /* COM when the gait starts and at the end */
@@ -28,10 +28,10 @@ typedef struct {
     double pairs_per_step;   /* touching geom pairs, mean over the gait */
     double contacts_per_step; /* contact joints, mean over the gait */
     char error[300];         /* the ODE error that ended the run early, or "" */
-} sh_run_result;
+} ap_run_result;
 
-int sh_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
-                   const sh_run_opts *o, sh_run_result *res, sh_err *err);
+int ap_run_physics(const rb_model *m, const ph_profile *p, const gt_gait *g,
+                   const ap_run_opts *o, ap_run_result *res, sh_err *err);
 
 /* Monotonic wall clock, s. */
 double sh_wall_time(void);

@@ -1,36 +1,36 @@
 /* sim_host: command-line entry. Modes: the co-simulation (--experiment,
- * cosim/cs_cli.h), --replay (a run's controllers from its log), --check
+ * app/ap_cosim.h), --replay (a run's controllers from its log), --check
  * (validate robot files), --physics-only (scripted gait, no FMU),
  * --dump-geometry (JSON for the pictures) and --bench-step (microseconds
- * per physics step).  argv[1] picks the mode; sh_cli parses its options. */
+ * per physics step).  argv[1] picks the mode; ap_cli parses its options. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "cosim/cs_cli.h"
-#include "gt_gait.h"
-#include "ph_profile.h"
-#include "ph_world.h"
-#include "rb_model.h"
-#include "sh_cli.h"
-#include "sh_dump.h"
-#include "sh_run.h"
+#include "app/ap_cli.h"
+#include "app/ap_cosim.h"
+#include "app/ap_dump.h"
+#include "app/ap_run.h"
+#include "gait/gt_gait.h"
+#include "physics/ph_profile.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
 
 #define EXAMPLE_ROBOT "robots/atron-crawler.yaml"
 
 typedef struct {
-    int mode;                   /* 'P', 'D' or 'B': sh_opts */
+    int mode;                   /* 'P', 'D' or 'B': ap_opts */
     const char *robot, *gait, *trace;
     const ph_profile *profile;  /* NULL: the robot's default */
     double duration;
     long seed, steps, iterations;
     int settled;
-} sh_args;
+} ap_args;
 
-static int sh_check(int argc, char **argv)
+static int ap_check(int argc, char **argv)
 {
-    int rc = sh_cli_files(argc, argv, "check", "robot file", EXAMPLE_ROBOT);
-    if (rc != SH_CLI_GO)
+    int rc = ap_cli_files(argc, argv, "check", "robot file", EXAMPLE_ROBOT);
+    if (rc != AP_CLI_GO)
         return rc;
     int bad = 0;
     for (int i = optind; i < argc; i++) {
@@ -49,7 +49,7 @@ static int sh_check(int argc, char **argv)
 }
 
 /* The options of the three physics modes; main picks the mode by argv[1]. */
-static const sh_cli_opt sh_opts[] = {
+static const ap_cli_opt ap_opts[] = {
     {"physics-only", 'P', NULL, NULL},
     {"dump-geometry", 'D', "a robot file", EXAMPLE_ROBOT},
     {"bench-step", 'B', "a robot file", EXAMPLE_ROBOT},
@@ -67,10 +67,10 @@ static const sh_cli_opt sh_opts[] = {
 
 /* A mode's option: first the mode itself (main found it in argv[1]); the
  * same again is harmless, another one a mistake. */
-static int sh_mode(sh_args *a, int id, const char *robot)
+static int ap_mode(ap_args *a, int id, const char *robot)
 {
     if (a->mode && a->mode != id)
-        return sh_cli_bad("two modes given (fix: give one of --physics-only, --dump-geometry, "
+        return ap_cli_bad("two modes given (fix: give one of --physics-only, --dump-geometry, "
                           "--bench-step)");
     a->mode = id;
     if (robot)
@@ -78,41 +78,41 @@ static int sh_mode(sh_args *a, int id, const char *robot)
     return 0;
 }
 
-static int sh_profile(sh_args *a, const char *name)
+static int ap_profile(ap_args *a, const char *name)
 {
     if (!(a->profile = ph_profile_find(name)))
-        return sh_cli_bad("--profile %s: no such profile (fix: use one of %s)", name,
+        return ap_cli_bad("--profile %s: no such profile (fix: use one of %s)", name,
                           ph_profile_names());
     return 0;
 }
 
 /* --duration: a finite number >= 0; the counts: whole numbers, 0 for the
  * default (checked here: a huge one must not overflow a long). */
-static int sh_number(sh_args *a, int id, const char *v)
+static int ap_number(ap_args *a, int id, const char *v)
 {
     switch (id) {
-    case 'd': return sh_cli_double(v, &a->duration) || a->duration < 0 ? -1 : 0;
-    case 's': return sh_cli_long(v, 0, 2147483647L, &a->seed);
-    case 'n': return sh_cli_long(v, 0, 1000000000L, &a->steps);
-    default: return sh_cli_long(v, 0, 1000000L, &a->iterations);
+    case 'd': return ap_cli_double(v, &a->duration) || a->duration < 0 ? -1 : 0;
+    case 's': return ap_cli_long(v, 0, 2147483647L, &a->seed);
+    case 'n': return ap_cli_long(v, 0, 1000000000L, &a->steps);
+    default: return ap_cli_long(v, 0, 1000000L, &a->iterations);
     }
 }
 
-static int sh_take(void *ctx, int id, const char *v)
+static int ap_take(void *ctx, int id, const char *v)
 {
-    sh_args *a = ctx;
+    ap_args *a = ctx;
     switch (id) {
-    case 'P': case 'D': case 'B': return sh_mode(a, id, v);
+    case 'P': case 'D': case 'B': return ap_mode(a, id, v);
     case 'r': a->robot = v; return 0;
     case 'g': a->gait = v; return 0;
     case 't': a->trace = v; return 0;
     case 'S': a->settled = 1; return 0;
-    case 'p': return sh_profile(a, v);
-    default: return sh_number(a, id, v);
+    case 'p': return ap_profile(a, v);
+    default: return ap_number(a, id, v);
     }
 }
 
-static int sh_physics_only(const sh_args *a, const rb_model *m,
+static int ap_physics_only(const ap_args *a, const rb_model *m,
                            const ph_profile *p)
 {
     sh_err err;
@@ -128,9 +128,9 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
         gt_gait_free(g);
         return 1;
     }
-    sh_run_opts o = {a->duration, (uint64_t)a->seed, trace};
-    sh_run_result r;
-    int rc = sh_run_physics(m, p, g, &o, &r, &err);
+    ap_run_opts o = {a->duration, (uint64_t)a->seed, trace};
+    ap_run_result r;
+    int rc = ap_run_physics(m, p, g, &o, &r, &err);
     if (trace)
         fclose(trace);
     if (!rc)
@@ -153,7 +153,7 @@ static int sh_physics_only(const sh_args *a, const rb_model *m,
     return r.health & PH_HEALTH_FAILED ? 3 : 0;
 }
 
-static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *p)
+static int ap_world_mode(const ap_args *a, const rb_model *m, const ph_profile *p)
 {
     sh_err err;
     ph_world *w = ph_world_create(m, p, &err);
@@ -165,7 +165,7 @@ static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *
     if (a->mode == 'D') {
         if (a->settled)
             rc = ph_world_step(w, settle);
-        if (!rc && sh_dump_geometry(stdout, w) != 0) {
+        if (!rc && ap_dump_geometry(stdout, w) != 0) {
             fprintf(stderr, "sim_host: error: %s: the geometry could not be written as JSON (a name "
                     "or path that is not UTF-8, or no memory) (fix: use UTF-8 names)\n", m->file);
             ph_world_destroy(w);
@@ -189,24 +189,24 @@ static int sh_world_mode(const sh_args *a, const rb_model *m, const ph_profile *
     return rc ? 3 : 0;
 }
 
-/* The physics modes: SH_CLI_GO, or the exit code. */
-static int sh_physics_args(int argc, char **argv, sh_args *a)
+/* The physics modes: AP_CLI_GO, or the exit code. */
+static int ap_physics_args(int argc, char **argv, ap_args *a)
 {
-    int rc = sh_cli_parse(argc, argv, sh_opts, sh_take, a, 0);
-    if (rc != SH_CLI_GO || a->mode != 'P')
+    int rc = ap_cli_parse(argc, argv, ap_opts, ap_take, a, 0);
+    if (rc != AP_CLI_GO || a->mode != 'P')
         return rc;
     const char *missing = !a->robot ? "--robot R.yaml" : !a->gait ? "--gait G.yaml"
                           : a->duration <= 0 ? "--duration S > 0" : NULL;
     if (missing)
-        return sh_cli_bad("--physics-only needs %s (fix: add it)", missing);
-    return SH_CLI_GO;
+        return ap_cli_bad("--physics-only needs %s (fix: add it)", missing);
+    return AP_CLI_GO;
 }
 
-static int sh_physics(int argc, char **argv)
+static int ap_physics(int argc, char **argv)
 {
-    sh_args a = {0};
-    int rc = sh_physics_args(argc, argv, &a);
-    if (rc != SH_CLI_GO)
+    ap_args a = {0};
+    int rc = ap_physics_args(argc, argv, &a);
+    if (rc != AP_CLI_GO)
         return rc;
     rb_model *m;
     sh_err err;
@@ -230,7 +230,7 @@ static int sh_physics(int argc, char **argv)
         tuned.iterations = (int)a.iterations;
         p = &tuned;
     }
-    rc = a.mode == 'P' ? sh_physics_only(&a, m, p) : sh_world_mode(&a, m, p);
+    rc = a.mode == 'P' ? ap_physics_only(&a, m, p) : ap_world_mode(&a, m, p);
     rb_model_free(m);
     return rc;
 }
@@ -245,18 +245,18 @@ static int is_mode(const char *arg, const char *name)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        sh_cli_usage(stderr);
+        ap_cli_usage(stderr);
         return 2;
     }
     const char *mode = argv[1];
     if (is_mode(mode, "--check"))
-        return sh_check(argc, argv);
+        return ap_check(argc, argv);
     if (is_mode(mode, "--replay"))
-        return cs_cli_replay(argc, argv);
+        return ap_cosim_replay(argc, argv);
     if (is_mode(mode, "--check-fmu"))
-        return cs_cli_check_fmu(argc, argv);
+        return ap_cosim_check_fmu(argc, argv);
     if (is_mode(mode, "--physics-only") || is_mode(mode, "--dump-geometry") ||
         is_mode(mode, "--bench-step"))
-        return sh_physics(argc, argv);
-    return cs_cli_run(argc, argv);
+        return ap_physics(argc, argv);
+    return ap_cosim_run(argc, argv);
 }

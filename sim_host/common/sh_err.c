@@ -1,5 +1,5 @@
 /* sh_err: formatting of located error messages. */
-#include "sh_err.h"
+#include "common/sh_err.h"
 
 #include <stdarg.h>
 #include <stdio.h>

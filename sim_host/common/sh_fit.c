@@ -1,6 +1,6 @@
 /* sh_fit: Horn's quaternion method; the 4x4 eigenproblem by cyclic Jacobi
  * rotations (exact to rounding for a symmetric matrix, no allocation). */
-#include "sh_fit.h"
+#include "common/sh_fit.h"
 
 #include <math.h>
 

@@ -1,5 +1,5 @@
 /* sh_rng: splitmix64 (Steele, Lea, Flood 2014), public-domain constants. */
-#include "sh_rng.h"
+#include "common/sh_rng.h"
 
 void sh_rng_seed(sh_rng *r, uint64_t seed)
 {

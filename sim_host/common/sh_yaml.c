@@ -1,5 +1,5 @@
 /* sh_yaml: located access to libyaml documents. */
-#include "sh_yaml.h"
+#include "common/sh_yaml.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -6,7 +6,7 @@
 
 #include <yaml.h>
 
-#include "sh_err.h"
+#include "common/sh_err.h"
 
 typedef struct {
     yaml_document_t doc;

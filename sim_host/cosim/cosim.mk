@@ -1,13 +1,14 @@
 # sim_host/cosim: the co-simulation half of the host (FMU loading, the LCM
 # bus and logs, the run loop). Included by the top Makefile.
 
-CO_DIR    := sim_host/cosim
-CO_SRC    := $(wildcard $(CO_DIR)/*.c)
-CO_HDR    := $(wildcard $(CO_DIR)/*.h)
+# fmu/ (the FMU importer, fi_) and cosim/ (cs_) make one library.
+CO_DIRS   := sim_host/fmu sim_host/cosim
+CO_SRC    := $(foreach d,$(CO_DIRS),$(wildcard $(d)/*.c))
+CO_HDR    := $(foreach d,$(CO_DIRS),$(wildcard $(d)/*.h))
 # The run loop embeds structs of the other parts (rc_exec, ph_world): a
 # change to any sim_host header rebuilds every cosim object.
-CO_DEPS   := $(wildcard sim_host/*.h sim_host/*/*.h)
-CO_OBJ    := $(patsubst $(CO_DIR)/%.c,$(BUILD)/obj/cosim/%.o,$(CO_SRC))
+CO_DEPS   := $(wildcard sim_host/*/*.h)
+CO_OBJ    := $(patsubst sim_host/%.c,$(BUILD)/obj/%.o,$(CO_SRC))
 CO_LIBA   := $(BUILD)/lib/libcosim.a
 
 # LCM types: lcm-gen (the venv's, 1.5.3) writes C and Python at build time;
@@ -19,7 +20,7 @@ LCM_PY    := $(BUILD)/lcm_gen/python
 LCM_C_SRC := $(patsubst lcm_types/%.lcm,$(LCM_C)/gaitlearn_%.c,$(LCM_TYPES))
 LCM_C_OBJ := $(patsubst $(LCM_C)/%.c,$(BUILD)/obj/lcm/%.o,$(LCM_C_SRC))
 
-CO_CFLAGS  = $(ALL_CFLAGS) $(SH_INC) -I$(CO_DIR) -I$(LCM_C) -I$(FMI_HEADERS) \
+CO_CFLAGS  = $(ALL_CFLAGS) $(SH_INC) -I$(LCM_C) -I$(FMI_HEADERS) \
              $(shell pkg-config --cflags libzip expat yaml-0.1 ode glib-2.0 jansson)
 CO_LIBS   := $(shell pkg-config --libs libzip expat glib-2.0 jansson) -llcm -ldl -pthread
 CO_TESTS  := $(patsubst tests/cosim/%.c,$(BUILD)/tests/%,$(wildcard tests/cosim/test_*.c))
@@ -46,7 +47,7 @@ $(BUILD)/obj/lcm/%.o: $(LCM_C)/%.c
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(ALL_CFLAGS) -I$(LCM_C) -c $< -o $@
 
-$(BUILD)/obj/cosim/%.o: $(CO_DIR)/%.c $(CO_DEPS) $(LCM_C)/.stamp sim_host/cosim/cosim.mk | $(PY)
+$(CO_OBJ): $(BUILD)/obj/%.o: sim_host/%.c $(CO_DEPS) $(LCM_C)/.stamp sim_host/cosim/cosim.mk | $(PY)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
 	$(Q)$(CC) $(CO_CFLAGS) -c $< -o $@

@@ -1,5 +1,5 @@
 /* cs_bus: LCM memq bus, link-fault model and the deterministic run log. */
-#include "cs_bus.h"
+#include "cosim/cs_bus.h"
 
 #include <errno.h>
 #include <lcm/eventlog.h>
@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "common/sh_rng.h"
 #include "gaitlearn_event_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
@@ -17,7 +18,6 @@
 #include "gaitlearn_poses_t.h"
 #include "gaitlearn_reward_t.h"
 #include "gaitlearn_run_info_t.h"
-#include "sh_rng.h"
 
 #define BUF_BYTES (1 << 20)
 #define MSG_BYTES 6 /* a message word plus framing on the IR link */

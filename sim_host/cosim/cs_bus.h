@@ -17,9 +17,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "common/sh_err.h"
 #include "gaitlearn_geometry_t.h"
 #include "gaitlearn_run_info_t.h"
-#include "sh_err.h"
 
 #define CS_MAX_CONNECTORS 8
 

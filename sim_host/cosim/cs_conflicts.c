@@ -1,5 +1,5 @@
 /* cs_conflicts: sequence events against the other events. */
-#include "cs_conflicts.h"
+#include "cosim/cs_conflicts.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -7,10 +7,10 @@
 #ifndef CS_CONFLICTS_H
 #define CS_CONFLICTS_H
 
-#include "cs_experiment.h"
-#include "rb_model.h"
-#include "rc_sequence.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "cosim/cs_experiment.h"
+#include "reconf/rc_sequence.h"
+#include "robot/rb_model.h"
 
 /* seqs[k]: the loaded sequence of event k (NULL for other kinds). */
 int cs_conflicts_check(const cs_experiment *e, const rb_model *m, rc_sequence *const *seqs,

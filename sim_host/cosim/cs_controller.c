@@ -1,7 +1,7 @@
 /* cs_controller: binding a controller FMU instance to a module. */
-#include "cs_controller.h"
+#include "cosim/cs_controller.h"
 
-#include "cs_watchdog.h"
+#include "cosim/cs_watchdog.h"
 
 #include <math.h>
 #include <stdbool.h>

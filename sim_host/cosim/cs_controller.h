@@ -12,9 +12,9 @@
 
 #include <stdbool.h>
 
-#include "cs_bus.h"
-#include "cs_experiment.h"
-#include "fi_fmu.h"
+#include "cosim/cs_bus.h"
+#include "cosim/cs_experiment.h"
+#include "fmu/fi_fmu.h"
 
 #define CS_MAX_JOINTS 4
 #define CS_MAX_CHOICES 32

@@ -1,5 +1,5 @@
 /* cs_experiment: the experiment-file reader. */
-#include "cs_experiment.h"
+#include "cosim/cs_experiment.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -7,8 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cs_path.h"
-#include "sh_yaml.h"
+#include "common/sh_yaml.h"
+#include "cosim/cs_path.h"
 
 void cs_experiment_defaults(cs_experiment *e)
 {

@@ -5,8 +5,8 @@
 #ifndef CS_EXPERIMENT_H
 #define CS_EXPERIMENT_H
 
-#include "cs_bus.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "cosim/cs_bus.h"
 
 #define CS_MAX_PARAMS 16
 #define CS_MAX_EVENTS 64

@@ -1,12 +1,12 @@
 /* cs_falls: the authors' fall test and the upside-down watch (cs_falls.h). */
-#include "cs_falls.h"
+#include "cosim/cs_falls.h"
 
 #include <math.h>
 #include <stdbool.h>
 #include <string.h>
 
+#include "common/sh_math.h"
 #include "gaitlearn_event_t.h"
-#include "sh_math.h"
 
 void cs_falls_init(cs_falls *f, const rb_model *m)
 {

@@ -13,9 +13,9 @@
 #include <jansson.h>
 #include <stdint.h>
 
-#include "cs_bus.h"
-#include "ph_world.h"
-#include "rb_model.h"
+#include "cosim/cs_bus.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
 
 /* 120 deg: the whole robot over on its back, not on its side (90). 3 s: the
  * crawler's normal rolling stays far below (sim_host/cosim/README.md,

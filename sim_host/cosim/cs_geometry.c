@@ -1,5 +1,5 @@
 /* cs_geometry: the GEOMETRY message from the robot model's polytopes. */
-#include "cs_geometry.h"
+#include "cosim/cs_geometry.h"
 
 #include <stdlib.h>
 
@@ -11,13 +11,13 @@ typedef struct {
     gaitlearn_module_type_t types[MT_COUNT];
     gaitlearn_shape_t shapes[MT_COUNT][MAX_SHAPES];
     gaitlearn_connector_t conns[MT_COUNT][MT_MAX_CONNECTORS];
-    double *rows[MT_COUNT][MAX_SHAPES][MG_MAX_PTS];
-    int16_t index[MT_COUNT][MAX_SHAPES][MG_MAX_IDX];
+    double *rows[MT_COUNT][MAX_SHAPES][MT_POLY_MAX_PTS];
+    int16_t index[MT_COUNT][MAX_SHAPES][MT_POLY_MAX_IDX];
     int8_t module_type[RB_MAX_MODULES];
     int slot[MT_COUNT]; /* mt_id -> index in types, or -1 */
 } scratch;
 
-static void add_shape(scratch *s, int k, int n, int part, const mg_poly *pl)
+static void add_shape(scratch *s, int k, int n, int part, const mt_poly *pl)
 {
     gaitlearn_shape_t *sh = &s->shapes[k][n];
     for (int i = 0; i < pl->n_pts; i++)

@@ -5,9 +5,9 @@
 #ifndef CS_GEOMETRY_H
 #define CS_GEOMETRY_H
 
-#include "cs_bus.h"
-#include "rb_model.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "cosim/cs_bus.h"
+#include "robot/rb_model.h"
 
 /* Publishes the GEOMETRY message of model m (once, at the start). */
 int cs_geometry_log(cs_bus *b, const rb_model *m, sh_err *err);

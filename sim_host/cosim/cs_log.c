@@ -1,5 +1,5 @@
 /* cs_log: framing and array-count checks of LCM run logs. */
-#include "cs_log.h"
+#include "cosim/cs_log.h"
 
 #include <ctype.h>
 #include <errno.h>

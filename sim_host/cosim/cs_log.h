@@ -22,7 +22,7 @@
 
 #include <stdint.h>
 
-#include "sh_err.h"
+#include "common/sh_err.h"
 
 #define CS_LOG_MAX_CHANNEL 64
 #define CS_LOG_MAX_DATA (16 << 20) /* bytes of one message */

@@ -1,7 +1,7 @@
 /* cs_path: experiment-relative paths and checkout-relative records. */
 /* realpath() is an XSI function. */
 #define _XOPEN_SOURCE 700
-#include "cs_path.h"
+#include "cosim/cs_path.h"
 
 #include <limits.h>
 #include <stdio.h>

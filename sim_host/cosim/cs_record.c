@@ -1,6 +1,6 @@
 /* cs_record: input files as a log records them (GLib's sha256: liblcm
  * already brings GLib). */
-#include "cs_record.h"
+#include "cosim/cs_record.h"
 
 #include <errno.h>
 #include <glib.h>
@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cs_path.h"
+#include "cosim/cs_path.h"
 
 void cs_sha256_bytes(const void *data, size_t n, char hex[CS_SHA256_HEX])
 {

@@ -6,7 +6,7 @@
 
 #include <stddef.h>
 
-#include "sh_err.h"
+#include "common/sh_err.h"
 
 #define CS_SHA256_HEX 65 /* 64 hex digits and the NUL */
 #define CS_RECORD_MAX_TEXT (4 << 20) /* bytes of a robot or experiment file */

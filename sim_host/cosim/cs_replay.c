@@ -1,5 +1,5 @@
 /* cs_replay: log-driven replay of a run's controllers. */
-#include "cs_replay.h"
+#include "cosim/cs_replay.h"
 
 #include <lcm/eventlog.h>
 #include <math.h>
@@ -9,17 +9,17 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cs_controller.h"
-#include "cs_log.h"
-#include "cs_path.h"
-#include "cs_record.h"
-#include "fi_fmu.h"
+#include "cosim/cs_controller.h"
+#include "cosim/cs_log.h"
+#include "cosim/cs_path.h"
+#include "cosim/cs_record.h"
+#include "fmu/fi_fmu.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
 #include "gaitlearn_module_input_t.h"
 #include "gaitlearn_neighbour_msg_t.h"
 #include "gaitlearn_run_info_t.h"
-#include "rb_model.h"
+#include "robot/rb_model.h"
 
 typedef struct {
     int64_t t;

@@ -13,8 +13,8 @@
 
 #include <stdbool.h>
 
-#include "cs_experiment.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "cosim/cs_experiment.h"
 
 typedef struct {
     const char *log;

@@ -1,5 +1,5 @@
 /* cs_run: the co-simulation loop of one trial. */
-#include "cs_run.h"
+#include "cosim/cs_run.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -14,21 +14,21 @@
 
 #include <jansson.h>
 
-#include "cs_bus.h"
-#include "cs_conflicts.h"
-#include "cs_controller.h"
-#include "cs_falls.h"
-#include "cs_geometry.h"
-#include "cs_path.h"
-#include "cs_record.h"
-#include "cs_watchdog.h"
-#include "fi_fmu.h"
+#include "common/sh_version.h"
+#include "cosim/cs_bus.h"
+#include "cosim/cs_conflicts.h"
+#include "cosim/cs_controller.h"
+#include "cosim/cs_falls.h"
+#include "cosim/cs_geometry.h"
+#include "cosim/cs_path.h"
+#include "cosim/cs_record.h"
+#include "cosim/cs_watchdog.h"
+#include "fmu/fi_fmu.h"
 #include "gaitlearn_event_t.h"
-#include "ph_profile.h"
-#include "ph_world.h"
-#include "rb_model.h"
-#include "rc_exec.h"
-#include "sh_cli.h"
+#include "physics/ph_profile.h"
+#include "physics/ph_world.h"
+#include "reconf/rc_exec.h"
+#include "robot/rb_model.h"
 
 /* Mutable data of a run; the model, profile, FMU and experiment are the
  * immutable inputs it is built from. */
@@ -283,7 +283,7 @@ static void log_run_info(run *r, uint64_t seed)
         .experiment = r->exp_rec.path, .seed = (int64_t)seed, .period_s = e->period,
         .comm_step_s = e->comm_step, .iterations = e->iterations, .n_modules = r->n,
         .module_names = names, .fmu_sha256 = r->fmu_sha256, .profile = (char *)r->profile->name,
-        .sim_host = (char *)sh_cli_version(), .poses_every_s = e->poses_every,
+        .sim_host = (char *)sh_version(), .poses_every_s = e->poses_every,
         .robot_sha256 = r->robot_rec.sha256, .robot_text = r->robot_rec.text,
         .experiment_sha256 = r->exp_rec.sha256, .experiment_text = r->exp_rec.text,
     };

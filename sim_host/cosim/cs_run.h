@@ -22,8 +22,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "cs_experiment.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "cosim/cs_experiment.h"
 
 /* Longest --out folder: its files' paths are built in buffers of this
  * plus a file name, so a longer one is refused rather than cut short. */

@@ -1,7 +1,7 @@
 /* cs_watchdog: a deadline on every call into an FMU. */
 /* sigaltstack() and SA_ONSTACK are XSI. */
 #define _XOPEN_SOURCE 700
-#include "cs_watchdog.h"
+#include "cosim/cs_watchdog.h"
 
 #include <pthread.h>
 #include <signal.h>

@@ -1,5 +1,5 @@
 /* fi_elf: checked reading of an ELF64 dynamic symbol table. */
-#include "fi_elf.h"
+#include "fmu/fi_elf.h"
 
 #include <elf.h>
 #include <stdbool.h>

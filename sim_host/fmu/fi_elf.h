@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "sh_err.h"
+#include "common/sh_err.h"
 
 /* 0 if `img` is an x86-64 ELF shared object whose dynamic symbol table
  * defines every function in names[0..n-1]; otherwise -1 with a message

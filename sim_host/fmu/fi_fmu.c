@@ -1,6 +1,6 @@
 /* fi_fmu: checked FMU archive loading (libzip, expat, dlopen). */
-#include "fi_fmu.h"
-#include "fi_elf.h"
+#include "fmu/fi_elf.h"
+#include "fmu/fi_fmu.h"
 
 #include <ctype.h>
 #include <stdbool.h>

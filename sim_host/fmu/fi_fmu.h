@@ -16,8 +16,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "common/sh_err.h"
 #include "fmi2Functions.h"
-#include "sh_err.h"
 
 #define FI_MAX_ENTRIES 4096
 #define FI_MAX_UNPACKED (256u << 20) /* bytes, all entries together */

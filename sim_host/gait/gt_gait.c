@@ -1,5 +1,5 @@
 /* gt_gait: gait file parsing and per-step application. */
-#include "gt_gait.h"
+#include "gait/gt_gait.h"
 
 #include <fnmatch.h>
 #include <math.h>
@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sh_math.h"
-#include "sh_yaml.h"
+#include "common/sh_math.h"
+#include "common/sh_yaml.h"
 
 #define GT_DEG (SH_PI / 180.0)
 

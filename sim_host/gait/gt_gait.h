@@ -5,10 +5,10 @@
 #ifndef GT_GAIT_H
 #define GT_GAIT_H
 
-#include "ph_world.h"
-#include "rb_model.h"
-#include "sh_err.h"
-#include "sh_rng.h"
+#include "common/sh_err.h"
+#include "common/sh_rng.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
 
 #define GT_MAX_ROWS 16
 #define GT_MAX_CHOICES 8

@@ -1,9 +1,9 @@
-/* mg_poly: construction of dome, box and cylinder polytopes. */
-#include "mg_poly.h"
+/* mt_poly: construction of dome, box and cylinder polytopes. */
+#include "module/mt_poly.h"
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
-static int mg_add_pt(mg_poly *p, const mt_shape *s, double x, double y, double z)
+static int mg_add_pt(mt_poly *p, const mt_shape *s, double x, double y, double z)
 {
     double *o = &p->pts[3 * p->n_pts];
     o[0] = s->pos[0] + x; o[1] = s->pos[1] + y; o[2] = s->pos[2] + z;
@@ -12,7 +12,7 @@ static int mg_add_pt(mg_poly *p, const mt_shape *s, double x, double y, double z
 
 /* Appends a face from vertex indices ordered counter-clockwise seen from
  * outside and derives its plane from the first three vertices. */
-static void mg_add_face(mg_poly *p, const int *idx, int n)
+static void mg_add_face(mt_poly *p, const int *idx, int n)
 {
     const double *a = &p->pts[3 * idx[0]], *b = &p->pts[3 * idx[1]],
                  *c = &p->pts[3 * idx[2]];
@@ -40,7 +40,7 @@ static void mg_add_face(mg_poly *p, const int *idx, int n)
  * height size[1], rings on an ellipse and a small flat cap at the pole (a
  * pointed pole made a module standing on it wobble and the robot creep);
  * dir = +1 (south, +z) or -1 (north, -z). */
-static void mg_build_dome(const mt_shape *s, int dir, mg_poly *p)
+static void mg_build_dome(const mt_shape *s, int dir, mt_poly *p)
 {
     const int na = MG_DOME_AZIMUTH, nr = MG_DOME_RINGS;
     for (int r = 0; r <= nr; r++) {
@@ -72,7 +72,7 @@ static void mg_build_dome(const mt_shape *s, int dir, mg_poly *p)
     mg_add_face(p, top, na);
 }
 
-static void mg_build_box(const mt_shape *s, mg_poly *p)
+static void mg_build_box(const mt_shape *s, mt_poly *p)
 {
     for (int i = 0; i < 8; i++)
         mg_add_pt(p, s, (i & 1 ? 1 : -1) * s->size[0],
@@ -85,7 +85,7 @@ static void mg_build_box(const mt_shape *s, mg_poly *p)
 
 /* Cylinder along local y as an inscribed prism (for checks and pictures
  * only: the physics uses ODE's exact cylinder). */
-static void mg_build_cylinder(const mt_shape *s, mg_poly *p)
+static void mg_build_cylinder(const mt_shape *s, mt_poly *p)
 {
     const int n = MG_CYL_SIDES;
     for (int end = 0; end < 2; end++)
@@ -108,7 +108,7 @@ static void mg_build_cylinder(const mt_shape *s, mg_poly *p)
     }
 }
 
-void mg_poly_build(const mt_shape *shape, mg_poly *out)
+void mt_poly_build(const mt_shape *shape, mt_poly *out)
 {
     out->n_pts = out->n_faces = out->n_poly_words = out->n_tri_idx = 0;
     switch (shape->kind) {

@@ -1,29 +1,29 @@
-/* mg_poly: convex polytopes (points, faces, face planes) for the module
+/* mt_poly: convex polytopes (points, faces, face planes) for the module
  * shapes. They serve three users: ODE convex hulls for the ATRON hemispheres,
  * libccd overlap checks in validation, and the geometry dump for pictures.
  * Fixed capacity, so building one never allocates. */
-#ifndef MG_POLY_H
-#define MG_POLY_H
+#ifndef MT_POLY_H
+#define MT_POLY_H
 
-#include "mt_types.h"
+#include "module/mt_types.h"
 
-#define MG_MAX_PTS 64
-#define MG_MAX_FACES 64
-#define MG_MAX_IDX 320
-#define MG_MAX_TRI_IDX 512
+#define MT_POLY_MAX_PTS 64
+#define MT_POLY_MAX_FACES 64
+#define MT_POLY_MAX_IDX 320
+#define MT_POLY_MAX_TRI_IDX 512
 
 typedef struct {
     int n_pts, n_faces;
-    double pts[MG_MAX_PTS * 3];      /* part frame */
-    double planes[MG_MAX_FACES * 4]; /* outward unit normal n and d: n.x = d */
+    double pts[MT_POLY_MAX_PTS * 3];      /* part frame */
+    double planes[MT_POLY_MAX_FACES * 4]; /* outward unit normal n and d: n.x = d */
     /* ODE dCreateConvex layout: per face its vertex count, then the indices,
      * counter-clockwise seen from outside. */
-    unsigned polys[MG_MAX_IDX];
+    unsigned polys[MT_POLY_MAX_IDX];
     int n_poly_words;
     /* The same faces as triangles (fans), for the trimesh alternative. */
-    unsigned tris[MG_MAX_TRI_IDX];
+    unsigned tris[MT_POLY_MAX_TRI_IDX];
     int n_tri_idx;
-} mg_poly;
+} mt_poly;
 
 /* Azimuth and elevation resolution of the ATRON dome hull and cylinder prism
  * (see the hull-vs-trimesh note in sim_host/README.md). */
@@ -33,6 +33,6 @@ typedef struct {
 #define MG_CYL_SIDES 24
 
 /* Builds the polytope of one shape, in the part frame. */
-void mg_poly_build(const mt_shape *shape, mg_poly *out);
+void mt_poly_build(const mt_shape *shape, mt_poly *out);
 
 #endif

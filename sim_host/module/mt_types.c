@@ -1,10 +1,10 @@
 /* mt_types: constant module tables. Sources: ussr-models.md sections 1 (ATRON)
  * and 2 (M-TRAN III), docs/references.md; deviations are in sim_host/README.md. */
-#include "mt_types.h"
+#include "module/mt_types.h"
 
 #include <string.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 /* ATRON connector coordinate u (USSR ATRON connector positions
  * (+-u, +-u, -+sqrt(2) u)), giving a 0.0566 m radius, 45 deg off the equator. */

@@ -7,16 +7,16 @@
  * shapes can touch reaches the near-callback, as with ODE's spaces, so the
  * contacts are the same; only the order in which they reach the solver
  * differs (sim_host/README.md, "Speed"). */
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 
 #include <math.h>
 
-#include "mg_poly.h"
+#include "module/mt_poly.h"
 
 /* Covers the rounding of a geom's position and of the vertex radius. */
 #define PH_BROAD_SLACK 1e-6
 
-double ph_broad_radius(const mt_shape *s, const mg_poly *pl)
+double ph_broad_radius(const mt_shape *s, const mt_poly *pl)
 {
     switch (s->kind) {
     case MT_SHAPE_DOME_NORTH:

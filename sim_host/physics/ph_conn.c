@@ -6,9 +6,9 @@
  * and facing; disconnecting releases after MT_DISCONNECT_TIME.
  * Both sides always know their peer, so the connection graph can be read
  * from either end. */
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 /* Distance along the normals of the second alignment point (USSR epsilon). */
 #define PH_ALIGN_EPS 0.01

@@ -1,7 +1,7 @@
 /* ph_contact: the collision near-callback. Parts of one module and modules
  * latched to each other do not collide (their shapes meet at the
  * connectors; USSR likewise discarded deep mesh-mesh contacts). */
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 
 #include <string.h>
 

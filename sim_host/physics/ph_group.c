@@ -5,10 +5,10 @@
  * Groups are rebuilt whenever a latch closes or opens, keeping every part's
  * pose and velocity; hinges between parts of one body are dropped (the loop
  * locks them) and re-created, with their angle carried over. */
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 
-#include "mg_poly.h"
-#include "sh_math.h"
+#include "common/sh_math.h"
+#include "module/mt_poly.h"
 
 static void ph_rot_to_ode(const double R[9], dMatrix3 o)
 {

@@ -1,5 +1,5 @@
 /* ph_guard: ODE's error handlers jump back to the guarded call. */
-#include "ph_guard.h"
+#include "physics/ph_guard_internal.h"
 
 #include <ode/ode.h>
 #include <stdarg.h>

@@ -20,8 +20,8 @@
  * raised the error.  dMessage (ODE's warnings, e.g. an LCP solver that
  * did not converge; they return) goes to stderr, at most PH_GUARD_WARNINGS
  * times per thread so that a long sweep's output stays readable. */
-#ifndef PH_GUARD_H
-#define PH_GUARD_H
+#ifndef PH_GUARD_INTERNAL_H
+#define PH_GUARD_INTERNAL_H
 
 #include <setjmp.h>
 

@@ -4,7 +4,7 @@
 
 #include <ode/ode.h>
 
-#include "ph_world.h"
+#include "physics/ph_world.h"
 
 typedef struct {
     ph_mode mode;
@@ -43,7 +43,6 @@ typedef struct {
 
 #define PH_MAX_PARTS (RB_MAX_MODULES * MT_MAX_PARTS)
 #define PH_MAX_GEOMS (PH_MAX_PARTS * MT_MAX_SHAPES)
-#define PH_CONTACT_CAP 64 /* >= every profile's max_contacts (USSR 50) */
 
 struct ph_world {
     const rb_model *model;
@@ -71,7 +70,7 @@ struct ph_world {
     int glitches;               /* over-speed episodes that ended sooner */
     long n_pairs, n_contacts;   /* touching geom pairs and contacts, all steps */
     unsigned long ode_seed;     /* ODE's solver RNG, saved per world */
-    dThreadingImplementationID threads; /* this world's own (ph_guard.h) */
+    dThreadingImplementationID threads; /* this world's own (ph_guard_internal.h) */
     char ode_error[300];        /* set when ODE failed in a step: broken */
     dContactGeom cbuf[PH_CONTACT_CAP];
     /* The sphere broad phase (ph_broad.c). */
@@ -93,7 +92,7 @@ int ph_conn_adjacent(const ph_world *w, int a, int b);
 /* ph_contact.c */
 void ph_contact_near(void *data, dGeomID a, dGeomID b);
 /* ph_broad.c */
-double ph_broad_radius(const mt_shape *s, const mg_poly *pl);
+double ph_broad_radius(const mt_shape *s, const mt_poly *pl);
 void ph_broad_init(ph_world *w);
 /* Hands every pair that may touch to cb, as dSpaceCollide does. */
 void ph_broad_collide(ph_world *w, void *data, dNearCallback *cb);

@@ -6,9 +6,9 @@
  * term, so a P law is what it actually ran (sim_host/README.md). Two USSR
  * quirks are profile switches: bang-bang set-points on limited joints and
  * the overshoot guard. */
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 static double ph_motor_command(const ph_world *w, int m, int j)
 {

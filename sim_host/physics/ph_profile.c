@@ -1,7 +1,7 @@
 /* ph_profile: reads and checks the profile file (physics/profiles.yaml,
  * its format described at its top); the built-in one is compiled in
  * (ph_profile_text.S) and parsed once. */
-#include "ph_profile.h"
+#include "physics/ph_profile.h"
 
 #include <pthread.h>
 #include <stddef.h>
@@ -10,8 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ph_internal.h"
-#include "sh_yaml.h"
+#include "common/sh_yaml.h"
 
 #define PH_PROFILE_FILE "sim_host/physics/profiles.yaml"
 extern const char ph_profile_text[]; /* ph_profile_text.S: the file, NUL-ended */

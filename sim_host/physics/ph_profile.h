@@ -4,8 +4,12 @@
 #ifndef PH_PROFILE_H
 #define PH_PROFILE_H
 
-#include "mt_types.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "module/mt_types.h"
+
+/* The most contacts a profile may keep per geom pair (max_contacts; USSR
+ * keeps 50): the size of the world's contact buffers. */
+#define PH_CONTACT_CAP 64
 
 /* The broad phase: one of ODE's spaces, or our bounding spheres (ph_broad.c)
  * (sim_host/README.md, "Speed": measured per robot). */

@@ -1,32 +1,26 @@
 /* ph_world: building the ODE world from the model, the step loop and the
- * state readouts. Motors, connectors and contacts live in their own files. */
-#include "ph_internal.h"
+ * health readouts. Poses, motors, connectors and contacts live in their own
+ * files. */
+#include "physics/ph_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "mg_poly.h"
-#include "ph_guard.h"
-#include "sh_fit.h"
-#include "sh_math.h"
+#include "common/sh_fit.h"
+#include "common/sh_math.h"
+#include "module/mt_poly.h"
+#include "physics/ph_guard_internal.h"
 
 /* ODE is built in double precision here (Debian libode-dev), so the model's
  * double arrays can be handed to ODE directly. */
 typedef char ph_assert_double[sizeof(dReal) == sizeof(double) ? 1 : -1];
 typedef char ph_assert_index[sizeof(dTriIndex) == sizeof(unsigned) ? 1 : -1];
 
-static void ph_from_ode_rot(const dReal *o, double R[9])
-{
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            R[3 * i + j] = o[4 * i + j];
-}
-
 /* The same dome as an ODE trimesh (one mesh per module type and part). */
 static dGeomID ph_make_trimesh(ph_world *w, dTriMeshDataID *data,
-                               const mg_poly *pl)
+                               const mt_poly *pl)
 {
     if (!*data) {
         *data = dGeomTriMeshDataCreate();
@@ -37,7 +31,7 @@ static dGeomID ph_make_trimesh(ph_world *w, dTriMeshDataID *data,
     return dCreateTriMesh(w->space, *data, NULL, NULL, NULL);
 }
 
-static dGeomID ph_make_geom(ph_world *w, const mt_shape *s, const mg_poly *pl,
+static dGeomID ph_make_geom(ph_world *w, const mt_shape *s, const mt_poly *pl,
                             dTriMeshDataID *data)
 {
     switch (s->kind) {
@@ -109,7 +103,7 @@ static void ph_world_setup(ph_world *w)
 {
     const ph_profile *p = &w->prof;
     w->world = dWorldCreate();
-    /* A threading implementation of its own (ph_guard.h, why). */
+    /* A threading implementation of its own (ph_guard_internal.h, why). */
     w->threads = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(w->world, dThreadingImplementationGetFunctions(w->threads),
                                          w->threads);
@@ -248,7 +242,7 @@ int ph_world_step(ph_world *w, int n)
     dRandSetSeed(w->ode_seed);
     jmp_buf jb;
     if (setjmp(jb)) {
-        /* ODE failed inside this step (ph_guard.h): the world is broken. */
+        /* ODE failed inside this step (ph_guard_internal.h): the world is broken. */
         ph_guard_end();
         snprintf(w->ode_error, sizeof w->ode_error, "%s", ph_guard_message());
         dRandSetSeed(saved);
@@ -292,67 +286,6 @@ void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
 double ph_world_time(const ph_world *w) { return w->time; }
 const ph_profile *ph_world_profile(const ph_world *w) { return &w->prof; }
 const rb_model *ph_world_model(const ph_world *w) { return w->model; }
-
-double ph_world_joint_angle(const ph_world *w, int mod, int joint)
-{
-    return w->mod[mod].angle[joint];
-}
-
-double ph_world_joint_velocity(const ph_world *w, int mod, int joint)
-{
-    dJointID h = w->mod[mod].hinge[joint];
-    return h ? dJointGetHingeAngleRate(h) : 0.0; /* locked inside a body */
-}
-
-void ph_world_com(const ph_world *w, double out[3])
-{
-    double sum[3] = {0, 0, 0}, mass = 0;
-    for (int i = 0; i < w->n_body; i++) {
-        dMass ms;
-        dBodyGetMass(w->body[i], &ms);
-        const dReal *p = dBodyGetPosition(w->body[i]);
-        for (int k = 0; k < 3; k++)
-            sum[k] += ms.mass * p[k];
-        mass += ms.mass;
-    }
-    for (int k = 0; k < 3; k++)
-        out[k] = sum[k] / mass;
-}
-
-void ph_world_part_pose(const ph_world *w, int mod, int part, double pos[3],
-                        double R[9])
-{
-    const ph_part *pt = ph_part_of(w, mod, part);
-    dBodyID b = w->body[pt->group];
-    const dReal *p = dBodyGetPosition(b);
-    double bR[9], off[3];
-    ph_from_ode_rot(dBodyGetRotation(b), bR);
-    sh_m3_mulv(off, bR, pt->off_pos);
-    sh_v3_set(pos, p[0] + off[0], p[1] + off[1], p[2] + off[2]);
-    sh_m3_mul(R, bR, pt->off_R);
-}
-
-void ph_world_module_pose(const ph_world *w, int mod, double pos[3], double R[9])
-{
-    const mt_part *p0 = &mt_get(w->model->mod[mod].type)->part[0];
-    double off[3];
-    ph_world_part_pose(w, mod, 0, pos, R);
-    sh_m3_mulv(off, R, p0->pos);
-    sh_v3_sub(pos, pos, off);
-}
-
-void ph_world_conn_world(const ph_world *w, int mod, int con, double pos[3],
-                         double normal[3])
-{
-    const mt_type *t = mt_get(w->model->mod[mod].type);
-    const mt_connector *c = &t->conn[con];
-    double bp[3], R[9], local[3];
-    ph_world_part_pose(w, mod, c->part, bp, R);
-    sh_v3_sub(local, c->pos, t->part[c->part].pos);
-    sh_m3_mulv(pos, R, local);
-    sh_v3_add(pos, pos, bp);
-    sh_m3_mulv(normal, R, c->normal);
-}
 
 /* Fallen: the robot's mass-weighted mean up axis (each part's initial up,
  * turned with the part since the build) tilted more than 60 deg. A reared

@@ -7,9 +7,9 @@
 #ifndef PH_WORLD_H
 #define PH_WORLD_H
 
-#include "ph_profile.h"
-#include "rb_model.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "physics/ph_profile.h"
+#include "robot/rb_model.h"
 
 typedef struct ph_world ph_world;
 
@@ -37,7 +37,7 @@ void ph_world_destroy(ph_world *w);
 void ph_world_set_command(ph_world *w, int mod, int joint, ph_mode mode,
                           double value);
 /* n physics steps.  Returns -1 if ODE raised an error or assertion in one
- * (ph_guard.h): the world is then broken, ph_world_error says why, its
+ * (ph_guard_internal.h): the world is then broken, ph_world_error says why, its
  * health has PH_HEALTH_ODE_ERROR and every later step returns -1 at once.
  * The only safe use of a broken world is ph_world_destroy. */
 int ph_world_step(ph_world *w, int n);
@@ -49,7 +49,6 @@ const ph_profile *ph_world_profile(const ph_world *w);
 const rb_model *ph_world_model(const ph_world *w);
 /* Joint angle, rad: unwrapped (counts turns) on endless joints. */
 double ph_world_joint_angle(const ph_world *w, int mod, int joint);
-double ph_world_joint_velocity(const ph_world *w, int mod, int joint);
 /* Mass-weighted centre of mass of the whole robot, world frame. */
 void ph_world_com(const ph_world *w, double out[3]);
 /* Module frame pose (the frame of part 0 moved back to the module origin). */

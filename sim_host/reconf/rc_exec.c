@@ -1,11 +1,11 @@
 /* rc_exec: the sequence executor. */
-#include "rc_exec.h"
+#include "reconf/rc_exec.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 #define RC_RAD2DEG 57.29577951308232
 /* A turn that keeps moving may take this many times its full-speed time

@@ -13,8 +13,8 @@
 
 #include <stdbool.h>
 
-#include "ph_world.h"
-#include "rc_sequence.h"
+#include "physics/ph_world.h"
+#include "reconf/rc_sequence.h"
 
 typedef enum {
     RC_RUNNING,   /* nothing new */

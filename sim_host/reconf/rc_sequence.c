@@ -1,12 +1,12 @@
 /* rc_sequence: the sequence-file reader. */
-#include "rc_sequence.h"
+#include "reconf/rc_sequence.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sh_yaml.h"
+#include "common/sh_yaml.h"
 
 #define RC_DEG 0.017453292519943295
 

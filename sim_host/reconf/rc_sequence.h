@@ -9,8 +9,8 @@
 
 #include <stdbool.h>
 
-#include "rb_model.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "robot/rb_model.h"
 
 #define RC_MAX_STEPS 64
 #define RC_MAX_TURNS 16

@@ -2,11 +2,11 @@
  * connections (gender, distance, alignment, reuse), overlapping modules and
  * a robot in one piece. Pose limits are checked while parsing. It runs
  * while the model is still being compiled, so it may order link ends. */
-#include "rb_model.h"
+#include "robot/rb_internal.h"
 
 #include <stdio.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 static const char *rb_cname(const rb_model *m, int mod, int con, char *buf,
                             size_t n)

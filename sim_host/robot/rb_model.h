@@ -5,21 +5,15 @@
 #ifndef RB_MODEL_H
 #define RB_MODEL_H
 
-#include "mg_poly.h"
-#include "mt_types.h"
-#include "sh_err.h"
+#include "common/sh_err.h"
+#include "module/mt_poly.h"
+#include "module/mt_types.h"
 
 #define RB_NAME_MAX 32
 #define RB_MAX_MODULES 512
 /* Module positions, lattice units: far beyond any robot, and small enough
  * that the geometry checks stay exact. */
 #define RB_MAX_POS 10000
-
-/* Initial connections must meet within this (the lattice is exact for ATRON;
- * M-TRAN's USSR block offset 0.0375 m is off its 0.07 m lattice by 2.5 mm). */
-#define RB_LINK_TOL 0.006
-/* Shapes of different modules may touch but not interpenetrate deeper. */
-#define RB_OVERLAP_TOL 0.001
 
 typedef struct {
     char name[RB_NAME_MAX];
@@ -60,7 +54,7 @@ typedef struct {
     double up[3];       /* the robot's up as built, unit (default world up) */
     rb_falls falls;     /* kind RB_FALL_NONE: the robot file gives none */
     /* Shape polytopes in part frames, shared by all modules of a type. */
-    mg_poly poly[MT_COUNT][MT_MAX_PARTS][MT_MAX_SHAPES];
+    mt_poly poly[MT_COUNT][MT_MAX_PARTS][MT_MAX_SHAPES];
 } rb_model;
 
 /* Reads, places, validates and compiles a robot file. On error returns -1
@@ -81,11 +75,5 @@ void rb_model_conn_world(const rb_model *m, int mod, int con, double pos[3],
                          double normal[3]);
 /* Total mass of the robot, kg. */
 double rb_model_mass(const rb_model *m);
-
-/* Internal steps of rb_model_load, one file each. */
-int rb_parse(const char *file, const char *text, rb_model *m, sh_err *err); /* text NULL: read file */
-int rb_check(rb_model *m, sh_err *err);
-/* Deepest interpenetration (m) between two modules' shapes, 0 if apart. */
-double rb_overlap_depth(const rb_model *m, int a, int b);
 
 #endif

@@ -1,13 +1,13 @@
 /* rb_overlap: interpenetration depth between two modules' shapes with
  * libccd's MPR on the shape polytopes (the same hulls ODE collides). */
-#include "rb_model.h"
+#include "robot/rb_internal.h"
 
 #include <ccd/ccd.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 typedef struct {
-    const mg_poly *poly;
+    const mt_poly *poly;
     double R[9], t[3];
 } rb_obj;
 

@@ -1,14 +1,14 @@
 /* rb_parse: robot file (YAML) -> rb_model fields, with located errors.
  * Positions stay in lattice units here; rb_model_load places them. */
-#include "rb_model.h"
+#include "robot/rb_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sh_math.h"
-#include "sh_yaml.h"
+#include "common/sh_math.h"
+#include "common/sh_yaml.h"
 
 static int rb_parse_rot(sh_yaml *y, yaml_node_t *n, double R[9], sh_err *err)
 {

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <zip.h>
 
-#include "fi_fmu.h"
+#include "fmu/fi_fmu.h"
 
 #define FMU(id) BUILD_DIR "/fmus/" id ".fmu"
 

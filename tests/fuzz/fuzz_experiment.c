@@ -2,7 +2,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "cs_experiment.h"
+#include "cosim/cs_experiment.h"
 #include "fz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cs_log.h"
+#include "cosim/cs_log.h"
 #include "fz_file.h"
 #include "gaitlearn_event_t.h"
 #include "gaitlearn_geometry_t.h"

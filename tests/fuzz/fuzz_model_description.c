@@ -3,7 +3,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "fi_fmu.h"
+#include "fmu/fi_fmu.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

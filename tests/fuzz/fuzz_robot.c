@@ -4,7 +4,7 @@
 #include <stdlib.h>
 
 #include "fz_file.h"
-#include "rb_model.h"
+#include "robot/rb_model.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

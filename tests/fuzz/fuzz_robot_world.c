@@ -7,10 +7,10 @@
 #include <stdlib.h>
 
 #include "fz_file.h"
-#include "mt_types.h"
-#include "ph_profile.h"
-#include "ph_world.h"
-#include "rb_model.h"
+#include "module/mt_types.h"
+#include "physics/ph_profile.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
 
 #define STEPS 20 /* 0.2 s of the ussr profile: contacts, motors, latches */
 

@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "fi_fmu.h"
+#include "fmu/fi_fmu.h"
 
 static int ok(fmi2Status st, const char *fmu, const char *call, int cycle)
 {

@@ -5,7 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 #include "tp_util.h"
 
 #define DEG (SH_PI / 180.0)

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gt_gait.h"
-#include "ph_internal.h"
+#include "gait/gt_gait.h"
+#include "physics/ph_internal.h"
 #include "tp_util.h"
 
 /* One touching pair: geoms in index order (the ground last), its contacts. */

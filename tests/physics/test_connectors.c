@@ -5,8 +5,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "gt_gait.h"
-#include "sh_math.h"
+#include "common/sh_math.h"
+#include "gait/gt_gait.h"
 #include "tp_util.h"
 
 #define DEG (SH_PI / 180.0)

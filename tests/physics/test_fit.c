@@ -4,9 +4,9 @@
 #include <criterion/criterion.h>
 #include <math.h>
 
-#include "sh_fit.h"
-#include "sh_math.h"
-#include "sh_rng.h"
+#include "common/sh_fit.h"
+#include "common/sh_math.h"
+#include "common/sh_rng.h"
 
 static double uniform(sh_rng *r)
 {

@@ -5,11 +5,11 @@
 #include <criterion/criterion.h>
 #include <string.h>
 
-#include "sh_run.h"
+#include "app/ap_run.h"
 #include "tp_util.h"
 
 /* One physics-only run; profile NULL: the robot's default. */
-static sh_run_result run_gait(const char *robot, const char *gait,
+static ap_run_result run_gait(const char *robot, const char *gait,
                               const char *profile, double seconds, uint64_t seed)
 {
     rb_model *m = tp_load(robot);
@@ -19,9 +19,9 @@ static sh_run_result run_gait(const char *robot, const char *gait,
     const ph_profile *p = profile ? ph_profile_find(profile)
                                   : ph_profile_default(m->mod[0].type);
     cr_assert_not_null(p, "no profile %s", profile);
-    sh_run_opts o = {seconds, seed, NULL};
-    sh_run_result r;
-    cr_assert_eq(sh_run_physics(m, p, g, &o, &r, &err), 0, "%s", err.msg);
+    ap_run_opts o = {seconds, seed, NULL};
+    ap_run_result r;
+    cr_assert_eq(ap_run_physics(m, p, g, &o, &r, &err), 0, "%s", err.msg);
     cr_expect_eq(r.health & (PH_HEALTH_NAN | PH_HEALTH_EXPLODED), 0);
     gt_gait_free(g);
     rb_model_free(m);
@@ -138,9 +138,9 @@ Test(gaits, contact_counts_follow_the_contacts)
 {
     const char *robot = "robots/atron-millipede-L08.yaml";
     const char *hold = "robots/gaits/hold.yaml";
-    sh_run_result s = run_gait(robot, hold, "ussr-asran", 2, 0);
-    sh_run_result h = run_gait(robot, hold, "ussr-asran-hash", 2, 0);
-    sh_run_result w = run_gait(robot, "robots/gaits/millipede-best.yaml", "ussr-asran", 2, 0);
+    ap_run_result s = run_gait(robot, hold, "ussr-asran", 2, 0);
+    ap_run_result h = run_gait(robot, hold, "ussr-asran-hash", 2, 0);
+    ap_run_result w = run_gait(robot, "robots/gaits/millipede-best.yaml", "ussr-asran", 2, 0);
     cr_log_info("millipede-L08 at rest: %.2f pairs, %.2f contacts per step; "
                 "walking: %.2f, %.2f", s.pairs_per_step, s.contacts_per_step,
                 w.pairs_per_step, w.contacts_per_step);

@@ -6,8 +6,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gt_gait.h"
-#include "mg_poly.h"
+#include "gait/gt_gait.h"
+#include "module/mt_poly.h"
 #include "tp_util.h"
 
 #define PAIR_HEAD "name: t\nmodules:\n" \
@@ -118,8 +118,8 @@ Test(model, gait_errors)
 /* Every point lies inside every face plane, and each plane holds its face. */
 static void check_poly(const mt_shape *s)
 {
-    mg_poly p;
-    mg_poly_build(s, &p);
+    mt_poly p;
+    mt_poly_build(s, &p);
     int at = 0;
     for (int f = 0; f < p.n_faces; f++) {
         const double *pl = &p.planes[4 * f];

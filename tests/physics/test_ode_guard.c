@@ -4,11 +4,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "ph_internal.h"
+#include "physics/ph_internal.h"
 #include "tp_util.h"
 
 /* Under LeakSanitizer: the job records of the interrupted step are lost
- * with its stack (80 bytes per broken world, ph_guard.h); nothing else of a
+ * with its stack (80 bytes per broken world, ph_guard_internal.h); nothing else of a
  * broken world may leak. */
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void)

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "ph_profile.h"
+#include "physics/ph_profile.h"
 
 /* The smallest valid file: one base with every field, one profile. */
 #define BASE                                                                   \

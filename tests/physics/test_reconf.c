@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "rc_exec.h"
+#include "reconf/rc_exec.h"
 #include "tp_util.h"
 
 /* The whole sequence takes about 9 s (turn 3 s, latch 3 s, settle 3 s);

@@ -5,8 +5,8 @@
 #include <glob.h>
 #include <math.h>
 
-#include "sh_math.h"
-#include "sh_run.h"
+#include "app/ap_run.h"
+#include "common/sh_math.h"
 #include "tp_util.h"
 
 static void rest_one(const char *file)

@@ -8,8 +8,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "ph_internal.h"
-#include "sh_math.h"
+#include "common/sh_math.h"
+#include "physics/ph_internal.h"
 #include "tp_util.h"
 
 #define DEG (SH_PI / 180.0)
@@ -281,7 +281,7 @@ static double part_low(const ph_world *w, int mod, int part)
     double pos[3], R[9], low = 1e9;
     ph_world_part_pose(w, mod, part, pos, R);
     for (int s = 0; s < pt->n_shape; s++) {
-        const mg_poly *pl = &m->poly[m->mod[mod].type][part][s];
+        const mt_poly *pl = &m->poly[m->mod[mod].type][part][s];
         for (int k = 0; k < pl->n_pts; k++) {
             double q[3];
             sh_m3_mulv(q, R, &pl->pts[3 * k]);

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "sh_math.h"
+#include "common/sh_math.h"
 
 rb_model *tp_load(const char *file)
 {

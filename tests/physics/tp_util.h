@@ -3,8 +3,8 @@
 #ifndef TP_UTIL_H
 #define TP_UTIL_H
 
-#include "ph_world.h"
-#include "rb_model.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
 
 /* Loads a model or fails the test with the loader's message. */
 rb_model *tp_load(const char *file);
