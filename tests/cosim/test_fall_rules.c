@@ -10,9 +10,9 @@
 #include <stdio.h>
 #include <unistd.h>
 
-#include "cs_falls.h"
-#include "ph_internal.h"
-#include "sh_math.h"
+#include "common/sh_math.h"
+#include "cosim/cs_falls.h"
+#include "physics/ph_internal.h"
 #include "tp_util.h"
 
 static cs_bus *bus;
