@@ -33,6 +33,7 @@ static void *so;
 static char guid[64];
 static char last_log[1024];
 static fmi2ValueReference vr_reward, vr_reward_iteration, vr_alpha, vr_iteration;
+static unsigned n_variables; /* ScalarVariables in modelDescription.xml */
 /* A state of another instance, in StepComplete, and its serialised bytes. */
 static fmi2Component helper;
 static fmi2FMUstate helper_state;
@@ -105,7 +106,8 @@ static fmi2Component in_state(st s)
 
 static void setup(void)
 {
-    char path[512], xml[1 << 16];
+    char path[512];
+    static char xml[1 << 20];
     snprintf(path, sizeof path, BUILD_DIR "/stage/%s/binaries/linux64/%s.so", ID, ID);
     so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     cr_assert(so, "dlopen %s: %s", path, dlerror());
@@ -114,6 +116,7 @@ static void setup(void)
     cr_assert(f, "cannot open %s (run make fmus)", path);
     size_t n = fread(xml, 1, sizeof xml - 1, f);
     fclose(f);
+    cr_assert_lt(n, sizeof xml - 1, "modelDescription.xml is longer than %zu bytes", sizeof xml);
     xml[n] = 0;
     const char *g = strstr(xml, "guid=\"");
     cr_assert(g);
@@ -123,6 +126,9 @@ static void setup(void)
     vr_reward_iteration = vr_of(xml, "reward_iteration");
     vr_alpha = vr_of(xml, "alpha");
     vr_iteration = vr_of(xml, "iteration");
+    n_variables = 0;
+    for (const char *p = xml; (p = strstr(p, "<ScalarVariable ")); p++)
+        n_variables++;
     helper = in_state(ST_STEP_COMPLETE);
     cr_assert_eq(FN(fmi2GetFMUstate)(helper, &helper_state), fmi2OK, "%s", last_log);
     cr_assert_eq(FN(fmi2SerializedFMUstateSize)(helper, helper_state, &helper_n), fmi2OK);
@@ -342,4 +348,50 @@ Test(fmi_states, transitions_lead_to_the_spec_states)
     cr_expect_eq(c_do_step(c), fmi2OK, "the restored state (StepComplete at t = 0) steps: %s", last_log);
     FN(fmi2FreeInstance)(c);
     FN(fmi2FreeInstance)(NULL); /* does nothing (FMI 2.0, 2.1.5) */
+}
+
+/* fmi2DoStep's communication point must be the FMU's time (FMI 2.0,
+ * 4.2.2); a difference of rounding, relative 1e-9 of the time, is taken as
+ * equal, since an importer adding steps of 0.01 s drifts by that much. */
+Test(fmi_states, the_communication_point_is_the_fmus_time_up_to_rounding)
+{
+    fmi2Component c = instantiate();
+    cr_assert_eq(FN(fmi2SetupExperiment)(c, fmi2False, 0, 1000, fmi2False, 0), fmi2OK, "%s", last_log);
+    cr_assert_eq(FN(fmi2EnterInitializationMode)(c), fmi2OK);
+    cr_assert_eq(FN(fmi2ExitInitializationMode)(c), fmi2OK, "%s", last_log);
+    cr_expect_eq(FN(fmi2DoStep)(c, 1000 + 1e-9, 0.01, fmi2True), fmi2OK, "1e-12 relative: %s", last_log);
+    fmi2Real t = 0;
+    cr_expect_eq(FN(fmi2GetRealStatus)(c, fmi2LastSuccessfulTime, &t), fmi2OK);
+    cr_expect_float_eq(t, 1000.01, 1e-9, "the FMU is at tc + h: %.17g", t);
+    last_log[0] = 0;
+    cr_expect_eq(FN(fmi2DoStep)(c, 1000.01 + 1e-3, 0.01, fmi2True), fmi2Error, "1e-6 relative is another time");
+    cr_expect(strstr(last_log, "currentCommunicationPoint"), "%s", last_log);
+    FN(fmi2FreeInstance)(c);
+}
+
+/* Value references are 0 .. n - 1 for the n variables the model
+ * description lists; one past them is refused, naming that range. */
+Test(fmi_states, an_unknown_value_reference_is_refused_naming_the_range)
+{
+    cr_assert_gt(n_variables, 10u, "setup: %u variables", n_variables);
+    char want[96];
+    snprintf(want, sizeof want, "unknown value reference %u (this FMU has 0..%u)", n_variables,
+             n_variables - 1);
+    fmi2Component c = in_state(ST_STEP_COMPLETE);
+    fmi2ValueReference vr = n_variables;
+    fmi2Real x;
+    last_log[0] = 0;
+    cr_expect_eq(FN(fmi2GetReal)(c, &vr, 1, &x), fmi2Error);
+    cr_expect(strstr(last_log, want), "want \"%s\", logged \"%s\"", want, last_log);
+    FN(fmi2FreeInstance)(c);
+    c = in_state(ST_STEP_COMPLETE);
+    vr = n_variables - 1;
+    fmi2Integer k;
+    last_log[0] = 0;
+    fmi2Status st = FN(fmi2GetInteger)(c, &vr, 1, &k);
+    fmi2Real r;
+    if (st != fmi2OK) /* the last variable is a Real */
+        cr_expect_eq(FN(fmi2GetReal)(c, &vr, 1, &r), fmi2OK, "%s", last_log);
+    cr_expect(!strstr(last_log, "unknown value reference"), "%s", last_log);
+    FN(fmi2FreeInstance)(c);
 }

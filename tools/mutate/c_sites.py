@@ -183,7 +183,8 @@ def sites(path: str, text: str) -> list:
                 add(fn, "ror", i, t.text, _ROR[t.text], [(t.start, t.end, _ROR[t.text])])
             elif t.kind == "op" and t.text in _AOR:
                 pointer_decl = t.text == "*" and prev.kind == "id" and (
-                    prev.text in _TYPE_WORDS or toks[i - 2].text in (";", "{", "}", "const", "static"))
+                    prev.text in _TYPE_WORDS or toks[i - 2].text in (";", "{", "}", "const", "static")
+                    or toks[i + 1].text in (")", "*"))    # a declaration, a cast (T *) or T **
                 if len(t.text) == 2 or _is_operand_end(prev) and prev.text not in _TYPE_WORDS and not pointer_decl:
                     add(fn, "aor", i, t.text, _AOR[t.text], [(t.start, t.end, _AOR[t.text])])
             elif t.kind == "num":

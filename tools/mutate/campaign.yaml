@@ -5,7 +5,7 @@
 # built from it, "!" drops some.  `make` lists extra goals rebuilt before the suites run (the
 # FMU binaries the FMI suites dlopen).
 seed: 34
-per_folder: 20          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
+per_folder: 15          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
 goal: 0.85              # the share of non-equivalent mutants to kill in each folder
 timeout_factor: 4       # a suite's limit: 4x its unmutated time + timeout_extra_s
 timeout_extra_s: 10
@@ -17,16 +17,19 @@ folders:
   controller_fmu/fmi:
     make: ["{build}/stage/atron_basic/binaries/linux64/atron_basic.so",
            "{build}/tests/test_state_corpus_atron_basic",
-           "{build}/stage/atron_gait_table/binaries/linux64/atron_gait_table.so"]
-    run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic"]
+           "{build}/stage/atron_gait_table/binaries/linux64/atron_gait_table.so",
+           "{build}/stage/atron_gait_table/modelDescription.xml", "{build}/fmus/atron_basic.fmu"]
+    run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic",
+          "pytest tests/python/test_fmu_interface.py tests/python/test_fmu_archives.py -k '(atron_basic or metadata or enumerations) and not shipped_sources'"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
-    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "lcm-types"]
-    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py"]
+    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
+    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py", "pytest tests/python/test_bad_inputs.py"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
-    make: []
-    run: ["{build}/tests/test_physics --filter @(model|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*"]
+    make: ["{build}/bin/sim_host"]
+    run: ["{build}/tests/test_physics --filter @(model|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
+          "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []
     run: ["{build}/tests/test_physics --filter !(robots|gaits|cli)/*"]

@@ -4,3 +4,9 @@
 # an entry survives edits elsewhere and covers identical lines of its function.
 - key: "controller_fmu/learner/gl_cpg.c::gl_cpg_clip::ror::o.amplitude = o.amplitude < 0 ? 0 : (o.amplitude > room ? room : o.amplitude);::> -> >="
   reason: at amplitude == room both branches give room
+- key: "controller_fmu/learner/gl_iteration.c::highest_sync::const::int32_t best = -1;::1 -> 0"
+  reason: the result is only used as sync > iteration with iteration >= 0 (gl_iteration_state_check), so "no SYNC" as -1 or 0 starts nothing, and a SYNC(0) never starts one either
+- key: "controller_fmu/fmi/fmi2_functions.c::in_range::const::char name[96], range[96], value[32];::32 -> 33"
+  reason: a buffer one byte larger; the value it holds (%g, at most 13 characters) fits either
+- key: "controller_fmu/fmi/fmu_variables.c::fmu_var_name::ror::if (g->dim[0] && n > 0 && (size_t)n < len)::> -> >="
+  reason: every variable has a non-empty name, so snprintf's count n is never 0 and n > 0 and n >= 0 agree
