@@ -24,7 +24,7 @@ folders:
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
-    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py", "pytest tests/python/test_bad_inputs.py"]
+    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py", "pytest tests/python/test_bad_inputs.py"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]

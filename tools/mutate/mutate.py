@@ -1,9 +1,10 @@
-"""`make mutate`: the C campaign (mutate_c.py), then the Python one
-(mutate_py.py), then one table of both, per folder.  Exit status 1 when a
+"""`make mutate`: the C campaign (mutate_c.py) and the Python one
+(mutate_py.py) at once, then one table of both, per folder.  Exit status 1 when a
 folder's score is under campaign.yaml's goal.  Options after `--` go to the
 C driver (e.g. `-- --folder sim_host/cosim`); --all runs every site of both."""
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
@@ -27,11 +28,20 @@ def main():
     work = ROOT / a.build / "mutate"
     extra = ["--all"] if a.all else []
     rc = 0
+    py = None
+    work.mkdir(parents=True, exist_ok=True)
+    if a.only != "c":   # at once with the C campaign (trees of their own); its output in py.log
+        py_log = open(work / "py.log", "w")
+        py = subprocess.Popen([sys.executable, str(HERE / "mutate_py.py"), "--build", a.build, *extra],
+                              stdout=py_log, stderr=subprocess.STDOUT)
     if a.only != "python":
         rc |= subprocess.run([sys.executable, str(HERE / "mutate_c.py"), "--build", a.build, *extra,
                               *a.c_args]).returncode
-    if a.only != "c":
-        rc |= subprocess.run([sys.executable, str(HERE / "mutate_py.py"), "--build", a.build, *extra]).returncode
+    if py:
+        rc |= py.wait()
+        py_log.close()
+        print(f"\n-- the Python campaign ({os.path.relpath(work / 'py.log', ROOT)}):")
+        print((work / "py.log").read_text(), end="")
     rows = []
     for name, ran in (("c-report.json", a.only != "python"), ("py-report.json", a.only != "c")):
         if ran and (work / name).is_file():
