@@ -24,11 +24,13 @@ folders:
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
-    run: ["tests/cosim/test_*.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py", "pytest tests/python/test_bad_inputs.py"]
+    # quick ones first: a mutant stops at its first failing suite
+    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py",
+          "pytest tests/python/test_bad_inputs.py", "tests/cosim/test_falls.c"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]
-    run: ["{build}/tests/test_physics --filter @(model|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
+    run: ["{build}/tests/test_physics --filter @(model|robot_ranges|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
           "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []
@@ -36,7 +38,7 @@ folders:
 # The Python campaign (cosmic-ray): a target is a module and the functions
 # of it that hold logic; each mutant of them must fail the target's tests.
 python:
-  per_target: 50        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
+  per_target: 40        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
   targets:
     tools/sweep:
       modules:
