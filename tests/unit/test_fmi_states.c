@@ -64,12 +64,15 @@ static any_fn sym(const char *name)
     return f;
 }
 
-/* The value reference of a variable, from the FMU's modelDescription.xml. */
-static fmi2ValueReference vr_of(const char *xml, const char *name)
+/* The value reference of a variable, from the FMU's modelDescription.xml
+ * (the first of the names given that it has). */
+static fmi2ValueReference vr_of(const char *xml, const char *name, const char *or_name)
 {
     char pat[96];
     snprintf(pat, sizeof pat, "<ScalarVariable name=\"%s\" valueReference=\"", name);
     const char *p = strstr(xml, pat);
+    if (!p && or_name)
+        return vr_of(xml, or_name, NULL);
     cr_assert(p, "modelDescription.xml has no variable %s", name);
     return (fmi2ValueReference)strtoul(p + strlen(pat), NULL, 10);
 }
@@ -122,10 +125,11 @@ static void setup(void)
     cr_assert(g);
     g += 6;
     memcpy(guid, g, (size_t)(strchr(g, '"') - g));
-    vr_reward = vr_of(xml, "reward");
-    vr_reward_iteration = vr_of(xml, "reward_iteration");
-    vr_alpha = vr_of(xml, "alpha");
-    vr_iteration = vr_of(xml, "iteration");
+    vr_reward = vr_of(xml, "reward", NULL);
+    /* the reward's number: reward_count (0 = none yet), before it reward_iteration */
+    vr_reward_iteration = vr_of(xml, "reward_count", "reward_iteration");
+    vr_alpha = vr_of(xml, "alpha", NULL);
+    vr_iteration = vr_of(xml, "iteration", NULL);
     n_variables = 0;
     for (const char *p = xml; (p = strstr(p, "<ScalarVariable ")); p++)
         n_variables++;
