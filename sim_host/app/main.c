@@ -27,6 +27,34 @@ typedef struct {
     int settled;
 } ap_args;
 
+/* The mass the physics simulates under profile p: M-TRAN parts carry
+ * USSR's masses where the profile says so (physics/ph_group.c). */
+static double ap_mass_under(const rb_model *m, const ph_profile *p)
+{
+    double total = 0;
+    for (int i = 0; i < m->n_mod; i++) {
+        const mt_type *t = mt_get(m->mod[i].type);
+        int ussr = m->mod[i].type == MT_MTRAN && p->mtran_masses;
+        for (int k = 0; k < t->n_part; k++)
+            total += ussr ? t->part[k].ussr_mass : t->part[k].mass;
+    }
+    return total;
+}
+
+/* What --check says of a robot that loads: its size, the profile its runs
+ * use unless an experiment names another (the default of its first
+ * module's type), and the mass simulated under it. */
+static void ap_check_ok(const char *file, const rb_model *m)
+{
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    double sim = ap_mass_under(m, p), own = rb_model_mass(m);
+    printf("ok: %s: robot '%s', %d modules, %d connections; default profile %s: %.3f kg simulated "
+           "(%.3f kg a module)", file, m->name, m->n_mod, m->n_link, p->name, sim, sim / m->n_mod);
+    if (sim != own)
+        printf(", USSR's masses; %.3f kg with the modules' own (other profiles)", own);
+    printf("\n");
+}
+
 static int ap_check(int argc, char **argv)
 {
     int rc = ap_cli_files(argc, argv, "check", "robot file", EXAMPLE_ROBOT);
@@ -41,8 +69,7 @@ static int ap_check(int argc, char **argv)
             bad = 1;
             continue;
         }
-        printf("ok: %s: robot '%s', %d modules, %d connections, %.3f kg\n",
-               argv[i], m->name, m->n_mod, m->n_link, rb_model_mass(m));
+        ap_check_ok(argv[i], m);
         rb_model_free(m);
     }
     return bad;

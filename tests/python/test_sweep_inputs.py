@@ -95,3 +95,80 @@ def test_the_papers_sweeps_pass():
     for name in ("fig3", "fig3-rebuild", "fig4", "fig5", "fig6", "cpg", "links", "bench"):
         for quick in (False, True):
             assert spec.load(name, quick).conditions
+
+
+# ---- item 11: profiles the user can see ----------------------------------
+
+def test_a_sweep_comparing_two_profiles_says_so(tmp_path):
+    """A condition whose experiment names `profile: ussr` beside one on the
+    as-ran default: the sweep notes it, naming each condition's profile."""
+    exp = tmp_path / "plain-ussr.yaml"
+    text = (ROOT / "tools/experiments/crawler-learning.yaml").read_text()
+    exp.write_text(text.replace("profile: ussr-asran", "profile: ussr").replace(
+        "robot: ../../robots/", f"robot: {ROOT}/robots/").replace("fmu: ../../build/", f"fmu: {ROOT}/build/"))
+    f = tmp_path / "mixed.yaml"
+    f.write_text(sweep_text([cond(label="asran", experiment="tools/experiments/crawler-learning.yaml"),
+                             cond(label="plain", experiment=str(exp))], quick="quick: {iterations: 1}"))
+    p = subprocess.run([sys.executable, "-m", "sweep", "run", str(f), "--quick", "--workers", "1"], cwd=ROOT,
+                       env={**os.environ, "RESULTS": str(tmp_path / "results")}, capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert (f"sweep: note: {f}: on {CRAWLER} the conditions run under different physics profiles (asran: "
+            "ussr-asran, plain: ussr), so their differences are partly the physics'") in p.stderr, p.stderr
+    from sweep import spec
+    assert all(spec.mixed_profiles(spec.load(n, False)) == [] for n in ("fig3", "fig5", "fig6", "cpg", "links"))
+
+
+@pytest.mark.parametrize("robot,profile,kg,each", [
+    # USSR's M-TRAN module: blocks of 0.2 and 0.05 kg and a link left at
+    # ODE's default 1 kg (docs: ussr-models.md section 7); ATRON 2 x 0.4 kg
+    ("robots/mtran-walker.yaml", "ussr-mtran-asran", "10.000", "1.250"),
+    ("robots/atron-crawler.yaml", "ussr-asran", "6.400", "0.800"),
+])
+def test_check_prints_the_profile_and_the_mass_it_simulates(robot, profile, kg, each):
+    p = subprocess.run([str(ROOT / "build/bin/sim_host"), "--check", robot], cwd=ROOT, capture_output=True,
+                       text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert f"default profile {profile}: {kg} kg simulated ({each} kg a module)" in p.stdout, p.stdout
+
+
+# ---- item 7: logs that do not depend on where files are -------------------
+
+def test_logs_name_the_sequence_and_a_sweeps_experiment_without_the_machines_paths(tmp_path):
+    """The experiment given by its absolute path: the sequence is logged as
+    the checkout names it; a sweep's trial with its results outside the
+    checkout logs its experiment from the results folder."""
+    sys.path.insert(0, str(ROOT / "build" / "lcm_gen" / "python"))
+    import lcm_log
+    exp = ROOT / "tools/experiments" / f"test-seq-{os.getpid()}.yaml"
+    text = (ROOT / "tools/experiments/fig3-learning.yaml").read_text()
+    exp.write_text(text.replace("iterations: 1000", "iterations: 2").replace(
+        "iteration: 250, sequence", "iteration: 1, sequence").replace(
+        "  - {iteration: 500, fault: y1, angle_deg: 90}\n", "").replace("  - {iteration: 750, reactivate: y1}\n", ""))
+    try:
+        p = subprocess.run([str(ROOT / "build/bin/sim_host"), "--experiment", str(exp), "--out",
+                            str(tmp_path / "run"), "--quiet"], cwd=tmp_path, capture_output=True, text=True,
+                           timeout=300)
+    finally:
+        exp.unlink()
+    assert p.returncode == 0, p.stderr
+    details = [m.detail for _, _, m in lcm_log.events(tmp_path / "run" / "run.lcmlog", {"EVENT"})]
+    assert "robots/sequences/crawler-to-quadruped.yaml" in details, details
+    assert str(ROOT).encode() not in (tmp_path / "run" / "run.lcmlog").read_bytes()
+    f = tmp_path / "one.yaml"
+    f.write_text(sweep_text([cond(experiment="tools/experiments/crawler-learning.yaml")],
+                            quick="quick: {iterations: 1}"))
+    results = tmp_path / "elsewhere" / "results"
+    p = subprocess.run([sys.executable, "-m", "sweep", "run", str(f), "--quick", "--workers", "1"], cwd=ROOT,
+                       env={**os.environ, "RESULTS": str(results)}, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    trial = results / "hostile-quick" / "trials" / "learning" / "atron-crawler" / "00"
+    summary = (trial / "summary.json").read_text()
+    assert '"experiment": "hostile-quick/experiments/learning.yaml"' in summary, summary
+    for name in ("run.lcmlog", "summary.json"):
+        data = (trial / name).read_bytes()
+        # nothing climbs out of the results folder: the robot and FMU go
+        # through its link to the checkout
+        assert str(tmp_path).encode() not in data and str(ROOT).encode() not in data, name
+        assert b"../../../" not in data, name
+    assert b"robot: ../../.checkout/robots/atron-crawler.yaml" in (trial / "run.lcmlog").read_bytes()

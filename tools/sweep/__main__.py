@@ -103,6 +103,8 @@ def _stop_on(signum, _frame):
 def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
+    for line in (x for s in sweeps for x in sp.mixed_profiles(s)):
+        print(f"sweep: note: {line}", file=sys.stderr)
     for sig in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _stop_on)
     try:
