@@ -27,6 +27,7 @@ help:
 	@echo "make fmus      build, zip and list the controller FMUs in $(BUILD)/fmus"
 	@echo "make ssp ROBOT=robots/X.yaml  the robot's controller network as an SSP package in $(BUILD)/ssp"
 	@echo "make run       main job: a learning trial of the ATRON crawler, log in runs/crawler"
+	@echo "make python-fmu  the learner written in Python as an FMU (pythonfmu); run-python: the main job with it"
 	@echo "make test      all tests (C unit tests with Criterion, Python tests with pytest)"
 	@echo "make test-asan the C tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 	@echo "make test-leaks 1000 life cycles of every FMU under LeakSanitizer"
@@ -69,7 +70,7 @@ test: deps
 test-c: $(C_TESTS)
 	@set -e; for t in $(C_TESTS); do echo "== $$t"; $$t --jobs 1; done
 
-test-py: fmus $(TEST_FMUS) sim_host lcm-types lcm-java | $(PY)
+test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host lcm-types lcm-java | $(PY)
 	$(PY) -m pytest -q tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and

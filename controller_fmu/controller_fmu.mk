@@ -20,7 +20,7 @@ FMU_PREFIX_MAP = -ffile-prefix-map=$(CURDIR)=. -ffile-prefix-map=$(FMI_HEADERS)=
 
 # The FMUs' version attribute: raise it when their behaviour changes (the
 # GUID already changes with the interface).
-FMU_VERSION := 1.1
+FMU_VERSION := 1.2
 
 FMU_IDS := atron_basic atron_gait_table mtran_gait_table atron_cpg_limited atron_cpg_continuous mtran_cpg
 FMUS    := $(FMU_IDS:%=$(BUILD)/fmus/%.fmu)
@@ -39,6 +39,18 @@ TEST_FMU_IDS := fault_injector
 TEST_FMUS    := $(TEST_FMU_IDS:%=$(BUILD)/test-fmus/%.fmu)
 MODEL_SRC_fault_injector   := tests/fmus/fault_injector/fault_injector.c
 MODEL_CFG_fault_injector   :=
+
+# A learner written in Python (controller_fmu/python), built by pythonfmu:
+# atron_basic's variables and algorithm; `make run-python` runs the main
+# job's trial with it (log in runs/crawler-python).
+PY_FMU := $(BUILD)/python-fmus/atron_basic_py.fmu
+.PHONY: python-fmu run-python
+python-fmu: $(PY_FMU)
+$(PY_FMU): $(wildcard $(CF)/python/*.py) LICENSE requirements.txt | $(PY)
+	$(PY) $(CF)/python/build_fmu.py --out $@
+PY_RUN_OUT ?= runs/crawler-python
+run-python: $(PY_FMU) sim_host
+	$(SH_BIN) --experiment tools/experiments/crawler-learning.yaml --fmu $(PY_FMU) --out $(PY_RUN_OUT) --overwrite
 
 .PHONY: fmus embedded-size
 fmus: $(FMUS)
@@ -77,10 +89,14 @@ $$($(1)_STAGE)/documentation/index.html: $(BUILD)/tools/fmu_xml_$(1)
 	@mkdir -p $$(@D)
 	$(Q)$$< --html > $$@.tmp && mv $$@.tmp $$@
 
+# The project's licence travels with every FMU (modelDescription names it).
+$$($(1)_STAGE)/documentation/LICENSE.txt: LICENSE
+	@mkdir -p $$(@D) && cp $$< $$@
+
 # Zipped from a copy with fixed timestamps and no extra attributes, so the
 # same sources give the same .fmu bytes.
 $(2)/$(1).fmu: $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries/linux64/$(1).so \
-	  $$($(1)_STAGE)/documentation/index.html
+	  $$($(1)_STAGE)/documentation/index.html $$($(1)_STAGE)/documentation/LICENSE.txt
 	@echo "ZIP  $$@"
 	@mkdir -p $$(@D) && rm -rf $$@.tmp $(BUILD)/zip/$(1) && mkdir -p $(BUILD)/zip/$(1)
 	$(Q)cp -r $$($(1)_STAGE)/modelDescription.xml $$($(1)_STAGE)/binaries $$($(1)_STAGE)/sources \

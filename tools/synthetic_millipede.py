@@ -102,7 +102,7 @@ def run_trial(fmu: ControllerFmu, n_legs: int, seed: int, iterations: int,
             r = reward_of(played, side, rng)
             for leg in legs:
                 leg.set("reward", r)
-                leg.set("reward_iteration", k)
+                leg.set("reward_count", k + 1)
             learned = played if strategy == "random" else [greedy_action(leg) for leg in legs]
             rewards.append(r)
             fractions.append(contributing_fraction(learned, side))

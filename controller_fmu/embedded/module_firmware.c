@@ -40,7 +40,7 @@ gl_cpg gl_size_cpg;
 gl_climb gl_size_climb;
 
 volatile gl_real reward_register, angle_register;
-volatile int32_t reward_iteration_register, connector_register[GL_MAX_CONNECTORS];
+volatile int32_t reward_count_register, connector_register[GL_MAX_CONNECTORS];
 volatile gl_real command_register;
 
 static void basic_module(void)
@@ -55,8 +55,8 @@ static void basic_module(void)
         gl_real now = (gl_real)tick * (gl_real)0.01;
         for (int c = 0; c < GL_MAX_CONNECTORS; c++)
             msgs[c] = connector_register[c];
-        gl_boundary b = gl_iteration_tick(&gl_size_iteration, &icfg, now, reward_iteration_register,
-                                          msgs, GL_MAX_CONNECTORS);
+        gl_boundary b = gl_iteration_tick(&gl_size_iteration, &icfg, now, now + (gl_real)0.01,
+                                          reward_count_register, msgs, GL_MAX_CONNECTORS);
         if (b == GL_BOUNDARY_REWARD)
             gl_learner_reward(&gl_size_learner, &cfg, reward_register);
         if (b != GL_BOUNDARY_NONE)
@@ -104,8 +104,8 @@ static void cpg_module(void)
         gl_real now = (gl_real)tick * (gl_real)0.01;
         for (int c = 0; c < GL_MAX_CONNECTORS; c++)
             msgs[c] = connector_register[c];
-        if (gl_iteration_tick(&gl_size_iteration, &icfg, now, reward_iteration_register, msgs, 6) ==
-            GL_BOUNDARY_REWARD)
+        if (gl_iteration_tick(&gl_size_iteration, &icfg, now, now + (gl_real)0.01,
+                              reward_count_register, msgs, 6) == GL_BOUNDARY_REWARD)
             gl_climb_reward(&gl_size_climb, &ccfg, reward_register);
         gl_cpg_receive(&gl_size_cpg, &cfg, now, msgs);
         gl_cpg_advance(&gl_size_cpg, &cfg, now, (gl_real)0.01);

@@ -28,7 +28,10 @@
 #define FMU_VERSION "0"
 #endif
 #define FMU_AUTHOR "gait-learning project (controller_fmu)"
-#define FMU_LICENSE "no licence granted yet: all rights reserved by the authors"
+/* The project's licence (LICENSE at the top, shipped in the archive as
+ * documentation/LICENSE.txt). */
+#define FMU_COPYRIGHT "Copyright (c) 2026, the gait-learning project contributors"
+#define FMU_LICENSE "BSD 2-Clause License (SPDX: BSD-2-Clause); full text in documentation/LICENSE.txt"
 /* The vendor annotation that says what the FMU drives (sim_host checks it). */
 #define TOOL_NAME "gait-learning"
 
@@ -196,8 +199,8 @@ static int model_description(int argc, char **argv, const fmu_deps *deps)
     printf("<fmiModelDescription fmiVersion=\"2.0\" modelName=\"%s\" guid=\"%s\"\n"
            "  description=\"", M->name, guid);
     print_escaped(M->description);
-    printf("\"\n  author=\"%s\" version=\"%s\"\n  license=\"%s\"\n", FMU_AUTHOR, FMU_VERSION,
-           FMU_LICENSE);
+    printf("\"\n  author=\"%s\" version=\"%s\"\n  copyright=\"%s\"\n  license=\"%s\"\n", FMU_AUTHOR,
+           FMU_VERSION, FMU_COPYRIGHT, FMU_LICENSE);
     printf("  generationTool=\"gait-learning controller_fmu/fmi/fmu_xml.c\"\n"
            "  variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">\n");
     printf("  <CoSimulation modelIdentifier=\"%s\" canHandleVariableCommunicationStepSize=\"true\"\n"
@@ -298,8 +301,9 @@ static int documentation(void)
     printf(".</p>\n<p>FMI 2.0 Co-Simulation, version %s, GUID <code>%s</code>. "
            "Drives module types <code>%s</code>, %d joint(s) each. "
            "Generated from the FMU's variable table by <code>controller_fmu/fmi/fmu_xml.c</code>, "
-           "like its modelDescription.xml.</p>\n",
-           FMU_VERSION, guid, M->module_types, M->actuators);
+           "like its modelDescription.xml.</p>\n<p>%s. Licence: "
+           "<a href=\"LICENSE.txt\">%s</a>.</p>\n",
+           FMU_VERSION, guid, M->module_types, M->actuators, FMU_COPYRIGHT, FMU_LICENSE);
     printf("<h2>Use</h2>\n<ul>\n"
            "<li>Names are structured and 1-based (<code>msg_in[3]</code>, <code>entry[2,1]</code>); "
            "values that are indices (an <code>entry</code>'s chosen set-point, an action) are "
@@ -313,8 +317,11 @@ static int documentation(void)
            "<code>msg_out[c]</code> to the neighbour's <code>msg_in[c']</code> at that "
            "connector.</li>\n"
            "<li>The reward of iteration k goes in as <code>reward</code> with "
-           "<code>reward_iteration = k</code>; it ends iteration k.</li>\n"
-           "<li>A step may be any length: every iteration boundary inside it is taken; a "
+           "<code>reward_count = k + 1</code> (the rewards broadcast so far); it ends iteration "
+           "k. A count of 0, what a master sends on an input it has no value for, is no reward: "
+           "it ends nothing.</li>\n"
+           "<li>A step may be any length: every iteration boundary inside it is taken, and the "
+           "outputs after it are those for its end, as after fine steps; a "
            "gait-table FMU refuses (fmi2Discard, with a message) a step longer than one table row, "
            "period / rows.</li>\n"
            "<li>A value outside a variable's range is refused with fmi2Error and a logged "

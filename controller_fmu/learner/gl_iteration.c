@@ -2,7 +2,7 @@
 
 void gl_iteration_init(gl_iteration *it, gl_real start_time)
 {
-    *it = (gl_iteration){.iteration = 0, .last_reward = -1, .start = start_time};
+    *it = (gl_iteration){.iteration = 0, .rewards = 0, .start = start_time};
 }
 
 bool gl_iteration_config_equal(const gl_iteration_config *a, const gl_iteration_config *b)
@@ -14,8 +14,8 @@ int gl_iteration_state_check(const gl_iteration *it, const char **what)
 {
     if (it->iteration < 0)
         *what = "clock: negative iteration";
-    else if (it->last_reward < -1)
-        *what = "clock: reward number below -1";
+    else if (it->rewards < 0)
+        *what = "clock: negative reward count";
     else if (!gl_finite(it->start))
         *what = "clock: iteration start is not a finite time";
     else if (it->announce > 1)
@@ -41,37 +41,46 @@ static int32_t highest_sync(const int32_t *msg_in, unsigned n)
     return best;
 }
 
-gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
-                              gl_real now, int32_t reward_iteration,
-                              const int32_t *msg_in, unsigned n_connectors)
+/* Each lost boundary is placed where it should have been (start += T),
+ * so several can pass within one long step: boundary j (from 0) has passed
+ * by `end` when end - (start + j T) >= T (1 + timeout).  Counted, not
+ * looped, so the work per step is bounded whatever the times. */
+static bool timeouts(gl_iteration *it, const gl_iteration_config *cfg, gl_real end)
 {
-    it->announce = 0;
-    if (reward_iteration > it->last_reward) {
-        it->last_reward = reward_iteration;
-        if (reward_iteration >= it->iteration) {
-            begin(it, reward_iteration + 1, now);
-            return GL_BOUNDARY_REWARD;
-        }
-    }
-    int32_t sync = highest_sync(msg_in, n_connectors);
-    if (sync > it->iteration) {
-        begin(it, sync, now);
-        return GL_BOUNDARY_NO_REWARD;
-    }
-    /* Each lost boundary is placed where it should have been (start += T),
-     * so several can pass within one long step: boundary j (from 0) has
-     * passed when now - (start + j T) >= T (1 + timeout).  Counted, not
-     * looped, so the work per step is bounded whatever the times. */
-    gl_real late = now - it->start - cfg->period * (1 + cfg->timeout);
+    gl_real late = end - it->start - cfg->period * (1 + cfg->timeout);
     if (!(late >= 0))
-        return GL_BOUNDARY_NONE;
+        return false;
     gl_real beyond = late / cfg->period;
     int32_t room = INT32_MAX - it->iteration;
     int32_t n = beyond >= (gl_real)room - 1 ? room : (int32_t)beyond + 1;
     if (n <= 0)
-        return GL_BOUNDARY_NONE;
+        return false;
     begin(it, it->iteration + n, it->start + (gl_real)n * cfg->period);
-    return GL_BOUNDARY_NO_REWARD;
+    return true;
+}
+
+gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
+                              gl_real now, gl_real end, int32_t reward_count,
+                              const int32_t *msg_in, unsigned n_connectors)
+{
+    it->announce = 0;
+    gl_boundary b = GL_BOUNDARY_NONE;
+    int32_t sync = highest_sync(msg_in, n_connectors);
+    if (reward_count > it->rewards) {
+        it->rewards = reward_count;
+        /* count k + 1 ends iteration k: one the module is in, or beyond */
+        if (reward_count > it->iteration) {
+            begin(it, reward_count, now);
+            b = GL_BOUNDARY_REWARD;
+        }
+    }
+    if (b == GL_BOUNDARY_NONE && sync > it->iteration) {
+        begin(it, sync, now);
+        b = GL_BOUNDARY_NO_REWARD;
+    }
+    if (timeouts(it, cfg, end) && b == GL_BOUNDARY_NONE)
+        b = GL_BOUNDARY_NO_REWARD;
+    return b;
 }
 
 gl_real gl_iteration_phase(const gl_iteration *it, const gl_iteration_config *cfg,

@@ -10,6 +10,11 @@
  * next iteration on its own after T * (1 + timeout), placing it where the
  * boundary should have been so that its phase stays aligned.
  *
+ * Rewards are counted from 1: the reward of iteration k is broadcast with
+ * the count k + 1, and a count of 0 means "no reward yet", so an input a
+ * master leaves at 0 (as an unconnected one is) never ends an iteration,
+ * as a message word 0 is never a message.
+ *
  * A boundary without a reward is reported as GL_BOUNDARY_NO_REWARD: the
  * learners must not update.  A reward for an iteration the module has
  * already left (it arrived late) is ignored. */
@@ -40,7 +45,7 @@ typedef struct {
 
 typedef struct {
     int32_t iteration;       /* current iteration number, from 0 */
-    int32_t last_reward;     /* highest reward number seen, -1 for none */
+    int32_t rewards;         /* highest reward count seen, 0 for none */
     gl_real start;           /* s, when the current iteration began */
     uint8_t announce;        /* 1 if SYNC(iteration) must go out this step */
 } gl_iteration;
@@ -51,12 +56,16 @@ bool gl_iteration_config_equal(const gl_iteration_config *a, const gl_iteration_
 int gl_iteration_state_check(const gl_iteration *it, const char **what);
 
 void gl_iteration_init(gl_iteration *it, gl_real start_time);
-/* Inspect inputs at the start of a step at time `now`.  After a reward or
- * SYNC boundary, every timeout boundary that has passed by `now` is taken
- * too, so a step longer than an iteration advances the count by as many
- * iterations as it covers (a step of 4.3 T with no reward or SYNC: 4). */
+/* One communication step from `now` to `end`: the inputs (the reward
+ * count, the words on the connectors) are the values at `now`, and a reward
+ * or SYNC boundary is taken at `now`; then every timeout boundary that
+ * passes by `end` is taken too, so the state after the step is the one for
+ * `end` whatever the step's length: a step longer than an iteration
+ * advances the count by as many iterations as it covers (steps of 4.3 T
+ * with no reward or SYNC: 4, 8, 12 after the first three), as fine steps
+ * would.  Returns the first boundary taken. */
 gl_boundary gl_iteration_tick(gl_iteration *it, const gl_iteration_config *cfg,
-                              gl_real now, int32_t reward_iteration,
+                              gl_real now, gl_real end, int32_t reward_count,
                               const int32_t *msg_in, unsigned n_connectors);
 /* Elapsed fraction of the current iteration at `now`, clipped to [0, 1]. */
 gl_real gl_iteration_phase(const gl_iteration *it, const gl_iteration_config *cfg,

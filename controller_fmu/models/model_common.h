@@ -46,8 +46,15 @@
 #define MIN_PERIOD 0.01  /* s; one M-TRAN communication step */
 #define MIN_SPEED  1e-3  /* rad/s */
 
-/* A reward numbered k starts iteration k + 1, which must still be an int32. */
-#define MAX_REWARD_ITERATION (INT32_MAX - 1)
+/* The reward broadcast: `reward` with its count, which starts at 1 so that
+ * 0, the value of an input no one set, means "no reward yet" (as 0 on
+ * msg_in means "no message"); count k + 1 ends iteration k. */
+#define INPUT_REWARD(off) \
+    INPUT_REAL("reward", off, "m/s", "shared reward: the latest, of iteration reward_count - 1")
+#define INPUT_REWARD_COUNT(off)                                                          \
+    INPUT_INT("reward_count", off, 0, 0, INT32_MAX,                                      \
+              "rewards broadcast so far: the reward of iteration k comes with reward_count = " \
+              "k + 1; 0 = none yet")
 
 static const char *const strategy_items[] = {"paper", "ase", "random", "blind_search"};
 static const char *const strategy_item_descriptions[] = {

@@ -104,7 +104,7 @@ static int bind_signals(cs_controller *c, const fi_fmu *f, sh_err *err)
 {
     char name[32];
     if (vr_of(f, "reward", FI_REAL, "input", &c->vr_reward, err) ||
-        vr_of(f, "reward_iteration", FI_INTEGER, "input", &c->vr_reward_iteration, err) ||
+        vr_of(f, "reward_count", FI_INTEGER, "input", &c->vr_reward_count, err) ||
         vr_of(f, "iteration", FI_INTEGER, "output", &c->vr_iteration, err))
         return -1;
     for (int k = 0; k < CS_MAX_CONNECTORS; k++) {
@@ -292,10 +292,10 @@ fmi2Status cs_controller_inputs(cs_controller *c, const int32_t *reward_iteratio
 {
     fmi2Status s = fmi2OK;
     if (reward_iteration) {
-        fmi2Integer it = *reward_iteration;
+        fmi2Integer count = *reward_iteration + 1; /* the FMUs count rewards from 1 */
         s = worst(s, GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &c->vr_reward, 1, reward)));
         s = worst(s, GUARD(c, "fmi2SetInteger",
-                           c->api->SetInteger(c->c, &c->vr_reward_iteration, 1, &it)));
+                           c->api->SetInteger(c->c, &c->vr_reward_count, 1, &count)));
     }
     if (c->reads_angle)
         s = worst(s, GUARD(c, "fmi2SetReal", c->api->SetReal(c->c, &c->vr_angle, 1, &angle)));

@@ -28,7 +28,7 @@ typedef struct {
     fmi2Component c;
     bool reads_angle;
     int n_act, n_conn;
-    fmi2ValueReference vr_reward, vr_reward_iteration, vr_angle, vr_iteration;
+    fmi2ValueReference vr_reward, vr_reward_count, vr_angle, vr_iteration;
     fmi2ValueReference vr_msg_in[CS_MAX_CONNECTORS], vr_msg_out[CS_MAX_CONNECTORS];
     fmi2ValueReference vr_mode[CS_MAX_JOINTS], vr_command[CS_MAX_JOINTS];
     int n_choice, n_q;
@@ -54,7 +54,8 @@ int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
                        const cs_controller_setup *s, sh_err *err);
 void cs_controller_close(cs_controller *c);
 
-/* Inputs for the coming step; messages[c] = 0 where none arrived. */
+/* Inputs for the coming step; messages[c] = 0 where none arrived; the
+ * reward of iteration *reward_iteration goes in as reward_count = it + 1. */
 fmi2Status cs_controller_inputs(cs_controller *c, const int32_t *reward_iteration,
                                 const double *reward, double angle, const int32_t *messages);
 fmi2Status cs_controller_step(cs_controller *c, double t, double h);

@@ -1,4 +1,5 @@
 /* fi_fmu: checked FMU archive loading (libzip, expat, dlopen). */
+#define _XOPEN_SOURCE 700 /* nftw */
 #include "fmu/fi_elf.h"
 #include "fmu/fi_fmu.h"
 
@@ -6,10 +7,12 @@
 #include <stdbool.h>
 #include <dlfcn.h>
 #include <expat.h>
+#include <ftw.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zip.h>
 
@@ -22,6 +25,11 @@ struct fi_fmu {
     bool has_cs;
     char module_types[128]; /* what the FMU says it drives; "" if it says nothing */
     int actuators;          /* joints it commands per module; -1 if undeclared */
+    bool once_per_process;  /* canBeInstantiatedOnlyOncePerProcess */
+    bool needs_tool;        /* needsExecutionTool */
+    bool python;            /* made by PythonFMU: runs Python in this process */
+    char dir[512];          /* private folder holding resources/, "" if none */
+    char resources[560];    /* its file: URI, "" if the FMU has no resources/ */
     fi_var *vars;
     size_t n_vars, cap_vars;
     void *so;
@@ -262,9 +270,15 @@ static void on_start(void *ud, const XML_Char *el, const XML_Char **a)
     if (strcmp(el, "fmiModelDescription") == 0) {
         copy_attr(x, f->fmi_version, sizeof f->fmi_version, a, "fmiVersion", el);
         copy_attr(x, f->guid, sizeof f->guid, a, "guid", el);
+        const char *tool = attr(a, "generationTool");
+        f->python = tool && strncmp(tool, "PythonFMU", 9) == 0;
     } else if (strcmp(el, "CoSimulation") == 0) {
         copy_attr(x, f->identifier, sizeof f->identifier, a, "modelIdentifier", el);
         f->has_cs = true;
+        const char *once = attr(a, "canBeInstantiatedOnlyOncePerProcess");
+        const char *tool = attr(a, "needsExecutionTool");
+        f->once_per_process = once && strcmp(once, "true") == 0;
+        f->needs_tool = tool && strcmp(tool, "true") == 0;
     } else if (strcmp(el, "DefaultExperiment") == 0) {
         const char *s = attr(a, "stepSize");
         f->default_step = s ? strtod(s, NULL) : 0;
@@ -344,6 +358,18 @@ static int parse_description(fi_fmu *f, const char *xml, size_t len, sh_err *err
         return sh_err_set(err, f->path, 0, "modelIdentifier \"%s\" is not a C identifier (fix: "
                           "rebuild the FMU)",
                           f->identifier);
+    /* What this host cannot run (controller_fmu/README.md, "What sim_host
+     * needs of an FMU"): it makes one instance per module in one process. */
+    if (f->once_per_process)
+        return sh_err_set(err, f->path, 0, "canBeInstantiatedOnlyOncePerProcess is true, but "
+                          "sim_host runs one instance per module, all in one process (fix: export "
+                          "the FMU with canBeInstantiatedOnlyOncePerProcess=\"false\", its "
+                          "instances sharing no global state)");
+    if (f->needs_tool && !f->python)
+        return sh_err_set(err, f->path, 0, "needsExecutionTool is true: the FMU only talks to a "
+                          "tool that sim_host does not run (fix: export the model with its code "
+                          "inside the FMU; of such FMUs sim_host runs those of PythonFMU, "
+                          "providing libpython)");
     return 0;
 }
 
@@ -409,10 +435,90 @@ static uint8_t *read_binary(zip_t *z, const fi_fmu *f, char *entry, size_t n, si
     return bytes;
 }
 
-/* Writes the binary to a private folder, loads it, and removes the file at
- * once: the mapping stays valid and nothing is left behind. */
-static int load_binary(fi_fmu *f, const uint8_t *bytes, size_t len, const char *entry, sh_err *err)
+/* A PythonFMU binary calls the Python C API without linking libpython: the
+ * host must have it loaded, globally.  $SIM_HOST_LIBPYTHON names it (a path
+ * or a soname); otherwise the dynamic linker looks for the usual sonames.
+ * It stays loaded: an embedded interpreter cannot be unloaded. */
+static int load_libpython(const fi_fmu *f, sh_err *err)
 {
+    static const char *const names[] = {"libpython3.so", "libpython3.13.so.1.0",
+                                        "libpython3.12.so.1.0", "libpython3.11.so.1.0",
+                                        "libpython3.10.so.1.0", "libpython3.9.so.1.0"};
+    const char *env = getenv("SIM_HOST_LIBPYTHON");
+    if (env && *env) {
+        if (dlopen(env, RTLD_NOW | RTLD_GLOBAL))
+            return 0;
+        return sh_err_set(err, f->path, 0, "the FMU was made by PythonFMU and runs Python in "
+                          "sim_host, but SIM_HOST_LIBPYTHON=%s cannot be loaded: %s (fix: name a "
+                          "shared libpython3, e.g. libpython3.11.so.1.0)", env, dlerror());
+    }
+    for (size_t i = 0; i < sizeof names / sizeof *names; i++)
+        if (dlopen(names[i], RTLD_NOW | RTLD_GLOBAL))
+            return 0;
+    return sh_err_set(err, f->path, 0, "the FMU was made by PythonFMU and runs Python in sim_host, "
+                      "which needs a shared libpython3 and none was found (fix: install Debian's "
+                      "libpython3.11, or set SIM_HOST_LIBPYTHON to the path of a "
+                      "libpython3.x.so.1.0)");
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    return remove(path);
+}
+
+/* Unpacks every entry under resources/ (checked by check_entries) into
+ * dir/resources, for an FMU that reads its resources at fmi2Instantiate
+ * (a PythonFMU one finds its Python code there). */
+static int unpack_resources(zip_t *z, fi_fmu *f, const char *dir, sh_err *err)
+{
+    zip_int64_t n = zip_get_num_entries(z, 0);
+    for (zip_int64_t i = 0; i < n; i++) {
+        const char *name = zip_get_name(z, (zip_uint64_t)i, 0);
+        if (strncmp(name, "resources/", 10) != 0)
+            continue;
+        char out[1200];
+        snprintf(out, sizeof out, "%s/%s", dir, name);
+        for (char *p = out + strlen(dir) + 1; (p = strchr(p, '/')); p++) {
+            *p = 0;
+            mkdir(out, 0700); /* exists already, or fails at fopen below */
+            *p = '/';
+        }
+        if (name[strlen(name) - 1] == '/')
+            continue;
+        size_t len = 0;
+        char *bytes = read_entry(z, f->path, name, FI_MAX_UNPACKED, &len, err);
+        if (!bytes)
+            return -1;
+        FILE *o = fopen(out, "wb");
+        bool ok = o && fwrite(bytes, 1, len, o) == len;
+        ok = (o && fclose(o) == 0) && ok;
+        free(bytes);
+        if (!ok)
+            return sh_err_set(err, f->path, 0, "cannot unpack %s into %s", name, dir);
+    }
+    snprintf(f->dir, sizeof f->dir, "%s", dir);
+    snprintf(f->resources, sizeof f->resources, "file://%s/resources", dir);
+    return 0;
+}
+
+static bool has_resources(zip_t *z)
+{
+    zip_int64_t n = zip_get_num_entries(z, 0);
+    for (zip_int64_t i = 0; i < n; i++)
+        if (strncmp(zip_get_name(z, (zip_uint64_t)i, 0), "resources/", 10) == 0)
+            return true;
+    return false;
+}
+
+/* Writes the binary to a private folder, loads it, and removes the file at
+ * once: the mapping stays valid.  The folder stays only if it holds the
+ * FMU's resources/ (removed at fi_fmu_close). */
+static int load_binary(zip_t *z, fi_fmu *f, const uint8_t *bytes, size_t len, const char *entry,
+                       sh_err *err)
+{
+    if (f->python && load_libpython(f, err))
+        return -1;
     const char *tmp = getenv("TMPDIR");
     char dir[512], so[700];
     snprintf(dir, sizeof dir, "%s/gaitlearn-fmu-XXXXXX", tmp && *tmp ? tmp : "/tmp");
@@ -425,6 +531,13 @@ static int load_binary(fi_fmu *f, const uint8_t *bytes, size_t len, const char *
     f->so = ok ? dlopen(so, RTLD_NOW | RTLD_LOCAL) : NULL;
     const char *why = f->so ? NULL : (ok ? dlerror() : "cannot write the temporary copy");
     unlink(so);
+    if (f->so && has_resources(z)) {
+        if (unpack_resources(z, f, dir, err)) {
+            nftw(dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+            return -1;
+        }
+        return 0;
+    }
     rmdir(dir);
     if (!f->so)
         return sh_err_set(err, f->path, 0, "cannot load %s: %s", entry, why);
@@ -471,7 +584,7 @@ static fi_fmu *from_zip(zip_t *z, const char *path, bool load, sh_err *err)
     if (rc == 0)
         rc = (bin = read_binary(z, f, entry, sizeof entry, &bin_len, err)) ? 0 : -1;
     if (rc == 0 && load)
-        rc = load_binary(f, bin, bin_len, entry, err);
+        rc = load_binary(z, f, bin, bin_len, entry, err);
     if (rc == 0 && load)
         rc = resolve(f, err);
     free(xml);
@@ -557,6 +670,8 @@ void fi_fmu_close(fi_fmu *f)
     free(f->vars);
     if (f->so)
         dlclose(f->so);
+    if (f->dir[0])
+        nftw(f->dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
     free(f);
 }
 
@@ -626,7 +741,7 @@ fi_inst *fi_inst_new(const fi_fmu *f, const char *name, sh_err *err)
     in->fmu = f;
     snprintf(in->name, sizeof in->name, "%s", name);
     in->cb = (fmi2CallbackFunctions){logger, calloc, free, NULL, in};
-    in->c = f->api.Instantiate(in->name, fmi2CoSimulation, f->guid, "", &in->cb, fmi2False,
+    in->c = f->api.Instantiate(in->name, fmi2CoSimulation, f->guid, f->resources, &in->cb, fmi2False,
                                fmi2False);
     if (!in->c) {
         sh_err_set(err, f->path, 0, "fmi2Instantiate of %s failed: %s", name,

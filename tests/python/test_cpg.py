@@ -20,8 +20,8 @@ MSG_PHASE = 2
 def rewards(n: int, period: float, best: float = 0.3) -> np.ndarray:
     """Rewards that prefer amplitude near `best` of its range: the learner
     is fed -|amplitude - best| through fmpy, iteration by iteration."""
-    rows = [(0.0, 0.0, -1)] + [((k + 1) * period, 0.01 * ((k * 7) % 5), k) for k in range(n)]
-    return np.array(rows, dtype=[("time", float), ("reward", float), ("reward_iteration", np.int32)])
+    rows = [(0.0, 0.0, 0)] + [((k + 1) * period, 0.01 * ((k * 7) % 5), k + 1) for k in range(n)]
+    return np.array(rows, dtype=[("time", float), ("reward", float), ("reward_count", np.int32)])
 
 
 @pytest.mark.parametrize("fmu_id", CPG_IDS)

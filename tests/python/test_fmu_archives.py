@@ -52,8 +52,9 @@ def test_binary_exports_the_cs_api_and_links_only_libc(any_fmu, tmp_path):
 
 def reward_schedule(iterations: int, period: float = 7.0) -> np.ndarray:
     """Inputs for fmpy: the reward of iteration k arrives at its end."""
-    rows = [(0.0, 0.0, -1)] + [((k + 1) * period, 0.01 * ((k * 37) % 11), k) for k in range(iterations)]
-    return np.array(rows, dtype=[("time", float), ("reward", float), ("reward_iteration", np.int32)])
+    rows = [(0.0, 0.0, 0)] + [((k + 1) * period, 0.01 * ((k * 37) % 11), k + 1)
+                               for k in range(iterations)]
+    return np.array(rows, dtype=[("time", float), ("reward", float), ("reward_count", np.int32)])
 
 
 def test_fmpy_compile_rebuilds_an_equivalent_binary(tmp_path):

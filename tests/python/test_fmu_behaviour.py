@@ -128,7 +128,7 @@ def test_mtran_table_commands_two_actuators(mtran_table):
         inst.step(0.01)
         if k % 150 == 149:
             inst.set("reward", 0.02)
-            inst.set("reward_iteration", k // 150)
+            inst.set("reward_count", k // 150 + 1)
     assert inst.get("iteration") == 2
     assert {inst.get(f"entry[{r},{a}]") for r in range(1, 6) for a in (1, 2)} <= {0, 1, 2}
     for a in (1, 2):
@@ -172,7 +172,7 @@ def test_lost_reward_is_recovered_from_neighbours_without_learning(basic):
             for i, m in enumerate(mods):
                 if not (i == 1 and lost):
                     m.set("reward", 0.01 * (it + 1))
-                    m.set("reward_iteration", it)
+                    m.set("reward_count", it + 1)
         iters = [m.get("iteration") for m in mods]
         assert max(iters) - min(iters) <= 1, f"step {k}: iterations {iters}"
         if k % steps == 2:  # two steps after a boundary everyone agrees again
@@ -204,7 +204,7 @@ STATE_SCRIPT = textwrap.dedent("""
         start = 0
         if mode == "save":
             for k in range(30):
-                inst.step(7.0); inst.set("reward", 0.001 * ((k * 13) % 7)); inst.set("reward_iteration", k)
+                inst.step(7.0); inst.set("reward", 0.001 * ((k * 13) % 7)); inst.set("reward_count", k + 1)
             s = inst.slave.getFMUstate()
             open(path, "wb").write(bytes(inst.slave.serializeFMUstate(s)))
         else:
@@ -214,7 +214,7 @@ STATE_SCRIPT = textwrap.dedent("""
         actions = []
         for k in range(30, 60):
             inst.step(7.0); actions.append(inst.get("action"))
-            inst.set("reward", 0.001 * ((k * 13) % 7)); inst.set("reward_iteration", k)
+            inst.set("reward", 0.001 * ((k * 13) % 7)); inst.set("reward_count", k + 1)
         print(json.dumps(actions))
 """)
 

@@ -213,7 +213,7 @@ def test_outputs_depend_on_no_input_before_a_step(binary):
                 changed_after_step.add(v.name)
     s.freeFMUstate(state)
     # ... but they do act through the step, so the test can fail.
-    assert "reward_iteration" in changed_after_step
+    assert "reward_count" in changed_after_step
     assert any(n.startswith("msg_in[") for n in changed_after_step)
 
 
@@ -324,8 +324,9 @@ def test_a_step_longer_than_an_iteration_takes_every_boundary(tmp_path):
         b.slave.doStep(t, 4.3 * T)
         t += 4.3 * T
         seen.append(b.slave.getInteger([it])[0])
-    # No reward: every boundary is a timeout after T * 1.2, placed at k T.
-    assert seen == [0, 4, 8, 12], seen
+    # No reward: every boundary is a timeout after T * 1.2, placed at k T,
+    # taken by the end of the step it falls in (4.3 T: four of them).
+    assert seen == [4, 8, 12, 16], seen
     b.close()
 
 

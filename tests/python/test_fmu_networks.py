@@ -62,9 +62,10 @@ def _scripted_reward(t: float) -> float:
     return 0.01 * math.sin(t)
 
 
-def _reward_iteration(t: float) -> int:
-    """The reward of iteration k is given from the end of iteration k on."""
-    return int(t / PERIOD + 1e-9) - 1
+def _reward_count(t: float) -> int:
+    """The reward of iteration k is given from the end of iteration k on,
+    with the count k + 1."""
+    return int(t / PERIOD + 1e-9)
 
 
 @pytest.mark.parametrize("n", [2, 8])
@@ -74,11 +75,15 @@ def test_ring_in_fmpy_ssp(tmp_path, n):
     h = _step_size("atron_basic")
     r = simulate_ssp(str(ssp), stop_time=ITERATIONS * PERIOD + h / 2, step_size=h,
                      parameter_set=fmpy_parameter_set(ssp),
-                     input={"reward": _scripted_reward, "reward_iteration": _reward_iteration})
+                     input={"reward": _scripted_reward, "reward_count": _reward_count})
     names = [f"m{i + 1}" for i in range(n)]
+    # fmpy hands a system input to the components one step after it is
+    # applied, so the reward of the last iteration, due at the stop time,
+    # arrives after the last step: ITERATIONS - 1 boundaries are taken.
+    last = ITERATIONS - 1
     for m in names:
         it = r[f"{m}.iteration"]
-        assert it[-1] == ITERATIONS, f"{m} ended at iteration {it[-1]}"
+        assert it[-1] == last, f"{m} ended at iteration {it[-1]}"
         assert set(int(x) for x in r[f"{m}.action"]) <= {0, 1, 2}
     # SYNC words cross every wire: module i+1's msg_in[2] carries what
     # module i sent on msg_out[1], and it is a SYNC of the iteration begun.
@@ -88,9 +93,9 @@ def test_ring_in_fmpy_ssp(tmp_path, n):
         got = r[f"{nxt}.msg_in[2]"]
         assert (sent == got).all(), "the SSP wiring did not carry msg_out[1] to the next msg_in[2]"
         words = [int(w) for w in got if w]
-        assert len(words) >= ITERATIONS, f"{nxt}.msg_in[2] saw only {len(words)} messages"
+        assert len(words) >= last, f"{nxt}.msg_in[2] saw only {len(words)} messages"
         assert all(w >> 24 == SYNC for w in words)
-        assert sorted(w & 0xFFFFFF for w in words)[-1] == ITERATIONS
+        assert sorted(w & 0xFFFFFF for w in words)[-1] == last
 
 
 def _run_ecos(ssp: Path, n: int, h: float, reward_all: bool):
@@ -106,7 +111,7 @@ def _run_ecos(ssp: Path, n: int, h: float, reward_all: bool):
         if k > 0 and k % per == 0:
             for m in (names if reward_all else names[:1]):
                 sim.set_real(f"{m}::reward", _scripted_reward(k * h))
-                sim.set_integer(f"{m}::reward_iteration", k // per - 1)
+                sim.set_integer(f"{m}::reward_count", k // per)
         sim.step()
         for m in names:
             it = sim.get_integer(f"{m}::iteration")
@@ -181,7 +186,7 @@ def test_robot_package_follows_the_robot_file(tmp_path, robot, fmu_id):
         expect.add((mb, f"msg_out[{int(cb) + 1}]", ma, f"msg_in[{int(ca) + 1}]"))
     assert wires == expect
     top = {(c.startConnector, c.endElement) for c in ssd.system.connections if not c.startElement}
-    assert top == {(s, m) for s in ("reward", "reward_iteration") for m in comps}
+    assert top == {(s, m) for s in ("reward", "reward_count") for m in comps}
 
 
 def test_crawler_package_runs_in_fmpy(tmp_path):
@@ -192,12 +197,12 @@ def test_crawler_package_runs_in_fmpy(tmp_path):
     h = _step_size("atron_basic")
     r = simulate_ssp(str(out), stop_time=10 * PERIOD + h / 2, step_size=h,
                      parameter_set=fmpy_parameter_set(out),
-                     input={"reward": _scripted_reward, "reward_iteration": _reward_iteration})
+                     input={"reward": _scripted_reward, "reward_count": _reward_count})
     # x1.7 is cabled to x2.4: x1's msg_out[8] arrives as x2's msg_in[5].
     got = [int(w) for w in r["x2.msg_in[5]"] if w]
     assert got and all(w >> 24 == SYNC for w in got)
     assert (r["x1.msg_out[8]"] == r["x2.msg_in[5]"]).all()
-    assert all(r[f"{m}.iteration"][-1] == 10 for m in ("x1", "x2", "y4"))
+    assert all(r[f"{m}.iteration"][-1] == 9 for m in ("x1", "x2", "y4"))  # as in the ring test
 
 
 def test_wrong_module_type_is_refused(tmp_path, capsys):

@@ -20,7 +20,7 @@ EXAMPLES = BLOCK.findall(README.read_text())
 
 
 def test_the_readme_has_its_examples():
-    assert len(EXAMPLES) == 3
+    assert len(EXAMPLES) == 5
 
 
 @pytest.fixture(scope="module")

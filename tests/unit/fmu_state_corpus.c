@@ -44,7 +44,7 @@ typedef struct {
     fmi2DeSerializeFMUstateTYPE *deserialize;
     fmi2ResetTYPE *reset;
     fmi2Component reused; /* one instance for the many cases, reset each time */
-    fmi2ValueReference vr_reward, vr_reward_iteration, vr_msg_in1, vr_iteration;
+    fmi2ValueReference vr_reward, vr_reward_count, vr_msg_in1, vr_iteration;
 } fmu;
 
 static char last_log[1024];
@@ -94,7 +94,7 @@ static fmu load(void)
     SYM(reset, "fmi2Reset");
 #undef SYM
     f.vr_reward = vr_of("reward");
-    f.vr_reward_iteration = vr_of("reward_iteration");
+    f.vr_reward_count = vr_of("reward_count");
     f.vr_msg_in1 = vr_of("msg_in[1]");
     f.vr_iteration = vr_of("iteration");
     return f;
@@ -133,17 +133,17 @@ static double step_size(void)
 /* Steps with a reward every 20 steps and SYNC words on connector 1. */
 static fmi2Status run(const fmu *f, fmi2Component c, double *t, int steps)
 {
-    fmi2ValueReference r = f->vr_reward, ri = f->vr_reward_iteration, m1 = f->vr_msg_in1,
+    fmi2ValueReference r = f->vr_reward, ri = f->vr_reward_count, m1 = f->vr_msg_in1,
                        it = f->vr_iteration;
     for (int k = 0; k < steps; k++) {
         fmi2Integer iteration;
         if (f->get_int(c, &it, 1, &iteration) != fmi2OK)
             return fmi2Error;
-        /* A damaged but accepted state may count near INT32_MAX; a reward
-         * number must leave room for the next iteration. */
+        /* A damaged but accepted state may count near INT32_MAX; the
+         * reward count (iteration + 1) must stay an int32. */
         if (k % 20 == 19 && iteration < INT32_MAX - 1) {
             fmi2Real reward = 0.01 * (k % 7);
-            fmi2Integer n = iteration;
+            fmi2Integer n = iteration + 1;
             if (f->set_real(c, &r, 1, &reward) != fmi2OK || f->set_int(c, &ri, 1, &n) != fmi2OK)
                 return fmi2Error;
         }

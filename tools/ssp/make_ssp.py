@@ -11,7 +11,7 @@ type; for gait tables, the actuator count and the module's initial pose)
 as an inline parameter set `initialValues` on the component; every
 connection `[a.i, b.j]` of the robot wires `a.msg_out[i+1]` to
 `b.msg_in[j+1]` and back; and the system has the reward (`reward`,
-`reward_iteration`) as top-level inputs wired to every component
+`reward_count`) as top-level inputs wired to every component
 (--no-top-level-inputs leaves them out, for importers such as ecos 0.7.2
 that refuse connections from system connectors: the importer then sets
 each component's reward itself).
@@ -23,12 +23,23 @@ robot's module type (its vendor annotation, controller_fmu/README.md).
 With --ring N the modules m1..mN are instead wired in a ring (connector 0
 of each to connector 1 of the next), for importer tests.
 
+SSP 1.0 rules the schema does not check are kept too: the system and
+component names are identifiers (the robot's and modules' names with every
+other character mapped to `_`, so OMSimulator's importer accepts them); every
+unit a connector names is defined in <ssd:Units> (copied from the FMU's
+UnitDefinitions); the FMU's Enumerations are exported as <ssd:Enumerations>
+and their connectors as <ssc:Enumeration>; and every input, of the system
+and of each component, has the start value 0, which the FMUs read as
+"nothing yet" (no reward, no message), in a parameter set `startValues` on
+the system and in each component's `initialValues`.
+
 Errors go to stderr as `make_ssp: error: ...` with exit status 2.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -45,6 +56,9 @@ TOOL = "gait-learning"
 DEFAULT_FMU = {"atron": "atron_basic", "atron-limited": "atron_gait_table",
                "mtran": "mtran_gait_table"}
 PARAMETER_SET = "initialValues"
+START_SET = "startValues"
+# The inputs every module has (msg_in[c] besides), wired from the system.
+REWARD_INPUTS = ("reward", "reward_count")
 
 
 class SspError(Exception):
@@ -75,6 +89,9 @@ class FmuInfo:
     actuators: int
     variables: dict[str, ET.Element]
     default_step: float
+    # unit name -> BaseUnit attributes; Enumeration name -> [(item, value)]
+    units: dict[str, dict[str, str]] = field(default_factory=dict)
+    enums: dict[str, list[tuple[str, int]]] = field(default_factory=dict)
 
 
 def read_fmu(path: Path) -> FmuInfo:
@@ -89,9 +106,20 @@ def read_fmu(path: Path) -> FmuInfo:
                        f"controller FMU of this project)")
     variables = {sv.get("name"): sv for sv in md.iter("ScalarVariable")}
     de = md.find("DefaultExperiment")
+    units = {u.get("name"): dict(u.find("BaseUnit").attrib) if u.find("BaseUnit") is not None else {}
+             for u in md.iter("Unit")}
+    enums = {t.get("name"): [(i.get("name"), int(i.get("value"))) for i in t.iter("Item")]
+             for t in md.iter("SimpleType") if t.find("Enumeration") is not None}
     return FmuInfo(path, md.find("CoSimulation").get("modelIdentifier"),
                    module.get("types").split(), int(module.get("actuators")), variables,
-                   float(de.get("stepSize")) if de is not None else 0.05)
+                   float(de.get("stepSize")) if de is not None else 0.05, units, enums)
+
+
+def identifier(name: str) -> str:
+    """A name as an identifier: [A-Za-z_][A-Za-z0-9_]*, every other character
+    mapped to `_` (atron-crawler -> atron_crawler, 3leg -> _3leg)."""
+    ident = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    return "_" + ident if not ident or ident[0].isdigit() else ident
 
 
 def _sim_host(sim_host: Path, *args: str) -> str:
@@ -129,17 +157,65 @@ def ring_network(n: int, fmu: FmuInfo) -> Network:
     return Network(f"ring{n}", modules, links)
 
 
+def _type(var: ET.Element) -> str:
+    """The SSC type element of an FMU variable: Real with its unit,
+    Enumeration with its type's name, or Integer."""
+    real, enum = var.find("Real"), var.find("Enumeration")
+    if real is not None:
+        return f"<ssc:Real unit={quoteattr(real.get('unit'))}/>" if real.get("unit") else "<ssc:Real/>"
+    if enum is not None:
+        return f"<ssc:Enumeration name={quoteattr(enum.get('declaredType'))}/>"
+    return "<ssc:Integer/>"
+
+
 def _connector(name: str, kind: str, var: ET.Element) -> str:
-    typ = "Real" if var.find("Real") is not None else "Integer"
-    return f'        <ssd:Connector name={quoteattr(name)} kind="{kind}"><ssc:{typ}/></ssd:Connector>\n'
+    return f'        <ssd:Connector name={quoteattr(name)} kind="{kind}">{_type(var)}</ssd:Connector>\n'
 
 
-def _parameter(name: str, value: float | int, var: ET.Element) -> str:
+def _parameter(name: str, value: float | int, var: ET.Element, fmu: FmuInfo) -> str:
     if var.find("Real") is not None:
-        return (f'                <ssv:Parameter name={quoteattr(name)}>'
+        return (f'<ssv:Parameter name={quoteattr(name)}>'
                 f'<ssv:Real value="{float(value)!r}"/></ssv:Parameter>\n')
-    return (f'                <ssv:Parameter name={quoteattr(name)}>'
+    enum = var.find("Enumeration")
+    if enum is not None:
+        items = dict((v, n) for n, v in fmu.enums[enum.get("declaredType")])
+        if int(value) not in items:
+            raise SspError(f"{name} = {value}: not an item of {enum.get('declaredType')} "
+                           f"(allowed: {sorted(items)})")
+        return (f'<ssv:Parameter name={quoteattr(name)}>'
+                f'<ssv:Enumeration value={quoteattr(items[int(value)])}/></ssv:Parameter>\n')
+    return (f'<ssv:Parameter name={quoteattr(name)}>'
             f'<ssv:Integer value="{int(value)}"/></ssv:Parameter>\n')
+
+
+def _parameter_set(name: str, values: dict[str, float | int], fmu: FmuInfo, indent: str) -> list[str]:
+    out = [f'{indent}<ssd:ParameterBindings>\n',
+           f'{indent}  <ssd:ParameterBinding>\n',
+           f'{indent}    <ssd:ParameterValues>\n',
+           f'{indent}      <ssv:ParameterSet version="1.0" name="{name}">\n',
+           f'{indent}        <ssv:Parameters>\n']
+    out.extend(f'{indent}          ' + _parameter(n, v, fmu.variables[n], fmu)
+               for n, v in values.items())
+    out.extend([f'{indent}        </ssv:Parameters>\n',
+                f'{indent}      </ssv:ParameterSet>\n',
+                f'{indent}    </ssd:ParameterValues>\n',
+                f'{indent}  </ssd:ParameterBinding>\n',
+                f'{indent}</ssd:ParameterBindings>\n'])
+    return out
+
+
+def input_starts(fmu: FmuInfo, n_connectors: int) -> dict[str, float | int]:
+    """Start values of a module's wired inputs: 0, "nothing yet"."""
+    names = list(REWARD_INPUTS) + [f"msg_in[{c + 1}]" for c in range(n_connectors)]
+    return {n: 0.0 if fmu.variables[n].find("Real") is not None else 0 for n in names}
+
+
+def _units_used(ssd_body: str) -> list[str]:
+    return sorted(set(re.findall(r'<ssc:Real unit="([^"]+)"', ssd_body)))
+
+
+def _enums_used(ssd_body: str) -> list[str]:
+    return sorted(set(re.findall(r'<ssc:Enumeration name="([^"]+)"', ssd_body)))
 
 
 def component_parameters(net: Network, index: int, fmu: FmuInfo, seed: int,
@@ -174,65 +250,81 @@ def check_types(net: Network, fmu: FmuInfo, where: str) -> None:
 def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
              stop_time: float, top_level: bool = True) -> str:
     source = f"resources/{fmu.identifier}.fmu"
-    n_msg = {m.name: m.connectors for m in net.modules}
+    name = identifier(net.name)
     outputs = [n for n, v in fmu.variables.items()
                if v.get("causality") == "output" and not n.startswith("msg_out")]
+    body = [f'  <ssd:System name={quoteattr(name)} description="the controller network: one '
+            f'{fmu.identifier} per module, messages wired along the connections">\n']
+    if top_level:
+        body.append('    <ssd:Connectors>\n')
+        body.extend(_connector(n, "input", fmu.variables[n])[2:] for n in REWARD_INPUTS)
+        body.append('    </ssd:Connectors>\n')
+        body.extend(_parameter_set(START_SET, input_starts(fmu, 0), fmu, "    "))
+    body.append('    <ssd:Elements>\n')
+    for i, m in enumerate(net.modules):
+        params = component_parameters(net, i, fmu, seed, extra)
+        starts = input_starts(fmu, m.connectors)
+        body.append(f'      <ssd:Component name={quoteattr(identifier(m.name))} '
+                    f'type="application/x-fmu-sharedlibrary" source="{source}">\n'
+                    '        <ssd:Connectors>\n')
+        conns = [_connector(n, "parameter", fmu.variables[n]) for n in params]
+        conns += [_connector(n, "input", fmu.variables[n]) for n in starts]
+        conns += [_connector(f"msg_out[{c + 1}]", "output", fmu.variables[f"msg_out[{c + 1}]"])
+                  for c in range(m.connectors)]
+        conns += [_connector(n, "output", fmu.variables[n]) for n in outputs]
+        body.extend("  " + c for c in conns)
+        body.append('        </ssd:Connectors>\n')
+        body.extend(_parameter_set(PARAMETER_SET, {**params, **starts}, fmu, "        "))
+        body.append('      </ssd:Component>\n')
+    body.append('    </ssd:Elements>\n    <ssd:Connections>\n')
+    for m in net.modules if top_level else []:
+        for n in REWARD_INPUTS:
+            body.append(f'      <ssd:Connection startConnector="{n}" '
+                        f'endElement={quoteattr(identifier(m.name))} endConnector="{n}"/>\n')
+    for a, i, b, j in net.links:
+        for (sa, si, sb, sj) in ((a, i, b, j), (b, j, a, i)):
+            body.append(f'      <ssd:Connection startElement={quoteattr(identifier(sa))} '
+                        f'startConnector="msg_out[{si + 1}]" endElement={quoteattr(identifier(sb))} '
+                        f'endConnector="msg_in[{sj + 1}]"/>\n')
+    body.append('    </ssd:Connections>\n  </ssd:System>\n')
+    text = "".join(body)
     out = ['<?xml version="1.0" encoding="UTF-8"?>\n',
            '<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"\n'
            '  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"\n'
            '  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"\n'
-           f'  version="1.0" name={quoteattr(net.name)}\n'
-           f'  generationTool="gait-learning tools/ssp/make_ssp.py">\n',
-           f'  <ssd:System name={quoteattr(net.name)} description="the controller network: one '
-           f'{fmu.identifier} per module, messages wired along the connections">\n',
-           ('    <ssd:Connectors>\n'
-            '      <ssd:Connector name="reward" kind="input"><ssc:Real unit="m/s"/></ssd:Connector>\n'
-            '      <ssd:Connector name="reward_iteration" kind="input"><ssc:Integer/></ssd:Connector>\n'
-            '    </ssd:Connectors>\n') if top_level else '',
-           '    <ssd:Elements>\n']
-    for i, m in enumerate(net.modules):
-        params = component_parameters(net, i, fmu, seed, extra)
-        out.append(f'      <ssd:Component name={quoteattr(m.name)} '
-                   f'type="application/x-fmu-sharedlibrary" source="{source}">\n'
-                   '        <ssd:Connectors>\n')
-        conns = []
-        for name in params:
-            conns.append(_connector(name, "parameter", fmu.variables[name]))
-        for name in ("reward", "reward_iteration"):
-            conns.append(_connector(name, "input", fmu.variables[name]))
-        for c in range(n_msg[m.name]):
-            conns.append(_connector(f"msg_in[{c + 1}]", "input", fmu.variables[f"msg_in[{c + 1}]"]))
-        for c in range(n_msg[m.name]):
-            conns.append(_connector(f"msg_out[{c + 1}]", "output", fmu.variables[f"msg_out[{c + 1}]"]))
-        for name in outputs:
-            conns.append(_connector(name, "output", fmu.variables[name]))
-        out.extend("  " + c for c in conns)
-        out.append('        </ssd:Connectors>\n'
-                   '        <ssd:ParameterBindings>\n'
-                   '          <ssd:ParameterBinding>\n'
-                   '            <ssd:ParameterValues>\n'
-                   f'              <ssv:ParameterSet version="1.0" name="{PARAMETER_SET}">\n'
-                   '                <ssv:Parameters>\n')
-        out.extend(_parameter(n, v, fmu.variables[n]) for n, v in params.items())
-        out.append('                </ssv:Parameters>\n'
-                   '              </ssv:ParameterSet>\n'
-                   '            </ssd:ParameterValues>\n'
-                   '          </ssd:ParameterBinding>\n'
-                   '        </ssd:ParameterBindings>\n'
-                   '      </ssd:Component>\n')
-    out.append('    </ssd:Elements>\n    <ssd:Connections>\n')
-    for m in net.modules if top_level else []:
-        for name in ("reward", "reward_iteration"):
-            out.append(f'      <ssd:Connection startConnector="{name}" '
-                       f'endElement={quoteattr(m.name)} endConnector="{name}"/>\n')
-    for a, i, b, j in net.links:
-        for (sa, si, sb, sj) in ((a, i, b, j), (b, j, a, i)):
-            out.append(f'      <ssd:Connection startElement={quoteattr(sa)} startConnector="msg_out[{si + 1}]" '
-                       f'endElement={quoteattr(sb)} endConnector="msg_in[{sj + 1}]"/>\n')
-    out.append('    </ssd:Connections>\n  </ssd:System>\n')
+           f'  version="1.0" name={quoteattr(name)}\n'
+           f'  generationTool="gait-learning tools/ssp/make_ssp.py">\n', text]
+    enums = _enums_used(text)
+    if enums:
+        out.append('  <ssd:Enumerations>\n')
+        for e in enums:
+            out.append(f'    <ssc:Enumeration name={quoteattr(e)}>\n')
+            out.extend(f'      <ssc:Item name={quoteattr(n)} value="{v}"/>\n' for n, v in fmu.enums[e])
+            out.append('    </ssc:Enumeration>\n')
+        out.append('  </ssd:Enumerations>\n')
+    units = _units_used(text)
+    if units:
+        out.append('  <ssd:Units>\n')
+        for u in units:
+            if u not in fmu.units:
+                raise SspError(f"{fmu.path}: unit {u} is used but not defined in its UnitDefinitions")
+            attrs = "".join(f" {k}={quoteattr(v)}" for k, v in fmu.units[u].items())
+            out.append(f'    <ssc:Unit name={quoteattr(u)}><ssc:BaseUnit{attrs}/></ssc:Unit>\n')
+        out.append('  </ssd:Units>\n')
     out.append(f'  <ssd:DefaultExperiment startTime="0" stopTime="{stop_time!r}"/>\n')
     out.append('</ssd:SystemStructureDescription>\n')
     return "".join(out)
+
+
+def check_names(net: Network, where: str) -> None:
+    """Distinct module names must stay distinct as identifiers."""
+    seen: dict[str, str] = {}
+    for m in net.modules:
+        ident = identifier(m.name)
+        if ident in seen and seen[ident] != m.name:
+            raise SspError(f"{where}: modules {seen[ident]} and {m.name} both map to the SSP "
+                           f"identifier {ident} (fix: rename one of them)")
+        seen[ident] = m.name
 
 
 def check_links(net: Network, where: str) -> None:
@@ -306,6 +398,7 @@ def main(argv: list[str] | None = None) -> int:
             fmu = read_fmu(args.fmu or ROOT / "build" / "fmus" / f"{DEFAULT_FMU.get(kind, kind)}.fmu")
         check_types(net, fmu, where)
         check_links(net, where)
+        check_names(net, where)
         period = extra.get("period", float(fmu.variables["period"].find("Real").get("start")))
         ssd = ssd_text(net, fmu, args.seed, extra, args.iterations * period,
                        top_level=not args.no_top_level_inputs)

@@ -18,7 +18,7 @@ typedef struct {
     double alpha, epsilon, period, timeout, speed;
     /* inputs */
     double reward, angle;
-    int32_t reward_iteration;
+    int32_t reward_count;
     int32_t msg_in[GL_MAX_CONNECTORS];
     /* outputs */
     int32_t iteration, action, repeated, mode;
@@ -56,11 +56,10 @@ static const fmu_var_group groups[] = {
     PARAM_REAL("reward_timeout", OFF(timeout), 0.2, 0, 10,
                NULL, "start the next iteration alone after T * (1 + this) without reward or SYNC"),
     PARAM_REAL("speed", OFF(speed), 1.047, MIN_SPEED, 100, "rad/s", "commanded rotation speed"),
-    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
+    INPUT_REWARD(OFF(reward)),
     {"angle", {0}, FMU_REAL, FMU_INPUT, OFF(angle), 0, NULL, -1e6, 1e6, "rad",
      "measured centre-joint angle (any wrapping within +-1e6 rad)", NULL},
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
-              "iteration the reward belongs to; -1 = none yet"),
+    INPUT_REWARD_COUNT(OFF(reward_count)),
     INPUT_MSG("msg_in", OFF(msg_in)),
     OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
     OUTPUT_ENUM("action", OFF(action), &action_enum, "action of the current iteration", 0),
@@ -136,8 +135,8 @@ static int step(void *p, double time, double h, char *msg, size_t len)
 {
     (void)msg, (void)len;
     atron_data *d = p;
-    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
-                                      d->msg_in, (unsigned)d->connectors);
+    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, (gl_real)(time + h),
+                                      d->reward_count, d->msg_in, (unsigned)d->connectors);
     if (b == GL_BOUNDARY_REWARD)
         gl_learner_reward(&d->learner, &d->cfg, (gl_real)d->reward);
     if (b != GL_BOUNDARY_NONE)

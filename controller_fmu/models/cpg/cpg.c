@@ -23,7 +23,7 @@ typedef struct {
     double pose[GL_MAX_ACTUATORS];
     /* inputs */
     double reward;
-    int32_t reward_iteration;
+    int32_t reward_count;
     int32_t msg_in[GL_MAX_CONNECTORS];
     /* outputs */
     int32_t iteration, kept;
@@ -99,9 +99,8 @@ static const fmu_var_group groups[] = {
                     "SPSA: step in normalised units per (m/s) of reward per unit of parameter"),
     PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
                 "initial pose of actuator [k]: its start offset in position drive", GL_MAX_ACTUATORS),
-    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
-              "iteration the reward belongs to; -1 = none yet"),
+    INPUT_REWARD(OFF(reward)),
+    INPUT_REWARD_COUNT(OFF(reward_count)),
     INPUT_MSG("msg_in", OFF(msg_in)),
     OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
     OUTPUT_INT("kept", OFF(kept), -1, 1,
@@ -220,8 +219,8 @@ static int step(void *p, double time, double h, char *msg, size_t len)
 {
     (void)msg, (void)len;
     cpg_data *d = p;
-    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
-                                      d->msg_in, (unsigned)d->connectors);
+    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, (gl_real)(time + h),
+                                      d->reward_count, d->msg_in, (unsigned)d->connectors);
     if (b == GL_BOUNDARY_REWARD)
         gl_climb_reward(&d->climb, &d->ccfg, (gl_real)d->reward);
     gl_cpg_receive(&d->cpg, &d->cfg, (gl_real)time, d->msg_in);

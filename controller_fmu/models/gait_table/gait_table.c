@@ -22,7 +22,7 @@ typedef struct {
     double pose[GL_MAX_ACTUATORS];
     /* inputs */
     double reward;
-    int32_t reward_iteration;
+    int32_t reward_count;
     int32_t msg_in[GL_MAX_CONNECTORS];
     /* outputs */
     int32_t iteration;
@@ -71,9 +71,8 @@ static const fmu_var_group groups[] = {
                 GL_MAX_ACTIONS),
     PARAM_REALS("pose", OFF(pose), default_pose, -GL_PI, GL_PI, "rad",
                 "initial pose of actuator [k]; set-points are relative to it", GL_MAX_ACTUATORS),
-    INPUT_REAL("reward", OFF(reward), "m/s", "shared reward of iteration reward_iteration"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION,
-              "iteration the reward belongs to; -1 = none yet"),
+    INPUT_REWARD(OFF(reward)),
+    INPUT_REWARD_COUNT(OFF(reward_count)),
     INPUT_MSG("msg_in", OFF(msg_in)),
     OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "current learning iteration (from 0)", 0),
     OUTPUT_ENUM("mode", OFF(mode), &mode_enum,
@@ -176,8 +175,8 @@ static int step(void *p, double time, double h, char *msg, size_t len)
                  h, row, row);
         return FMU_STEP_DISCARD;
     }
-    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, d->reward_iteration,
-                                      d->msg_in, (unsigned)d->connectors);
+    gl_boundary b = gl_iteration_tick(&d->clock, &d->icfg, (gl_real)time, (gl_real)(time + h),
+                                      d->reward_count, d->msg_in, (unsigned)d->connectors);
     if (b == GL_BOUNDARY_REWARD)
         gl_table_reward(&d->table, &d->cfg, (gl_real)d->reward, d->clock.iteration);
     publish(d, time + h);

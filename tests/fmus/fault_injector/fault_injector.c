@@ -31,7 +31,7 @@ typedef struct {
     int32_t module_id, seed, connectors, fail_module, fail_kind;
     double period, fail_at;
     double reward, angle;
-    int32_t reward_iteration;
+    int32_t reward_count;
     int32_t msg_in[GL_MAX_CONNECTORS];
     int32_t iteration, action, mode;
     double command;
@@ -54,7 +54,7 @@ static const fmu_var_group groups[] = {
     PARAM_REAL("fail_at", OFF(fail_at), 0, 0, 1e9, "s", "time from which fmi2DoStep fails"),
     INPUT_REAL("reward", OFF(reward), "m/s", "shared reward"),
     INPUT_REAL("angle", OFF(angle), "rad", "joint angle"),
-    INPUT_INT("reward_iteration", OFF(reward_iteration), -1, -1, MAX_REWARD_ITERATION, "iteration of the reward"),
+    INPUT_REWARD_COUNT(OFF(reward_count)),
     INPUT_MSG("msg_in", OFF(msg_in)),
     OUTPUT_INT("iteration", OFF(iteration), 0, INT32_MAX, "rewards seen", 0),
     OUTPUT_INT("action", OFF(action), 0, 2, "always 0 (HomeStop)", 0),
@@ -122,7 +122,7 @@ static int step(void *p, double time, double h, char *msg, size_t len)
 {
     fault_data *d = p;
     (void)h;
-    d->iteration = d->reward_iteration + 1;
+    d->iteration = d->reward_count;
     if (d->module_id != d->fail_module || time < d->fail_at)
         return 0;
     switch (d->fail_kind) {

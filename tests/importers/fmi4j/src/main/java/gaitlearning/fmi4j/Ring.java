@@ -92,7 +92,7 @@ public final class Ring {
                     CoSimulationSlave s = m.get(0);
                     ok(Fmi4jVariableUtils.writeReal(s, "reward", 0.01 * (k / perIteration))
                             == no.ntnu.ihb.fmi4j.FmiStatus.OK, "setReal(reward)");
-                    writeInt(s, "reward_iteration", k / perIteration - 1);
+                    writeInt(s, "reward_count", k / perIteration);
                 }
                 for (int i = 0; i < n; i++) {
                     CoSimulationSlave s = m.get(i);

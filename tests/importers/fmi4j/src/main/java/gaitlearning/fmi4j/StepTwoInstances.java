@@ -97,8 +97,8 @@ public final class StepTwoInstances {
 
         void reward(int iteration, double value) {
             ok(Fmi4jVariableUtils.writeReal(slave, "reward", value), "setReal(reward)");
-            ok(Fmi4jVariableUtils.writeInteger(slave, "reward_iteration", iteration),
-                    "setInteger(reward_iteration)");
+            ok(Fmi4jVariableUtils.writeInteger(slave, "reward_count", iteration + 1),
+                    "setInteger(reward_count)");
             rewardsFed++;
         }
 
