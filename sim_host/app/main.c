@@ -241,13 +241,10 @@ static int ap_physics(int argc, char **argv)
         fprintf(stderr, "sim_host: error: %s\n", err.msg);
         return 1;
     }
-    mt_id type = m->mod[0].type;
-    const ph_profile *p = a.profile ? a.profile : ph_profile_default(type);
-    if (!ph_profile_fits(p, type)) {
-        fprintf(stderr, "sim_host: error: %s: --profile %s is made for %s robots, but %s is made "
-                "of %s modules (fix: use a profile for them, e.g. %s, or leave --profile out)\n",
-                a.robot, p->name, p->mtran ? "M-TRAN" : "ATRON", m->name, mt_get(type)->name,
-                ph_profile_default(type)->name);
+    const ph_profile *p = ph_profile_choose(a.profile ? a.profile->name : NULL, m->mod[0].type,
+                                            m->name, "--profile", a.robot, 0, &err);
+    if (!p) {
+        fprintf(stderr, "sim_host: error: %s\n", err.msg);
         rb_model_free(m);
         return 1;
     }

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Every call into the FMU runs under the watchdog (cs_watchdog.h): the
@@ -332,4 +333,28 @@ fmi2Status cs_controller_state(cs_controller *c, int16_t *choices, double *q)
     for (int i = 0; i < c->n_choice; i++)
         choices[i] = (int16_t)ch[i];
     return s;
+}
+
+int cs_controllers_open(cs_controller **out, const fi_fmu *f, const rb_model *m,
+                        const cs_experiment *e, uint64_t seed, sh_err *err)
+{
+    if (!(*out = calloc((size_t)m->n_mod, sizeof **out)))
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    for (int i = 0; i < m->n_mod; i++) {
+        const rb_module *md = &m->mod[i];
+        const mt_type *t = mt_get(md->type);
+        cs_controller_setup s = {i, seed, t->n_conn, t->n_joint, md->pose, e,
+                                 t->name, m->file, md->line};
+        if (cs_controller_open(&(*out)[i], f, md->name, &s, err))
+            return -1; /* the message names the file at fault; modules share parameters */
+    }
+    return 0;
+}
+
+void cs_controllers_close(cs_controller *ctl, int n)
+{
+    for (int i = 0; ctl && i < n; i++)
+        if (ctl[i].inst)
+            cs_controller_close(&ctl[i]);
+    free(ctl);
 }

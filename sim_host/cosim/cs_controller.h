@@ -15,6 +15,7 @@
 #include "cosim/cs_bus.h"
 #include "cosim/cs_experiment.h"
 #include "fmu/fi_fmu.h"
+#include "robot/rb_model.h"
 
 #define CS_MAX_JOINTS 4
 #define CS_MAX_CHOICES 32
@@ -53,6 +54,14 @@ typedef struct {
 int cs_controller_open(cs_controller *c, const fi_fmu *f, const char *name,
                        const cs_controller_setup *s, sh_err *err);
 void cs_controller_close(cs_controller *c);
+/* One controller per module of the robot, from one FMU and seed, as a run
+ * and its replay open them: *out gets an array of m->n_mod, to be freed by
+ * cs_controllers_close even when opening failed part way (-1, with the
+ * message naming the file at fault). */
+int cs_controllers_open(cs_controller **out, const fi_fmu *f, const rb_model *m,
+                        const cs_experiment *e, uint64_t seed, sh_err *err);
+/* Closes the opened ones of n controllers and frees the array (NULL: none). */
+void cs_controllers_close(cs_controller *ctl, int n);
 
 /* Inputs for the coming step; messages[c] = 0 where none arrived; the
  * reward of iteration *reward_iteration goes in as reward_count = it + 1. */

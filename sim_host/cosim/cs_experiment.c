@@ -291,6 +291,18 @@ static int read_root(sh_yaml *y, yaml_node_t *root, cs_experiment *e, sh_err *er
     return 0;
 }
 
+/* A period between communication steps would put a boundary between
+ * steps, and the distance would be of a different time. */
+int cs_experiment_check_period(const cs_experiment *e, sh_err *err)
+{
+    double steps = e->period / e->comm_step;
+    if (steps >= 1 - 1e-9 && fabs(steps - round(steps)) <= 1e-6 * steps)
+        return 0;
+    return sh_err_set(err, e->file, e->period_line, "period %g s is not a whole number of "
+                      "communication steps of %g s (fix: a multiple of comm_step, e.g. %g)",
+                      e->period, e->comm_step, e->comm_step * fmax(1, round(steps)));
+}
+
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err)
 {
     return cs_experiment_load_text(file, NULL, e, err);

@@ -1,5 +1,5 @@
 /* cs_experiment: what a co-simulation run does, read from an experiment
- * file (YAML, documented in sim_host/README.md, "Experiment files").  An
+ * file (YAML, documented in sim_host/cosim/README.md, "Experiment files").  An
  * experiment is immutable once loaded; the command line may override its
  * robot, FMU, length and seed. */
 #ifndef CS_EXPERIMENT_H
@@ -67,6 +67,10 @@ void cs_experiment_defaults(cs_experiment *e);
 int cs_experiment_load(const char *file, cs_experiment *e, sh_err *err);
 /* The same from the file's text (text NULL: read the file). */
 int cs_experiment_load_text(const char *file, const char *text, cs_experiment *e, sh_err *err);
+/* The reward is the distance of one period divided by the period, so the
+ * period must hold a whole number of communication steps.  Checked once the
+ * profile is known (its dt decides comm_step first). */
+int cs_experiment_check_period(const cs_experiment *e, sh_err *err);
 /* The file `path` the experiment names at `line` (0: the command line's)
  * failed to load with *err: if it is missing, the message then starts with
  * the experiment's file:line, so the user sees which line named it.

@@ -447,17 +447,7 @@ static int setup_controllers(const cs_replay_opts *o, const recording *rec, cs_e
                           info->n_modules);
     if (open_fmu(o, info, fmu, r, err))
         return -1;
-    if (!(*ctl = calloc((size_t)info->n_modules, sizeof **ctl)))
-        return sh_err_set(err, o->log, 0, "out of memory");
-    for (int i = 0; i < info->n_modules; i++) {
-        const rb_module *m = &(*model)->mod[i];
-        const mt_type *t = mt_get(m->type);
-        cs_controller_setup s = {i, (uint64_t)info->seed, t->n_conn, t->n_joint, m->pose, e,
-                                 t->name, (*model)->file, m->line};
-        if (cs_controller_open(&(*ctl)[i], *fmu, m->name, &s, err))
-            return -1;
-    }
-    return 0;
+    return cs_controllers_open(ctl, *fmu, *model, e, (uint64_t)info->seed, err);
 }
 
 int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err)
@@ -485,11 +475,7 @@ int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err)
             diverge(r, &rec, rec.out.v[cur.out].t, rec.out.v[cur.out].module, "msg_out",
                     "the log has a message the replay never sent");
     }
-    if (ctl)
-        for (int i = 0; i < rec.info.n_modules; i++)
-            if (ctl[i].inst)
-                cs_controller_close(&ctl[i]);
-    free(ctl);
+    cs_controllers_close(ctl, rec.info.n_modules);
     fi_fmu_close(fmu);
     rb_model_free(model);
     free_recording(&rec);

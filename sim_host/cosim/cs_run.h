@@ -24,10 +24,7 @@
 
 #include "common/sh_err.h"
 #include "cosim/cs_experiment.h"
-
-/* Longest --out folder: its files' paths are built in buffers of this
- * plus a file name, so a longer one is refused rather than cut short. */
-#define CS_PATH_MAX 3900
+#include "cosim/cs_folder.h" /* CS_PATH_MAX */
 
 typedef enum {
     CS_OUTCOME_COMPLETED = 0,

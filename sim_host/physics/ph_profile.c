@@ -391,3 +391,26 @@ int ph_profile_fits(const ph_profile *p, mt_id type)
 {
     return p->mtran == (type == MT_MTRAN);
 }
+
+const ph_profile *ph_profile_choose(const char *name, mt_id type, const char *robot,
+                                    const char *key, const char *file, int line, sh_err *err)
+{
+    if (!name || !name[0])
+        return ph_profile_default(type);
+    const ph_profile *p = ph_profile_find(name);
+    if (!p) {
+        sh_err_set(err, file, line, "unknown physics profile \"%s\" (fix: use one of %s)", name,
+                   ph_profile_names());
+        return NULL;
+    }
+    if (!ph_profile_fits(p, type)) {
+        /* as the user wrote it: "--profile X", or the experiment's "profile: X" */
+        const char *said = strcmp(key, "profile") == 0 ? "physics profile" : key;
+        sh_err_set(err, file, line, "%s %s is made for %s robots, but %s is made of %s modules "
+                   "(fix: use a profile for them, e.g. %s, or leave %s out)", said, p->name,
+                   p->mtran ? "M-TRAN" : "ATRON", robot, mt_get(type)->name,
+                   ph_profile_default(type)->name, key);
+        return NULL;
+    }
+    return p;
+}

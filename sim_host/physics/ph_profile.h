@@ -79,5 +79,12 @@ const ph_profile *ph_profile_default(mt_id type);
 /* 1 if the profile is made for robots of this module type (M-TRAN and
  * ATRON profiles differ in dt, friction and solver), else 0. */
 int ph_profile_fits(const ph_profile *p, mt_id type);
+/* The profile a robot of module type `type` runs with: the one named
+ * (NULL or "": the type's default), which must exist and be made for that
+ * type.  `key` is how the user named it ("profile" in an experiment file,
+ * "--profile" on the command line), at file:line (0: no line); NULL with
+ * the message in err otherwise.  One rule for every mode. */
+const ph_profile *ph_profile_choose(const char *name, mt_id type, const char *robot,
+                                    const char *key, const char *file, int line, sh_err *err);
 
 #endif
