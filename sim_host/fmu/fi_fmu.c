@@ -21,7 +21,6 @@ struct fi_fmu {
     char guid[128];
     char identifier[128];
     char fmi_version[16];
-    double default_step;
     bool has_cs;
     char module_types[128]; /* what the FMU says it drives; "" if it says nothing */
     int actuators;          /* joints it commands per module; -1 if undeclared */
@@ -279,9 +278,6 @@ static void on_start(void *ud, const XML_Char *el, const XML_Char **a)
         const char *tool = attr(a, "needsExecutionTool");
         f->once_per_process = once && strcmp(once, "true") == 0;
         f->needs_tool = tool && strcmp(tool, "true") == 0;
-    } else if (strcmp(el, "DefaultExperiment") == 0) {
-        const char *s = attr(a, "stepSize");
-        f->default_step = s ? strtod(s, NULL) : 0;
     } else if (strcmp(el, "Tool") == 0) {
         const char *name = attr(a, "name");
         x->in_tool = name && strcmp(name, FI_TOOL_NAME) == 0;
@@ -597,7 +593,7 @@ static fi_fmu *from_zip(zip_t *z, const char *path, bool load, sh_err *err)
     return f;
 }
 
-static fi_fmu *open_path(const char *path, bool load, sh_err *err)
+fi_fmu *fi_fmu_open(const char *path, sh_err *err)
 {
     if (strlen(path) >= sizeof(((fi_fmu *)0)->path)) {
         sh_err_set(err, path, 0, "the path has %zu characters, more than %zu (fix: give a shorter "
@@ -614,17 +610,7 @@ static fi_fmu *open_path(const char *path, bool load, sh_err *err)
         zip_error_fini(&ze);
         return NULL;
     }
-    return from_zip(z, path, load, err);
-}
-
-fi_fmu *fi_fmu_open(const char *path, sh_err *err)
-{
-    return open_path(path, true, err);
-}
-
-fi_fmu *fi_fmu_inspect(const char *path, sh_err *err)
-{
-    return open_path(path, false, err);
+    return from_zip(z, path, true, err);
 }
 
 fi_fmu *fi_fmu_from_description(const char *xml, size_t len, const char *label, sh_err *err)
@@ -680,7 +666,6 @@ const char *fi_fmu_guid(const fi_fmu *f) { return f->guid; }
 const char *fi_fmu_identifier(const fi_fmu *f) { return f->identifier; }
 const char *fi_fmu_module_types(const fi_fmu *f) { return f->module_types; }
 int fi_fmu_actuators(const fi_fmu *f) { return f->actuators; }
-double fi_fmu_default_step(const fi_fmu *f) { return f->default_step; }
 size_t fi_fmu_var_count(const fi_fmu *f) { return f->n_vars; }
 const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i) { return i < f->n_vars ? &f->vars[i] : NULL; }
 const fi_api *fi_fmu_api(const fi_fmu *f) { return &f->api; }

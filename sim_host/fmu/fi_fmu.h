@@ -35,10 +35,9 @@ typedef struct {
 typedef struct fi_fmu fi_fmu;
 
 fi_fmu *fi_fmu_open(const char *path, sh_err *err);
-/* Every check of fi_fmu_open, nothing extracted or loaded: the description
- * can be read, instances cannot be made. */
-fi_fmu *fi_fmu_inspect(const char *path, sh_err *err);
-/* The same for an archive in memory; `label` names it in messages. */
+/* Every check of fi_fmu_open on an archive in memory, nothing extracted or
+ * loaded: the description can be read, instances cannot be made; `label`
+ * names it in messages. */
 fi_fmu *fi_fmu_inspect_buffer(const void *data, size_t len, const char *label, sh_err *err);
 /* Only the checks of a modelDescription.xml's text (for fuzzing and tools). */
 fi_fmu *fi_fmu_from_description(const char *xml, size_t len, const char *label, sh_err *err);
@@ -47,7 +46,6 @@ void fi_fmu_close(fi_fmu *f);
 const char *fi_fmu_path(const fi_fmu *f);
 const char *fi_fmu_guid(const fi_fmu *f);
 const char *fi_fmu_identifier(const fi_fmu *f);
-double fi_fmu_default_step(const fi_fmu *f); /* 0 if the FMU names none */
 /* What the FMU declares it drives, in <VendorAnnotations><Tool
  * name="gait-learning"><Module types="atron ..." actuators="1"/>: module
  * type names as in robot files ("" if undeclared) and the number of joints

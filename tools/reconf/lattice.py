@@ -34,10 +34,6 @@ def _ivec(v):
     return out
 
 
-def _imat(m):
-    return tuple(_ivec(row) for row in m)
-
-
 def mat_vec(m, v):
     return tuple(sum(m[i][k] * v[k] for k in range(3)) for i in range(3))
 
