@@ -1,5 +1,5 @@
-/* The fall watch's rules at their boundaries (cs_falls.h, sim_host/cosim/
- * README.md "Falls"), with the world held still so that only the rule
+/* The fall watch's rules at their boundaries (cs_falls.h,
+ * sim_host/cosim/README.md "Falls"), with the world held still so that only the rule
  * decides: the authors' test samples its module every `every` seconds from
  * t = every on, and its verdict is "fell" at the first sample that makes
  * the count more than `more_than` (not "as many as"); the robot is upside

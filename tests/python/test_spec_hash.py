@@ -71,7 +71,7 @@ def test_an_unknown_profile_names_the_experiment_and_the_fix(tmp_path):
 @pytest.mark.parametrize("name", ["fig3", "fig3-rebuild", "fig4", "fig5", "fig6", "cpg", "links"])
 def test_every_committed_trial_counts_under_todays_spec(name):
     # A change to a profile, robot or experiment that the trials in
-    # results/ ran with must rerun them (README, "Resumable").
+    # results/ ran with must rerun them (README, "The paper's experiments": Resumable).
     root = ROOT / "results"
     held = json.loads((root / name / "results.json").read_text())["trials_done"]
     counted = sum(len(g.records) for g in runner.groups_of(spec.load(name, quick=False), root, True))
