@@ -5,8 +5,12 @@
  * device or pipe, bounded size, no duplicate), modelDescription.xml is read
  * with expat, the only shared object in binaries/linux64 must be
  * <modelIdentifier>.so, and its ELF dynamic symbols must define every fmi2*
- * function (fi_elf.h), all read from memory.  Only then is that binary
- * extracted, into a private temporary folder, and loaded.  An opened fi_fmu
+ * function (fi_elf.h), all read from memory; an FMU this host cannot run
+ * (canBeInstantiatedOnlyOncePerProcess, needsExecutionTool other than
+ * PythonFMU's) is refused.  Only then is that binary extracted, into a
+ * private temporary folder, and loaded, with the FMU's resources/ unpacked
+ * beside it for its fmi2Instantiate (and libpython loaded first for a
+ * PythonFMU binary).  An opened fi_fmu
  * is immutable; any number of instances may be made from it.  (The FMU's
  * code then runs in this process, as in every FMI importer; a GUID that
  * the binary does not know is refused by its fmi2Instantiate.) */
