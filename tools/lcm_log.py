@@ -15,6 +15,7 @@ import csv
 import signal
 import struct
 import sys
+import zlib
 from collections import Counter
 from pathlib import Path
 
@@ -37,24 +38,96 @@ CHANNEL_TYPES = {
     "JOINTS": gaitlearn.joints_t,
     "LEARNER": gaitlearn.learner_state_t,
     "POSES": gaitlearn.poses_t,
+    "CHECKSUM": gaitlearn.log_check_t,
 }
 EVENT_KINDS = {v: k for k, v in vars(gaitlearn.event_t).items() if k.isupper()}
 
 
 LCM_MAGIC = bytes.fromhex("eda1da01")
 FIX_CORRUPT = " (fix: use an intact copy of the log, or run the experiment again)"
+FIX_TRUNCATED = " (fix: use a complete run.lcmlog)"
+# The log format with CHECKSUM events (sim_host/cosim/cs_log.h, lcm_types/log_check_t.lcm).
+LOG_FORMAT, CHECK_EVERY = 2, 64
+FORMAT1 = ("a log of format 1, written before sim_host checked its logs, or not written by "
+           "sim_host (fix: run the experiment again with this sim_host, which writes format 2)")
 
 
 class LogError(RuntimeError):
     """The file is not a readable sim_host log; the message says why."""
 
 
+def event_crc(channel: str, data: bytes) -> int:
+    """The CRC-32 of an event's channel name and data, as a CHECKSUM event
+    holds it (signed, LCM's int32); sim_host/cosim/cs_log.h says why not
+    the header."""
+    crc = zlib.crc32(channel.encode() + data)
+    return crc - (1 << 32) if crc >= 1 << 31 else crc
+
+
+class _Checksums:
+    """The CRCs of the events since the last CHECKSUM, checked by the next."""
+
+    def __init__(self, path: Path):
+        self.path, self.block, self.first, self.checks, self.closed = path, [], 0, 0, False
+
+    def add(self, ev, offset: int, check) -> None:
+        if self.closed:
+            raise LogError(f"{self.path}: event {ev.eventnum} at byte {offset} comes after the "
+                           f"CHECKSUM that closed the log: the log is corrupt{FIX_CORRUPT}")
+        crc = event_crc(ev.channel, ev.data)
+        if check is not None:
+            self._close(ev, offset, check)
+        if len(self.block) == CHECK_EVERY:
+            if self.checks == 0:
+                raise LogError(f"{self.path}: no CHECKSUM in the first {CHECK_EVERY} events: {FORMAT1}")
+            raise LogError(f"{self.path}: events {self.first} to {ev.eventnum} carry no checksum (a "
+                           f"CHECKSUM follows every {CHECK_EVERY} events): the log is corrupt{FIX_CORRUPT}")
+        if not self.block:
+            self.first = ev.eventnum
+        self.block.append((crc, offset, ev.channel))
+
+    def _close(self, ev, offset: int, m) -> None:
+        where = f"{self.path}: event {ev.eventnum} at byte {offset}"
+        if m.format != LOG_FORMAT:
+            raise LogError(f"{where}: log format {m.format}, where this reader reads format {LOG_FORMAT} "
+                           "(fix: read it with the tools of the sim_host that wrote it, or run the experiment again)")
+        if m.first_event != self.first or m.n_events != len(self.block):
+            raise LogError(f"{where}: its checksums are of events {m.first_event} to "
+                           f"{m.first_event + m.n_events - 1}, but events {self.first} to {ev.eventnum - 1} "
+                           f"precede it: the log is corrupt{FIX_CORRUPT}")
+        for i, ((crc, at, channel), want) in enumerate(zip(self.block, m.crc32)):
+            if crc != want:
+                raise LogError(f"{self.path}: event {self.first + i} at byte {at} (channel {channel}) does "
+                               f"not match its checksum in event {ev.eventnum}: the log is corrupt{FIX_CORRUPT}")
+        self.block, self.checks, self.closed = [], self.checks + 1, m.last
+
+    def unclosed(self, n: int, size: int) -> str | None:
+        """Why a log whose events all read is not a finished one, or None."""
+        if self.closed:
+            return None
+        if self.checks == 0:
+            return f"{self.path}: the log holds no CHECKSUM: {FORMAT1}"
+        return (f"{self.path}: the log ends after event {n - 1} ({size} bytes) without the CHECKSUM "
+                f"that closes a finished log: the log is truncated{FIX_TRUNCATED}")
+
+
+def _decode(path: Path, ev):
+    try:
+        return CHANNEL_TYPES[ev.channel].decode(ev.data)
+    except ValueError as exc:
+        raise LogError(f"{path}: event {ev.eventnum} ({ev.channel}) does not decode: {exc} "
+                       "(fix: rebuild the LCM types, `make lcm-types`, or run the experiment again)") from None
+
+
 def events(path: str | Path, channels=None, on_cut=None):
     """(timestamp_us, channel, decoded message) for every event, in order;
     with `channels`, only those are decoded and yielded, but every event is
-    still checked. A log that ends inside an event (a run killed while
-    writing) is an error, unless `on_cut` is given: it is then called with
-    what was cut, after the whole events."""
+    still checked. Events are yielded a block at a time, once the CHECKSUM
+    after them has matched their CRCs, so nothing corrupt is decoded. A log
+    that ends inside an event or without its closing CHECKSUM (a run killed
+    while writing) is an error, unless `on_cut` is given: it is then called
+    with what was cut, after the whole events (those after the last
+    CHECKSUM yielded unchecked)."""
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such log file (fix: give the run.lcmlog of a run)")
@@ -65,31 +138,47 @@ def events(path: str | Path, channels=None, on_cut=None):
     # LCM's reader skips garbage to the next event and stops quietly at a
     # cut-off one: event numbers and the bytes accounted for show both.
     n = end = 0
+    sums, pending = _Checksums(path), []
+
+    def flush():
+        for ev in pending:
+            if channels is None or ev.channel in channels:
+                yield ev.timestamp, ev.channel, _decode(path, ev)
+        pending.clear()
+
     for ev in log:
+        offset = end
         end += 28 + len(ev.channel.encode()) + len(ev.data)  # header, channel, data
         if ev.eventnum != n:
             raise LogError(f"{path}: event {n} is missing (the next is numbered {ev.eventnum}): "
                            f"the log is corrupt{FIX_CORRUPT}")
         n += 1
-        decoder = CHANNEL_TYPES.get(ev.channel)
-        if decoder is None:
+        if ev.channel not in CHANNEL_TYPES:
             raise LogError(f"{path}: event {ev.eventnum} is on unknown channel {ev.channel!r} "
                            "(fix: is this a sim_host run log?)")
-        if channels is not None and ev.channel not in channels:
-            continue
-        try:
-            msg = decoder.decode(ev.data)
-        except ValueError as exc:
-            raise LogError(f"{path}: event {ev.eventnum} ({ev.channel}) does not decode: {exc} "
-                           "(fix: rebuild the LCM types, `make lcm-types`, or run the experiment again)") from None
-        yield ev.timestamp, ev.channel, msg
+        check = _decode(path, ev) if ev.channel == "CHECKSUM" else None
+        sums.add(ev, offset, check)
+        if check is not None:
+            yield from flush()
+        pending.append(ev)
+        if check is not None:
+            yield from flush()
     size = path.stat().st_size
     log.close()
     if n == 0:
         raise LogError(f"{path}: the log holds no events (fix: give the run.lcmlog of a run)")
     if end == size:
+        why = sums.unclosed(n, size)
+        if why is None:
+            return
+        if on_cut is None or not sums.checks:
+            raise LogError(why)
+        unchecked = len(pending)
+        yield from flush()
+        on_cut(f"{why.split(' (fix:')[0]}; its last {unchecked} events are unchecked")
         return
     if on_cut is not None and _cut_event(path, end, size):
+        yield from flush()
         on_cut(f"{path}: the last event is cut off at byte {size}: {n} whole events before it")
         return
     raise LogError(f"{path}: byte {end} of {size} after event {n - 1} is not a whole event: "

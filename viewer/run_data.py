@@ -63,8 +63,9 @@ def _add_poses(p: Poses, msg, where: str) -> None:
 
 def read(path: Path, on_cut=None) -> RunData:
     """Every message the viewer uses, decoded; LogError names what is wrong.
-    lcm_log.events checks the whole log (numbering, channels) and decodes
-    only the wanted channels; a last event cut off goes to on_cut."""
+    lcm_log.events checks the whole log (numbering, channels, every event's
+    CRC against its CHECKSUM) and decodes only the wanted channels; a last
+    event cut off, or a log without its closing CHECKSUM, goes to on_cut."""
     info, geometry, events, poses, learner, rewards = None, None, [], Poses(), {}, []
     for _, channel, msg in lcm_log.events(path, WANTED, on_cut):
         if channel == "RUN_INFO":

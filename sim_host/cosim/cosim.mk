@@ -21,8 +21,8 @@ LCM_C_SRC := $(patsubst lcm_types/%.lcm,$(LCM_C)/gaitlearn_%.c,$(LCM_TYPES))
 LCM_C_OBJ := $(patsubst $(LCM_C)/%.c,$(BUILD)/obj/lcm/%.o,$(LCM_C_SRC))
 
 CO_CFLAGS  = $(ALL_CFLAGS) $(SH_INC) -I$(LCM_C) -I$(FMI_HEADERS) \
-             $(shell pkg-config --cflags libzip expat yaml-0.1 ode glib-2.0 jansson)
-CO_LIBS   := $(shell pkg-config --libs libzip expat glib-2.0 jansson) -llcm -ldl -pthread
+             $(shell pkg-config --cflags libzip expat yaml-0.1 ode glib-2.0 jansson zlib)
+CO_LIBS   := $(shell pkg-config --libs libzip expat glib-2.0 jansson zlib) -llcm -ldl -pthread
 CO_TESTS  := $(patsubst tests/cosim/%.c,$(BUILD)/tests/%,$(wildcard tests/cosim/test_*.c))
 C_TESTS   += $(CO_TESTS)
 

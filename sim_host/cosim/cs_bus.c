@@ -4,15 +4,18 @@
 #include <errno.h>
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "common/sh_rng.h"
+#include "cosim/cs_log.h"
 #include "gaitlearn_event_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
+#include "gaitlearn_log_check_t.h"
 #include "gaitlearn_module_input_t.h"
 #include "gaitlearn_neighbour_msg_t.h"
 #include "gaitlearn_poses_t.h"
@@ -51,24 +54,59 @@ struct cs_bus {
     bool *withheld;      /* modules that get no reward now */
     uint8_t *buf;
     int failed;          /* a handler could not decode or log */
+    /* the CRCs of the events logged since the last CHECKSUM (cs_log.h) */
+    int n_crc;
+    int64_t crc_first;
+    int32_t crc[CS_LOG_CHECK_EVERY];
 };
+
+/* ---- the log ----------------------------------------------------------- */
+
+static void write_check(cs_bus *b, bool last);
+
+/* An event into the log, its CRC into the block: the block is closed by a
+ * CHECKSUM after RUN_INFO and after every CS_LOG_CHECK_EVERY events. */
+static void log_event(cs_bus *b, const char *channel, const void *data, int32_t len)
+{
+    lcm_eventlog_event_t ev = {
+        .eventnum = b->log->eventcount,
+        .timestamp = b->now,
+        .channellen = (int32_t)strlen(channel),
+        .datalen = len,
+        .channel = (char *)channel,
+        .data = (void *)data,
+    };
+    if (lcm_eventlog_write_event(b->log, &ev) != 0)
+        b->failed = 1;
+    if (b->n_crc == 0)
+        b->crc_first = ev.eventnum;
+    b->crc[b->n_crc++] = (int32_t)cs_log_event_crc(channel, data, len);
+    if (ev.eventnum == 0 || b->n_crc == CS_LOG_CHECK_EVERY)
+        write_check(b, false);
+}
+
+static void write_check(cs_bus *b, bool last)
+{
+    uint8_t buf[64 + 4 * CS_LOG_CHECK_EVERY];
+    gaitlearn_log_check_t m = {
+        .sim_utime = b->now, .format = CS_LOG_FORMAT, .first_event = b->crc_first,
+        .last = last, .n_events = b->n_crc, .crc32 = b->crc,
+    };
+    int n = gaitlearn_log_check_t_encode(buf, 0, (int)sizeof buf, &m);
+    b->n_crc = 0;
+    if (n < 0)
+        b->failed = 1;
+    else
+        log_event(b, "CHECKSUM", buf, n);
+}
 
 /* ---- subscribers ------------------------------------------------------- */
 
 static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     cs_bus *b = user;
-    if (!b->log)
-        return;
-    lcm_eventlog_event_t ev = {
-        .timestamp = b->now,
-        .channellen = (int32_t)strlen(channel),
-        .datalen = (int32_t)rb->data_size,
-        .channel = (char *)channel,
-        .data = rb->data,
-    };
-    if (lcm_eventlog_write_event(b->log, &ev) != 0)
-        b->failed = 1;
+    if (b->log)
+        log_event(b, channel, rb->data, (int32_t)rb->data_size);
 }
 
 static void on_neighbour(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -173,6 +211,10 @@ int cs_bus_finish(cs_bus *b, cs_log_fate fate, sh_err *err)
     if (!b)
         return 0;
     if (b->log) {
+        /* A log the run closes ends with its last CHECKSUM; one cut short
+         * (a crash, a full disk) lacks it. */
+        if (fate != CS_LOG_DISCARD && !b->failed)
+            write_check(b, true);
         /* The FILE* is public in eventlog.h: flush and check before closing. */
         bool ok = fflush(b->log->f) == 0 && !ferror(b->log->f) && !b->failed;
         lcm_eventlog_destroy(b->log);

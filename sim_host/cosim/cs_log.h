@@ -10,7 +10,11 @@
  *     must start, event numbers 0, 1, 2, ..., a channel name of 1 to
  *     CS_LOG_MAX_CHANNEL printable characters, a data length of at most
  *     CS_LOG_MAX_DATA that ends inside the file, timestamps that never go
- *     back; the log must end exactly after its last event;
+ *     back; the log must end exactly after its last event; every event's
+ *     CRC-32 must be the one its CHECKSUM event holds (a block of at most
+ *     CS_LOG_CHECK_EVERY events), and the log must end with the CHECKSUM
+ *     the writer closes it with, so a log cut at an event boundary is
+ *     truncated, not a shorter run;
  *   - cs_log_message_ok checks, before a message is decoded, that its bytes
  *     have exactly the layout of its channel's type: every string ends in
  *     its NUL, every array count is in [0, CS_LOG_MAX_COUNT] and fits the
@@ -24,6 +28,10 @@
 
 #include "common/sh_err.h"
 
+/* Log format 2: CHECKSUM events (lcm_types/log_check_t.lcm) hold the CRC-32
+ * of every event; format 1 (before issue 31) had none. */
+#define CS_LOG_FORMAT 2
+#define CS_LOG_CHECK_EVERY 64 /* events a CHECKSUM covers at most */
 #define CS_LOG_MAX_CHANNEL 64
 #define CS_LOG_MAX_DATA (16 << 20) /* bytes of one message */
 #define CS_LOG_MAX_COUNT 4096      /* elements of one array in a message */
@@ -31,6 +39,10 @@
 #define CS_LOG_FIX "(fix: use an intact copy of the log, or run the experiment again)"
 
 int cs_log_check(const char *path, sh_err *err);
+/* The CRC-32 of an event's channel name and data (the header's numbering
+ * and times are checked by themselves; LCM's tools restamp them when they
+ * re-record a log, which must stay valid). */
+uint32_t cs_log_event_crc(const char *channel, const uint8_t *data, int32_t datalen);
 /* 0 if `data` (one message on `channel`) may be handed to its decoder;
  * channels of no project type are not decoded, so they pass. */
 /* Whether a channel carries one of the project's types. */

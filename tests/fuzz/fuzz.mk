@@ -16,7 +16,7 @@ FUZZ_DIR     := $(BUILD)/fuzz
 FUZZ_TARGETS := fuzz_robot fuzz_robot_world fuzz_experiment fuzz_model_description fuzz_fmu_archive fuzz_lcm_log
 FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/bin/%)
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-FUZZ_PKGS    := libzip expat yaml-0.1 ode ccd glib-2.0 jansson
+FUZZ_PKGS    := libzip expat yaml-0.1 ode ccd glib-2.0 jansson zlib
 FUZZ_CFLAGS   = $(CSTD) $(WARN) -O1 -g $(FUZZ_SAN) $(SH_INC) -I$(LCM_C) \
                 -I$(FMI_HEADERS) -Itests/fuzz $(shell pkg-config --cflags $(FUZZ_PKGS))
 FUZZ_LIBS    := $(shell pkg-config --libs $(FUZZ_PKGS)) -llcm -ldl -lm -pthread

@@ -12,6 +12,7 @@
 #include "gaitlearn_geometry_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
+#include "gaitlearn_log_check_t.h"
 #include "gaitlearn_module_input_t.h"
 #include "gaitlearn_neighbour_msg_t.h"
 #include "gaitlearn_poses_t.h"
@@ -37,6 +38,7 @@ static void decode(const lcm_eventlog_event_t *ev)
     else if (strcmp(c, "NEIGHBOUR") == 0) DECODE(gaitlearn_neighbour_msg_t, ev);
     else if (strcmp(c, "POSES") == 0) DECODE(gaitlearn_poses_t, ev);
     else if (strcmp(c, "REWARD") == 0) DECODE(gaitlearn_reward_t, ev);
+    else if (strcmp(c, "CHECKSUM") == 0) DECODE(gaitlearn_log_check_t, ev);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -13,7 +13,9 @@ from pathlib import Path
 from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "build" / "lcm_gen" / "python"))
+sys.path.insert(0, str(ROOT / "tools"))
 import gaitlearn  # noqa: E402
+import lcm_log  # noqa: E402
 
 SOURCE_FMU = ROOT / "build" / "fmus" / "atron_basic.fmu"
 BINARY = "binaries/linux64/atron_basic.so"
@@ -116,9 +118,69 @@ def events(log: Path) -> list[tuple[int, int, str, bytes]]:
     return out
 
 
-def pack(evs, renumber=True) -> bytes:
-    return b"".join(struct.pack(">IqqII", MAGIC, k if renumber else n, t, len(c), len(d)) + c.encode() + d
-                    for k, (n, t, c, d) in enumerate(evs))
+def pack(evs, renumber=True, reseal=True) -> bytes:
+    """The events as a log; with reseal, every CHECKSUM event recomputed for
+    the events as packed (as a forger could), so a recipe reaches the check
+    it is for, behind the checksums."""
+    out, block, first = [], [], 0
+    for k, (n, t, c, d) in enumerate(evs):
+        num = k if renumber else n
+        if c == "CHECKSUM":
+            if reseal:
+                m = gaitlearn.log_check_t.decode(d)
+                m.first_event, m.n_events, m.crc32 = first, len(block), block
+                d = m.encode()
+            block = []
+        if not block:
+            first = num
+        block.append(lcm_log.event_crc(c, d))
+        out.append(struct.pack(">IqqII", MAGIC, num, t, len(c), len(d)) + c.encode() + d)
+    return b"".join(out)
+
+
+def flip(raw: bytes, bit: int) -> bytes:
+    return raw[:bit // 8] + bytes([raw[bit // 8] ^ 1 << bit % 8]) + raw[bit // 8 + 1:]
+
+
+def _flipped(channel: str):
+    """One bit flipped in the data of the first message on `channel`: the
+    middle bit of its bytes after the type hash."""
+    def recipe(raw, src):
+        k = first(src, channel)
+        data_at = offset(src, k) + 28 + len(channel)
+        bit = 8 * (data_at + 8) + 4 * (len(src[k][3]) - 8)
+        return flip(raw, bit), {"event": k, "byte": offset(src, k), "check": _check_of(src, k)}
+    return recipe
+
+
+def _check_of(src, k: int) -> int:
+    """The CHECKSUM event that holds event k's CRC."""
+    return next(j for j in range(k + 1, len(src)) if src[j][2] == "CHECKSUM")
+
+
+def _cut_at(which: str):
+    """The log cut at an event boundary: after the last whole block (right
+    after a CHECKSUM) or after the event before the closing CHECKSUM."""
+    def recipe(raw, src):
+        checks = [k for k, e in enumerate(src) if e[2] == "CHECKSUM"]
+        k = checks[-2] if which == "block" else len(src) - 2
+        size = offset(src, k + 1)
+        return raw[:size], {"event": k, "size": size}
+    return recipe
+
+
+def _dropped(raw, src):
+    """Event 3 left out, the rest renumbered, the checksums kept as written:
+    the next CHECKSUM covers one event more than precede it."""
+    evs = src[:3] + src[4:]
+    k = _check_of(evs, 3)
+    return pack(evs, reseal=False), {"event": k, "byte": offset(evs, k), "first": 1,
+                                      "last": k, "before": k - 1}
+
+
+def _format1(raw, src):
+    """The log as sim_host wrote it before checksums: no CHECKSUM events."""
+    return pack([e for e in src if e[2] != "CHECKSUM"]), {}
 
 
 def offset(src, k: int) -> int:
@@ -192,8 +254,9 @@ def _time_back(raw, src):
 def _after_end(raw, src):
     """The last event (END) at a simulated time far past the run's end: replay
     goes by the time inside the messages (the event timestamps may be a
-    re-recording's wall-clock times)."""
-    k = len(src) - 1
+    re-recording's wall-clock times). END is the last event before the
+    closing CHECKSUM."""
+    k = len(src) - 2
     late = _decoded(gaitlearn.event_t, sim_utime=1 << 62)(src[k][3])
     return _replace(src, k, late), {"event": k, "channel": src[k][2]}
 
@@ -245,6 +308,11 @@ LOG_RECIPES = {
     "neighbour-unknown-module": _change("NEIGHBOUR", _decoded(gaitlearn.neighbour_msg_t, sender_module=-2)),
     "learner-unknown-module": _change("LEARNER", _decoded(gaitlearn.learner_state_t, module=99)),
     "learner-truncated": _change("LEARNER", lambda d: d[:-3]),
+    "joints-bit-flipped": _flipped("JOINTS"),
+    "cut-after-a-block": _cut_at("block"),
+    "cut-before-the-last-checksum": _cut_at("last"),
+    "format-1": _format1,
+    "event-dropped": _dropped,
 }
 
 

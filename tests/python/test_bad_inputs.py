@@ -5,7 +5,9 @@ real sim_host, a non-zero exit, and leaves no result file behind."""
 from __future__ import annotations
 
 import hashlib
+import random
 import re
+import sys
 import signal
 import subprocess
 import time
@@ -18,6 +20,9 @@ import pytest
 from conftest import ROOT
 from test_cosim import SIM_HOST
 import bad_input_recipes as recipes
+
+sys.path.insert(0, str(ROOT / "viewer"))
+import run_data  # noqa: E402
 
 CORPUS = ROOT / "tests" / "bad_inputs"
 MANIFEST = tomllib.loads((CORPUS / "manifest.toml").read_text())
@@ -128,6 +133,77 @@ def test_bad_log(tmp_path, base_log, case):
     r = run("--replay", log)
     assert_refused(r, case, f"sim_host: error: {expected(case, **fields)}")
     assert [p.name for p in tmp_path.iterdir()] == [log.name], "replay wrote files"
+
+
+@pytest.fixture(scope="module")
+def posed_log(tmp_path_factory) -> Path:
+    """A real two-iteration crawler run with POSES (every 0.5 s)."""
+    tmp = tmp_path_factory.mktemp("posed")
+    exp = tmp / "exp.yaml"
+    exp.write_text(f"robot: {ROOT / 'robots/atron-crawler.yaml'}\nfmu: {ROOT / 'build/fmus/atron_basic.fmu'}\n"
+                   "iterations: 2\nposes_every: 0.5\n")
+    r = run("--experiment", exp, "--out", tmp / "run", "--quiet")
+    assert r.returncode == 0, r.stderr
+    return tmp / "run" / "run.lcmlog"
+
+
+def readers_refuse(log: Path, message: str) -> None:
+    """sim_host --replay, tools/lcm_log.py and the viewer's reader all give
+    `message` for the log."""
+    r = run("--replay", log)
+    assert r.returncode == 1 and r.stderr.strip() == f"sim_host: error: {message}"
+    with pytest.raises(recipes.lcm_log.LogError) as e:
+        list(recipes.lcm_log.events(log))
+    assert str(e.value) == message
+    with pytest.raises(recipes.lcm_log.LogError) as e:
+        run_data.read(log)
+    assert str(e.value) == message
+
+
+def test_every_bit_flip_in_poses_and_joints_is_found(tmp_path, posed_log):
+    """Issue 31 item 8: 12 of 20 single-bit flips in POSES/JOINTS replayed as
+    "no divergence" before logs had checksums. 20 flips at seeded random bits
+    of those messages' bytes (their type hash included): each is named, with
+    its event, byte and the CHECKSUM that caught it, by all three readers."""
+    raw, src = posed_log.read_bytes(), recipes.events(posed_log)
+    targets = [k for k, e in enumerate(src) if e[2] in ("POSES", "JOINTS")]
+    assert {src[k][2] for k in targets} == {"POSES", "JOINTS"}
+    rng = random.Random(31)
+    for i in range(20):
+        k = rng.choice(targets)
+        at = recipes.offset(src, k)
+        data_at = at + 28 + len(src[k][2])
+        log = tmp_path / f"flip-{i}.lcmlog"
+        log.write_bytes(recipes.flip(raw, 8 * data_at + rng.randrange(8 * len(src[k][3]))))
+        readers_refuse(log, f"{log}: event {k} at byte {at} (channel {src[k][2]}) does not match its "
+                            f"checksum in event {recipes._check_of(src, k)}: the log is corrupt "
+                            "(fix: use an intact copy of the log, or run the experiment again)")
+
+
+def test_a_log_cut_at_an_event_boundary_is_truncated_for_every_reader(tmp_path, posed_log):
+    """Cut after a CHECKSUM in the middle and just before the closing one:
+    truncated, not a shorter run; the viewer may still show such a log when
+    asked to (on_cut), saying how many events are unchecked."""
+    raw, src = posed_log.read_bytes(), recipes.events(posed_log)
+    checks = [k for k, e in enumerate(src) if e[2] == "CHECKSUM"]
+    for k in (checks[len(checks) // 2], len(src) - 2):
+        log = tmp_path / f"cut-{k}.lcmlog"
+        size = recipes.offset(src, k + 1)
+        log.write_bytes(raw[:size])
+        readers_refuse(log, f"{log}: the log ends after event {k} ({size} bytes) without the CHECKSUM "
+                            "that closes a finished log: the log is truncated (fix: use a complete run.lcmlog)")
+        cuts = []
+        got = list(recipes.lcm_log.events(log, on_cut=cuts.append))
+        assert len(got) == k + 1 and len(cuts) == 1 and "unchecked" in cuts[0], cuts
+
+
+def test_a_log_of_format_1_is_refused_by_every_reader(tmp_path, posed_log):
+    src = recipes.events(posed_log)
+    log = tmp_path / "format-1.lcmlog"
+    log.write_bytes(recipes.pack([e for e in src if e[2] != "CHECKSUM"]))
+    readers_refuse(log, f"{log}: no CHECKSUM in the first 64 events: a log of format 1, written before "
+                        "sim_host checked its logs, or not written by sim_host (fix: run the experiment "
+                        "again with this sim_host, which writes format 2)")
 
 
 @pytest.mark.parametrize("case", MANIFEST["fmu"], ids=ids("fmu"))

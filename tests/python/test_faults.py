@@ -57,9 +57,11 @@ def test_a_signal_flushes_the_log_and_marks_the_run_interrupted(tmp_path, sig):
     assert p.returncode == 130, stderr
     assert "interrupted; the log so far is" in stderr
     assert not (out / "run.lcmlog").exists() and not (out / "summary.json").exists()
-    # Every event of the flushed log decodes, and the last says why it ended.
+    # Every event of the flushed log decodes and matches its checksum, the
+    # log is closed by its last CHECKSUM, and the event before says why it ended.
     events = list(lcm_log.events(part))
-    assert events[0][1] == "RUN_INFO"
+    assert events[0][1] == "RUN_INFO" and events[-1][1] == "CHECKSUM" and events[-1][2].last
+    events = events[:-1]
     last = events[-1][2]
     assert events[-1][1] == "EVENT" and lcm_log.EVENT_KINDS[last.kind] == "END"
     assert last.detail == "interrupted"

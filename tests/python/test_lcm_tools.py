@@ -18,7 +18,8 @@ from test_cosim import experiment, sim_host
 sys.path.insert(0, str(ROOT / "tools"))
 import lcm_log  # noqa: E402
 
-CHANNELS = {"RUN_INFO", "GEOMETRY", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "LEARNER", "POSES"}
+CHANNELS = {"RUN_INFO", "GEOMETRY", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "LEARNER", "POSES",
+            "CHECKSUM"}
 
 
 @pytest.fixture(scope="module")
@@ -85,10 +86,11 @@ def test_lcm_spy_reads_the_log_with_the_generated_types(run_log, tmp_path):
     n_types = len(list((ROOT / "lcm_types").glob("*.lcm")))
     # A fifth of real time: the 35 s log outlasts even a slow start (at its
     # end the file provider's reader thread stops with an EOFException). The
-    # type scan's line is awaited (up to 90 s on a loaded machine), then spy
+    # type scan's line (not its NoClassDefFoundError lines, which come first)
+    # is awaited (up to 90 s on a loaded machine), then spy
     # must still run 2 s later.
     script = (f'"{spy}" --lcm-url="file://{run_log}?speed=0.2" > "{tmp_path}/spy.out" 2>&1 & '
-              'pid=$!; for i in $(seq 90); do grep -q "Found" "' + str(tmp_path) + '/spy.out" && break; '
+              'pid=$!; for i in $(seq 90); do grep -q "Found [0-9]* LCM types" "' + str(tmp_path) + '/spy.out" && break; '
               'sleep 1; done; sleep 2; cat "' + str(tmp_path) + '/spy.out"; '
               'kill -0 $pid || exit 3; kill $pid')
     r = subprocess.run(["xvfb-run", "-a", "bash", "-c", script], capture_output=True, text=True,
