@@ -10,6 +10,11 @@ geometrically (all facing male/female pairs that touch). The scalable
 millipede (4..36 legs) comes from the same builder with N leg pairs.
 
 Usage: gen_robots.py [--out DIR] [--check]   (--check: fail if files differ)
+       gen_robots.py --connector-table       (robots/README.md's ATRON table)
+       gen_robots.py --new NAME --module M:X,Y,Z:NORTH ... --link A-B ... [--type T] [--out DIR]
+         a new ATRON robot (robots/README.md, "A new robot"): modules at
+         lattice positions with north pointing EW, WE, NS, SN, UD or DU;
+         links A-B (the connectors that meet are found) or A.i-B.j.
 Pure Python standard library; no numpy needed.
 """
 import argparse
@@ -197,6 +202,109 @@ def millipede(mtype, pairs):
     return atron_robot(f"millipede{pairs}", mtype, mods, links, extra_rot=[("x", 90)],
                        transform=lambda p: [round(v, 9) + 0.0 for v in apply(rx, p)])
 
+# --- which way each ATRON connector faces -----------------------------------
+
+def step_of(seq, c):
+    """The lattice step from an ATRON module turned by seq to the neighbour
+    its connector c meets (twice the connector's offset, in lattice units)."""
+    return tuple(round(2 * v / ATRON_UNIT) for v in apply(rot_seq(seq), ATRON_CONN[c][0]))
+
+
+def step_name(d):
+    return "".join(f"{'+' if v > 0 else '-'}{'xyz'[i]}" for i, v in enumerate(d) if v)
+
+
+def connector_table():
+    """Markdown: for each way north points and each quarter twist k, the rot
+    a robot file gives and the step to the neighbour each connector meets."""
+    rows = ["| north | k | rot | " + " | ".join(f"{c}{'m' if ATRON_CONN[c][1] else 'f'}" for c in range(8)) + " |",
+            "|---|---|---|" + "---|" * 8]
+    for name in ("EW", "WE", "NS", "SN", "UD", "DU"):
+        for k in range(4):
+            seq = atron_seq(name, k)
+            rot_s = "[" + ", ".join(f"[{ax}, {fmt_num(d)}]" for ax, d in seq) + "]"
+            rows.append(f"| {name} | {k} | `{rot_s}` | " +
+                        " | ".join(step_name(step_of(seq, c)) for c in range(8)) + " |")
+    return "\n".join(rows) + "\n"
+
+
+# --- a new ATRON robot (--new) ----------------------------------------------
+
+def parse_module(text):
+    """M:X,Y,Z:NORTH -> (name, pos, north)."""
+    try:
+        name, pos, north = text.split(":")
+        xyz = tuple(float(v) for v in pos.split(","))
+    except ValueError:
+        raise SystemExit(f"--module {text}: not NAME:X,Y,Z:NORTH (fix: e.g. x1:0,0,0:EW)") from None
+    if len(xyz) != 3 or north not in NORTH:
+        raise SystemExit(f"--module {text}: needs three coordinates and north one of "
+                         f"{', '.join(NORTH)} (fix: e.g. x1:0,0,0:EW)")
+    return name, xyz, north
+
+
+def parse_link(text):
+    """A-B or A.i-B.j -> (a, i or None, b, j or None)."""
+    ends = []
+    for end in text.split("-"):
+        n, _, c = end.partition(".")
+        if not n or (c and not c.isdigit()) or (c and int(c) > 7):
+            raise SystemExit(f"--link {text}: not A-B or A.i-B.j with i, j in 0..7 (fix: e.g. x1-x2)")
+        ends.append((n, int(c) if c else None))
+    if len(ends) != 2:
+        raise SystemExit(f"--link {text}: not A-B or A.i-B.j (fix: e.g. x1-x2 or x1.7-x2.4)")
+    return ends[0][0], ends[0][1], ends[1][0], ends[1][1]
+
+
+def meeting(ma, ca, mb, cb):
+    """The (ca, cb) male/female pairs of the two placed modules that meet,
+    within the given ends (None: any)."""
+    return [(i, j) for i in ([ca] if ca is not None else range(8))
+            for j in ([cb] if cb is not None else range(8))
+            if ATRON_CONN[i][1] != ATRON_CONN[j][1] and dist(conn_world(ma, i), conn_world(mb, j)) < 1e-4]
+
+
+def atron_new(mtype, mods, links):
+    """Each module's twist by propagation from the first (twist 0) along the
+    links, then each link's connectors: the pair that meets."""
+    table = {n: {"name": n, "type": mtype, "pos": list(p), "north": r} for n, p, r in mods}
+    for a, _, b, _ in links:
+        for n in (a, b):
+            if n not in table:
+                raise SystemExit(f"--link {a}-{b}: no --module {n} (fix: add it, or correct the name)")
+    first = mods[0][0]
+    table[first]["rot"] = atron_seq(table[first]["north"], 0)
+    done, changed = {first}, True
+    while changed:
+        changed = False
+        for a, ca, b, cb in links:
+            for fixed, cf, free, cfree, flip in ((a, ca, b, cb, False), (b, cb, a, ca, True)):
+                if fixed not in done or free in done:
+                    continue
+                for k in range(4):
+                    table[free]["rot"] = atron_seq(table[free]["north"], k)
+                    if meeting(table[fixed], cf, table[free], cfree):
+                        done.add(free)
+                        changed = True
+                        break
+                else:
+                    raise SystemExit(f"--link {a}-{b}: no twist of {free} makes a male and a female "
+                                     f"connector meet (fix: check the two modules' positions and north; "
+                                     f"robots/README.md, \"ATRON connectors\")")
+    lost = [n for n, _, _ in mods if n not in done]
+    if lost:
+        raise SystemExit(f"modules {', '.join(lost)} are linked to nothing reached from {first} "
+                         "(fix: add a --link so the robot is one piece)")
+    out = []
+    for a, ca, b, cb in links:
+        pairs = meeting(table[a], ca, table[b], cb)
+        if not pairs:
+            raise SystemExit(f"--link {a}-{b}: no male and female connector meet (fix: check the "
+                             "positions, or name the connectors that face each other)")
+        out.append((a, pairs[0][0], b, pairs[0][1]))
+    return [table[n] for n, _, _ in mods], out
+
+
 # --- M-TRAN builder ---------------------------------------------------------
 
 # jME fromAngles(ax, ay, az) = qY qZ qX: x acts first, then z, then y.
@@ -261,9 +369,11 @@ def fmt_num(v):
     return str(int(v)) if v == int(v) else repr(v)
 
 
-def to_yaml(name, desc, mods, links, params):
-    out = [f"# GENERATED by robots/gen_robots.py - edit the generator, not this file.",
-           f"name: {name}", f"description: \"{desc}\"", "modules:"]
+GENERATED = "# GENERATED by robots/gen_robots.py - edit the generator, not this file."
+
+
+def to_yaml(name, desc, mods, links, params, header=GENERATED):
+    out = [header, f"name: {name}", f"description: \"{desc}\"", "modules:"]
     for m in mods:
         rot_s = ", ".join(f"[{ax}, {fmt_num(d)}]" for ax, d in m["rot"])
         pos_s = ", ".join(fmt_num(v) for v in m["pos"])
@@ -311,11 +421,38 @@ def robots():
     return r
 
 
+def new_robot(a):
+    """--new: one robot file from the command line, written to --out."""
+    if not a.module or not a.link:
+        raise SystemExit("--new needs --module and --link (fix: see robots/README.md, \"A new robot\")")
+    mods, links = atron_new(a.type, [parse_module(m) for m in a.module], [parse_link(l) for l in a.link])
+    command = " ".join(["robots/gen_robots.py --new", a.new] + [f"--module {m}" for m in a.module] +
+                       [f"--link {l}" for l in a.link] + ([f"--type {a.type}"] if a.type != "atron" else []))
+    text = to_yaml(a.new, f"{len(mods)} {a.type} modules (gen_robots.py --new)", mods, links, {},
+                   header=f"# Written by: {command}")
+    path = os.path.join(a.out, a.new + ".yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    print(f"wrote {path}: {len(mods)} modules, {len(links)} connections "
+          f"(check it: build/bin/sim_host --check {path})")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--connector-table", action="store_true", help="print the ATRON connector table")
+    ap.add_argument("--new", metavar="NAME", help="write a new ATRON robot NAME.yaml")
+    ap.add_argument("--module", action="append", metavar="M:X,Y,Z:NORTH")
+    ap.add_argument("--link", action="append", metavar="A-B")
+    ap.add_argument("--type", default="atron", choices=["atron", "atron-limited"])
     a = ap.parse_args()
+    if a.connector_table:
+        sys.stdout.write(connector_table())
+        return
+    if a.new:
+        new_robot(a)
+        return
     stale = []
     for name, (desc, mods, links, params) in robots().items():
         text = to_yaml(name, desc, mods, links, params)

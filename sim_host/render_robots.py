@@ -40,7 +40,7 @@ def part_counts(geo):
     return {m: len(p) for m, p in parts.items()}
 
 
-def draw(geo, path):
+def draw(geo, path, labels=False):
     counts = part_counts(geo)
     fig = plt.figure(figsize=(11, 5.2))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
@@ -51,13 +51,25 @@ def draw(geo, path):
         faces = [[to_view(p) for p in f] for f in s["faces"]]
         pts += [p for f in faces for p in f]
         ax3.add_collection3d(Poly3DCollection(faces, facecolor=colour, edgecolor="k",
-                                              linewidths=0.1, alpha=0.85))
+                                              linewidths=0.1, alpha=0.2 if labels else 0.85))
         for f in s["faces"]:
             ax2.fill([p[0] for p in f], [p[2] for p in f], color=colour, alpha=0.25, lw=0)
+    centre = {}  # of each module's connectors, to push the labels outwards from
+    for c in geo["connectors"]:
+        centre.setdefault(c["module"], []).append(to_view(c["pos"]))
+    centre = {m: [sum(p[i] for p in ps) / len(ps) for i in range(3)] for m, ps in centre.items()}
     for c in geo["connectors"]:
         v = to_view(c["pos"])
         ax3.scatter([v[0]], [v[1]], [v[2]], s=6, c="k" if c["male"] else "w",
                     edgecolors="k", linewidths=0.3)
+        if labels:  # the index, pushed out from the module's centre to stay readable
+            o = centre[c["module"]]
+            name = f"{c['index']}{'m' if c['male'] else 'f'}"
+            ax3.text(*[o[i] + 1.4 * (v[i] - o[i]) for i in range(3)], name, fontsize=10,
+                     ha="center", va="center", zorder=10)
+            ax2.annotate(name, (c["pos"][0], c["pos"][2]), fontsize=9, ha="center", va="center",
+                         xytext=(0, 8 if c["pos"][1] > o[2] else -8), textcoords="offset points")
+            ax2.plot([c["pos"][0]], [c["pos"][2]], "o", ms=3, mfc="k" if c["male"] else "w", mec="k")
     lo = [min(p[i] for p in pts) for i in range(3)]
     hi = [max(p[i] for p in pts) for i in range(3)]
     span = max(hi[i] - lo[i] for i in range(3)) / 2
@@ -85,13 +97,15 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--settled", action="store_true",
                     help="draw after the robot's settle time (pose reached)")
+    ap.add_argument("--labels", action="store_true",
+                    help="write each connector's index (m male, f female) beside it")
     ap.add_argument("robots", nargs="+")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     for r in a.robots:
         geo = load(a.host, r, a.settled)
         path = os.path.join(a.out, os.path.splitext(os.path.basename(r))[0] + ".png")
-        draw(geo, path)
+        draw(geo, path, a.labels)
         print(f"wrote {path}")
     return 0
 

@@ -4,6 +4,8 @@
  * while the model is still being compiled, so it may order link ends. */
 #include "robot/rb_internal.h"
 
+#include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "common/sh_math.h"
@@ -39,6 +41,49 @@ static int rb_check_gender(rb_model *m, rb_link *l, sh_err *err)
     return 0;
 }
 
+/* Connector j of module mb meets connector i of ma: opposite genders, within
+ * RB_LINK_TOL, facing. */
+static bool rb_meets(const rb_model *m, int ma, int i, int mb, int j)
+{
+    double pa[3], pb[3], na[3], nb[3];
+    if (mt_get(m->mod[ma].type)->conn[i].male == mt_get(m->mod[mb].type)->conn[j].male)
+        return false;
+    rb_model_conn_world(m, ma, i, pa, na);
+    rb_model_conn_world(m, mb, j, pb, nb);
+    return sh_v3_dist(pa, pb) <= RB_LINK_TOL && -sh_v3_dot(na, nb) >= cos(MT_ALIGN_MAX_ANGLE);
+}
+
+/* What does meet, for the message of a link whose ends are apart: the
+ * connector facing one of the named ends, else any facing pair of the two
+ * modules, else that they are no neighbours. */
+static void rb_facing(const rb_model *m, const rb_link *l, char *out, size_t n)
+{
+    char a[48], b[48];
+    int m0 = l->mod[0], m1 = l->mod[1];
+    int n0 = mt_get(m->mod[m0].type)->n_conn, n1 = mt_get(m->mod[m1].type)->n_conn;
+    for (int end = 0; end < 2; end++) {
+        int fixed = l->mod[end], c = l->con[end], other = l->mod[1 - end];
+        for (int j = 0; j < (end ? n0 : n1); j++)
+            if (rb_meets(m, fixed, c, other, j)) {
+                snprintf(out, n, "; %s faces %s (fix: connect %s to %s, or check the two modules' "
+                         "pos/rot)", rb_cname(m, other, j, a, sizeof a),
+                         rb_cname(m, fixed, c, b, sizeof b), b, a);
+                return;
+            }
+    }
+    for (int i = 0; i < n0; i++)
+        for (int j = 0; j < n1; j++)
+            if (rb_meets(m, m0, i, m1, j)) {
+                snprintf(out, n, "; %s and %s face each other there (fix: connect them, or check "
+                         "the two modules' pos/rot)", rb_cname(m, m0, i, a, sizeof a),
+                         rb_cname(m, m1, j, b, sizeof b));
+                return;
+            }
+    snprintf(out, n, "; no connector of %s faces one of %s: they are not neighbours (fix: check "
+             "the two modules' pos/rot; robots/README.md, \"ATRON connectors\", says which way "
+             "each connector faces)", m->mod[m0].name, m->mod[m1].name);
+}
+
 static int rb_check_geometry(const rb_model *m, const rb_link *l, sh_err *err)
 {
     double pa[3], pb[3], na[3], nb[3];
@@ -48,12 +93,12 @@ static int rb_check_geometry(const rb_model *m, const rb_link *l, sh_err *err)
     rb_cname(m, l->mod[0], l->con[0], a, sizeof a);
     rb_cname(m, l->mod[1], l->con[1], b, sizeof b);
     double d = sh_v3_dist(pa, pb);
-    if (d > RB_LINK_TOL)
-        return sh_err_set(err, m->file, l->line,
-                          "connectors %s and %s are %.1f mm apart, more than "
-                          "%.0f mm (fix: check the two modules' pos/rot or pick "
-                          "the connectors that face each other)", a, b,
-                          d * 1000.0, RB_LINK_TOL * 1000.0);
+    if (d > RB_LINK_TOL) {
+        char hint[320];
+        rb_facing(m, l, hint, sizeof hint);
+        return sh_err_set(err, m->file, l->line, "connectors %s and %s are %.1f mm apart, more "
+                          "than %.0f mm%s", a, b, d * 1000.0, RB_LINK_TOL * 1000.0, hint);
+    }
     double c = -sh_v3_dot(na, nb);
     if (c < cos(MT_ALIGN_MAX_ANGLE))
         return sh_err_set(err, m->file, l->line,

@@ -52,7 +52,7 @@ Test(model, wrong_gender) {
 }
 Test(model, connectors_too_far_apart) {
     expect_error(PAIR_HEAD PAIR_B "connections:\n  - [a.7, b.0]\n", 6,
-                 "mm apart");
+                 "80.0 mm apart, more than 6 mm; b.4 faces a.7 (fix: connect a.7 to b.4");
 }
 Test(model, overlapping_modules) {
     expect_error(PAIR_HEAD "  - {name: b, type: atron, pos: [0.5, 0, 0]}\n", 4,
