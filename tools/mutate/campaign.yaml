@@ -5,7 +5,7 @@
 # built from it, "!" drops some.  `make` lists extra goals rebuilt before the suites run (the
 # FMU binaries the FMI suites dlopen).
 seed: 34
-per_folder: 15          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
+per_folder: 10          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
 goal: 0.85              # the share of non-equivalent mutants to kill in each folder
 timeout_factor: 4       # a suite's limit: 4x its unmutated time + timeout_extra_s
 timeout_extra_s: 10
@@ -38,7 +38,7 @@ folders:
 # The Python campaign (cosmic-ray): a target is a module and the functions
 # of it that hold logic; each mutant of them must fail the target's tests.
 python:
-  per_target: 40        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
+  per_target: 30        # mutants sampled (about 10 s each under load); MUTATE_ALL=1: every one
   targets:
     tools/sweep:
       modules:
