@@ -25,7 +25,7 @@ folders:
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
     # quick ones first: a mutant stops at its first failing suite
-    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py",
+    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py tests/python/test_run_log.py",
           "pytest tests/python/test_bad_inputs.py", "tests/cosim/test_falls.c"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
@@ -34,7 +34,7 @@ folders:
           "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []
-    run: ["{build}/tests/test_physics --filter !(robots|gaits|cli)/*"]
+    run: ["{build}/tests/test_fall_rules", "{build}/tests/test_physics --filter !(robots|gaits|cli)/*"]
 # The Python campaign (cosmic-ray): a target is a module and the functions
 # of it that hold logic; each mutant of them must fail the target's tests.
 python:

@@ -1,0 +1,46 @@
+"""What a short crawler run writes, checked against the docs rather than
+against the host's own numbers (sim_host/cosim/README.md, lcm_types/):
+a robot file without a falls: test has no authors' verdict in the summary
+(null, not 0 or false); its log replays with no divergence, and a changed
+parameter is found; a message word takes 60 bits at the link's baud rate
+(none when the rate is 0, unlimited).  Part of `make mutate`'s cosim suites."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from test_cosim import experiment, lcm_log, sim_host
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("runlog")
+    exp = experiment(tmp, period=2.0, iterations=6)
+    sim_host("--experiment", exp, "--seed", 4, "--out", tmp / "run", "--quiet")
+    return tmp / "run"
+
+
+def test_no_falls_test_means_no_authors_verdict(run):
+    s = json.loads((run / "summary.json").read_text())
+    assert s["authors_fall_test"] == {"kind": "none"}
+    assert s["authors_fall_count"] is None and s["authors_fell"] is None and s["authors_fell_at_s"] is None
+    assert s["upside_down_episodes"] == 0 and s["upside_down_s"] == 0
+
+
+def test_the_log_replays_without_divergence_and_finds_a_change(run):
+    log = run / "run.lcmlog"
+    assert "no divergence" in sim_host("--replay", log).stdout
+    changed = sim_host("--replay", log, "--set", "epsilon=0.9", check=False)
+    assert changed.returncode == 1 and "first divergence" in changed.stdout, changed.stdout
+
+
+def test_a_message_takes_its_serial_time_and_none_unlimited(run, tmp_path):
+    # the default link: 19200 baud, a message word of 6 bytes of 10 bits: 3125 us
+    sent = lcm_log.table(run / "run.lcmlog", "NEIGHBOUR")
+    assert len(sent) > 100
+    assert all(m["deliver_utime"] - m["sim_utime"] == 3125 for m in sent)
+    exp = experiment(tmp_path, period=2.0, iterations=3, links="{baud: 0}")
+    sim_host("--experiment", exp, "--seed", 4, "--out", tmp_path / "run", "--quiet")
+    sent = lcm_log.table(tmp_path / "run" / "run.lcmlog", "NEIGHBOUR")
+    assert sent and all(m["deliver_utime"] == m["sim_utime"] for m in sent), "baud 0 is unlimited"
