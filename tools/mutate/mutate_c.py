@@ -115,9 +115,11 @@ def run_limited(cmd, cwd, limit, log):
     try:
         rc = p.wait(timeout=limit)
     except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
         rc = None
+    finally:                      # a timeout, or the campaign stopped (SIGTERM, Ctrl-C)
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
     return rc, time.monotonic() - t0
 
 
@@ -158,6 +160,9 @@ def main():
     ap.add_argument("--build", default="build", help="the build folder whose mutate/ holds the scratch tree")
     ap.add_argument("--json", help="write the results here (default BUILD/mutate/c-report.json)")
     a = ap.parse_args()
+    # SIGTERM unwinds like Ctrl-C: the running build or suite is killed and
+    # the mutated file restored (run_mutant's finally).
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     cfg, equivalents = load_config()
     seed = a.seed if a.seed is not None else cfg["seed"]
     per = None if a.all else (a.per_folder if a.per_folder is not None else cfg["per_folder"])
