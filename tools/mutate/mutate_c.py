@@ -70,7 +70,8 @@ def sample(sites, n, seed, folder):
 
 def sync_tree(tree):
     """Copies the repository's files (tracked and new, not ignored) into
-    the scratch tree, rewriting only those whose bytes differ."""
+    the scratch tree, rewriting only those whose bytes differ, and removes
+    the files the repository no longer has."""
     files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
                            cwd=ROOT, check=True, capture_output=True).stdout.decode().split("\0")
     for rel in filter(None, files):
@@ -83,6 +84,14 @@ def sync_tree(tree):
         dst.parent.mkdir(parents=True, exist_ok=True)
         dst.write_bytes(data)
         shutil.copymode(src, dst)
+    # Files the repository no longer has go (the build globs folders).
+    keep = set(filter(None, files))
+    for path in tree.rglob("*"):
+        rel = path.relative_to(tree).as_posix()
+        if rel.split("/", 1)[0] in ("build", ".venv") or not (path.is_file() or path.is_symlink()):
+            continue
+        if rel not in keep:
+            path.unlink()
     venv = tree / ".venv"
     if not venv.exists():
         venv.symlink_to(ROOT / ".venv")
