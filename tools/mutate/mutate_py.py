@@ -82,8 +82,9 @@ def init_session(module, spec, tree, work, venv_py):
         f'test-command = "env PYTHONPATH=tools {venv_py} -m pytest -x -q -p no:cacheprovider {tests}"\n'
         "[cosmic-ray.distributor]\n"
         'name = "local"\n')
-    if session.exists():
-        session.unlink()
+    for stale in (session, *(session.with_name(session.name + x) for x in ("-journal", "-wal", "-shm"))):
+        if stale.exists():       # a stopped run's journal would make the new session read-only
+            stale.unlink()
     subprocess.run([str(Path(venv_py).parent / "cosmic-ray"), "init", str(cfg), str(session)],
                    cwd=tree, check=True)
     return cfg, session
