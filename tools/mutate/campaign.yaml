@@ -30,7 +30,7 @@ folders:
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]
-    run: ["{build}/tests/test_physics --filter @(model|robot_ranges|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
+    run: ["{build}/tests/test_physics --filter @(model|robot_ranges|overlap_depth|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
           "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []

@@ -10,3 +10,7 @@
   reason: a buffer one byte larger; the value it holds (%g, at most 13 characters) fits either
 - key: "controller_fmu/fmi/fmu_variables.c::fmu_var_name::ror::if (g->dim[0] && n > 0 && (size_t)n < len)::> -> >="
   reason: every variable has a non-empty name, so snprintf's count n is never 0 and n > 0 and n >= 0 agree
+- key: "sim_host/physics/ph_group.c::ph_group_init::sdl::sh_v3_set(s->v, 0, 0, 0);::sh_v3_set(s->v, 0, 0, 0); -> {}"
+  reason: ph_group_init runs once, from ph_world_create, on a world calloc'd there, so v is already zero
+- key: "sim_host/physics/ph_group.c::ph_group_init::sdl::sh_v3_set(s->w, 0, 0, 0);::sh_v3_set(s->w, 0, 0, 0); -> {}"
+  reason: ph_group_init runs once, from ph_world_create, on a world calloc'd there, so w is already zero
