@@ -4,9 +4,9 @@ The same variables as controller_fmu's atron_basic (names, types,
 causality, start values), the same algorithm (gait_learner.py, a bit-exact
 port of the C core), built into an FMI 2.0 Co-Simulation FMU by pythonfmu
 0.7.0: `make python-fmu` writes build/python-fmus/atron_basic_py.fmu, which
-sim_host, fmpy and other masters run like the C FMUs (controller_fmu/
-README.md, "Learners written in Python").  A new learner starts from a copy
-of this file: keep the variables, change `do_step`.
+sim_host, fmpy and other masters run like the C FMUs
+(controller_fmu/README.md, "Learners written in Python").  A new learner
+starts from a copy of this file: keep the variables, change `do_step`.
 """
 from __future__ import annotations
 
