@@ -605,8 +605,12 @@ fi_fmu *fi_fmu_open(const char *path, sh_err *err)
     if (!z) {
         zip_error_t ze;
         zip_error_init_with_code(&ze, zerr);
-        sh_err_set(err, path, 0, "cannot open the FMU archive: %s (fix: give the path of a .fmu "
-                   "file, e.g. build/fmus/atron_basic.fmu)", zip_error_strerror(&ze));
+        /* the hint must not be the path that just failed */
+        sh_err_set(err, path, 0, "cannot open the FMU archive: %s (fix: %s)", zip_error_strerror(&ze),
+                   zerr == ZIP_ER_NOENT ? "`make fmus` builds the project's FMUs into build/fmus/; or "
+                                          "give the path of another .fmu file"
+                                        : "give the path of a .fmu file (a zip archive); `make fmus` "
+                                          "rebuilds the project's in build/fmus/");
         zip_error_fini(&ze);
         return NULL;
     }
