@@ -1,13 +1,18 @@
 """Runs do not depend on where the checkout is nor on the working directory
 (issue 17): two clones of this repository's HEAD at paths of different
-lengths, built with the same venv, run the same short experiment from
-different working directories and give byte-identical logs, summaries and
-FMUs; a log replays from anywhere with its robot and experiment files
-moved away, and so do its re-recordings by lcm-logplayer and lcm-logger."""
+lengths run the same short experiment from different working directories
+and give byte-identical logs, summaries and FMUs; a log replays from
+anywhere with its robot and experiment files moved away, and so do its
+re-recordings by lcm-logplayer and lcm-logger.  The first clone starts as
+a new user's does (issue 31): `make run` in a fresh clone, which makes its
+own venv, prints no error line; the second is built with this checkout's
+venv, so the FMUs' bytes depend neither on the checkout's path nor on the
+venv's."""
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -18,6 +23,10 @@ from conftest import ROOT
 
 VENV = (ROOT / ".venv").resolve()
 EXPERIMENT = "tools/experiments/crawler-learning.yaml"
+# what a fresh clone's `make run` must not print (it printed ".venv/bin/python:
+# No such file or directory" seven times when the Makefile ran the venv's
+# Python before the venv existed)
+NOISE = re.compile(r"(?i)no such file|\berror\b|not found|warning")
 # LCM's tools go to no network: file:// URLs only, memq:// if anything defaults.
 LCM_ENV = {**os.environ, "LCM_DEFAULT_URL": "memq://"}
 
@@ -36,7 +45,11 @@ def clones(tmp_path_factory):
     for c in (a, b):
         c.parent.mkdir(parents=True, exist_ok=True)
         sh(["git", "clone", "--quiet", "--no-hardlinks", ROOT, c], base)
-        sh(["nice", "make", "-j2", f"VENV={VENV}", "all"], c)
+    env = {k: v for k, v in os.environ.items() if k not in ("VENV", "MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
+    run = sh(["nice", "make", "-j2", "run"], a, env=env)  # its own venv, from nothing
+    noise = [line for line in (run.stdout + run.stderr).splitlines() if NOISE.search(line)]
+    assert noise == [], noise
+    sh(["nice", "make", "-j2", f"VENV={VENV}", "all"], b, env=env)
     return a, b
 
 
