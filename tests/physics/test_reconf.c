@@ -1,8 +1,10 @@
 /* Self-reconfiguration as motion: the planned sequence
  * (robots/sequences/crawler-to-quadruped.yaml, tools/reconf/plan.py),
  * executed from rest on the crawler in the Fig. 3 physics (profile
- * ussr-asran, and ussr without USSR's quirks), ends in the target connection graph with the four feet on the ground; a
- * wrong sequence is reported with the step that failed and why. */
+ * ussr-asran, and ussr without USSR's quirks), ends in the target connection
+ * graph with the four feet on the ground, and every module of the quadruped
+ * then turns a quarter turn when commanded (none locked in a loop); a wrong
+ * sequence is reported with the step that failed and why. */
 #include <criterion/criterion.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,16 +14,18 @@
 #include "reconf/rc_exec.h"
 #include "tp_util.h"
 
-/* The whole sequence takes about 9 s (turn 3 s, latch 3 s, settle 3 s);
- * it must be over well within this. */
-#define RECONF_LIMIT_S 20.0
+/* The whole sequence takes about 13-16 s under ussr-asran (turn 4.7 s,
+ * latch 3.1 s, release 2.1 s, settle 3 s); it must be over well within
+ * this.  The quarter-turn test adds 16 turns of about 2.2 s each. */
+#define RECONF_LIMIT_S 25.0
+#define TURNS_LIMIT_S 90.0
 #define CRAWLER_SEQ "robots/sequences/crawler-to-quadruped.yaml"
 
 /* Runs the sequence in 0.05 s communication steps after the robot has
  * settled; returns the final status, *t the seconds it took, and the
  * executor's last message in msg. */
-static rc_status run_sequence_in(const char *profile, const char *seq_file, double *t,
-                                 char *msg, size_t len)
+static rc_status run_sequence_for(const char *profile, const char *seq_file, double limit,
+                                  double *t, char *msg, size_t len)
 {
     rb_model *m = tp_load("robots/atron-crawler.yaml");
     rc_sequence *s = malloc(sizeof *s);
@@ -32,7 +36,7 @@ static rc_status run_sequence_in(const char *profile, const char *seq_file, doub
     rc_exec *x = malloc(sizeof *x);
     rc_exec_start(x, s, w);
     rc_status st = RC_RUNNING;
-    while (rc_exec_active(x) && rc_exec_elapsed(x, w) < RECONF_LIMIT_S) {
+    while (rc_exec_active(x) && rc_exec_elapsed(x, w) < limit) {
         tp_run(w, 0.05);
         st = rc_exec_tick(x, w);
         if (st != RC_RUNNING)
@@ -46,6 +50,12 @@ static rc_status run_sequence_in(const char *profile, const char *seq_file, doub
     free(s);
     rb_model_free(m);
     return st;
+}
+
+static rc_status run_sequence_in(const char *profile, const char *seq_file, double *t,
+                                 char *msg, size_t len)
+{
+    return run_sequence_for(profile, seq_file, RECONF_LIMIT_S, t, msg, len);
 }
 
 static rc_status run_sequence(const char *seq_file, double *t, char *msg, size_t len)
@@ -149,16 +159,16 @@ Test(reconf, releasing_a_free_connector_is_reported)
     cr_expect(strstr(msg, "step 1 (") && strstr(msg, "y4.4 was not latched"), "%s", msg);
 }
 
-/* After the plan, the latch y4.2-y3.1 closes the loop x3-y3-y4-x4: a turn
- * of x3 then is blocked, and reported as such, not after a fixed time. */
+/* After the latch y4.2-y3.1 and before the release x4.2 opens it again,
+ * the loop x3-y3-y4-x4 is closed: a turn of x3 then is blocked, and reported
+ * as such, not after a fixed time. */
 Test(reconf, a_turn_in_a_closed_loop_is_reported_blocked)
 {
     char text[8192], loop[8300], path[] = "/tmp/reconf-loop-XXXXXX";
     read_plan(text, sizeof text);
-    char *p = strstr(text, "  - {wait: 3}\n");
-    cr_assert(p, "the planned sequence no longer ends with a 3 s wait");
-    snprintf(loop, sizeof loop, "%.*s  - {turn: {x3: 90}}\n%s", (int)(p - text), text,
-             p + strlen("  - {wait: 3}\n"));
+    char *p = strstr(text, "  - {release: x4.2}\n");
+    cr_assert(p, "the planned sequence no longer releases x4.2 after its latch");
+    snprintf(loop, sizeof loop, "%.*s  - {turn: {x3: 90}}\n%s", (int)(p - text), text, p);
     write_seq(path, loop);
     double t;
     char msg[1536];
@@ -168,4 +178,30 @@ Test(reconf, a_turn_in_a_closed_loop_is_reported_blocked)
     cr_expect(strstr(msg, "step 3 (") && strstr(msg, "module x3 did not reach its angle") &&
                   strstr(msg, "(blocked)"),
               "the report does not name step 3, x3 and the block: %s", msg);
+}
+
+/* The quadruped's eight modules are all free: after the plan (before its
+ * settling wait), each module in turn turns a quarter turn and back, and the
+ * robot still ends in the target with its four feet down.  A module locked
+ * in a loop fails its turn as blocked (the test above). */
+Test(reconf, every_module_of_the_quadruped_turns_a_quarter)
+{
+    static const char *const mods[] = {"x1", "x2", "x3", "x4", "y1", "y2", "y3", "y4"};
+    char text[8192], turns[1024] = "", seq[9300], path[] = "/tmp/reconf-free-XXXXXX";
+    read_plan(text, sizeof text);
+    char *p = strstr(text, "  - {wait: 3}\n");
+    cr_assert(p, "the planned sequence no longer ends with a 3 s wait");
+    for (int i = 0; i < 8; i++) {
+        size_t n = strlen(turns);
+        snprintf(turns + n, sizeof turns - n, "  - {turn: {%s: 90}}\n  - {turn: {%s: -90}}\n",
+                 mods[i], mods[i]);
+    }
+    snprintf(seq, sizeof seq, "%.*s%s%s", (int)(p - text), text, turns, p);
+    write_seq(path, seq);
+    double t;
+    char msg[1536];
+    rc_status st = run_sequence_for("ussr-asran", path, RECONF_LIMIT_S + TURNS_LIMIT_S, &t, msg,
+                                    sizeof msg);
+    unlink(path);
+    cr_assert_eq(st, RC_DONE, "a module of the quadruped did not turn: %s", msg);
 }

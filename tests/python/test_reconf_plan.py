@@ -1,7 +1,7 @@
 """The reconfiguration planner's lattice model (tools/reconf): it agrees
 with the robot files and with the physics, the committed crawler ->
-quadruped sequence reaches its target on the lattice, and the general search
-finds a plan of its own."""
+quadruped sequence reaches its target on the lattice with every module free to
+turn, and a quadruped that locks modules in a loop is no target."""
 from __future__ import annotations
 
 import itertools
@@ -74,8 +74,22 @@ def test_the_committed_sequence_reaches_its_target_on_the_lattice():
     assert plan.quadruped(r, L.Robot.load(CRAWLER).edges(), BODY)
 
 
-def test_the_general_search_finds_a_quadruped():
+def test_a_quadruped_that_locks_modules_is_not_the_target():
+    """The general search's shortest plan (x1 +90, x3 -90, y3 latches to
+    y1) and the authors' script without its extra release (y4 latches to y3)
+    stand on four legs, but close a loop through hinges that locks four
+    modules: neither is a target any more."""
     r0 = L.Robot.load(CRAWLER)
-    steps, final, feet = plan.bfs(r0, BODY, 3)
-    assert len(steps) <= 3 and len(feet) == 4 and not set(feet) & BODY
-    assert final.connected() and not set(final.edges()) <= set(r0.edges())
+    idx = {n: i for i, n in enumerate(r0.names)}
+    short = r0.turn(idx["x1"], 1).turn(idx["x3"], -1)
+    short, made = short.connect_all(idx["y3"])
+    assert [(short.names[a], c, short.names[b], k) for a, c, b, k in made] == [("y3", 0, "y1", 3)]
+    assert sorted(short.locked()) == ["x1", "x3", "y1", "y3"]
+    assert plan.quadruped(short, r0.edges(), BODY) is None
+    r, doc = replay(SEQUENCE)
+    before = r.copy()
+    before.links[(idx["x4"], 2)] = (idx["y4"], 5)
+    before.links[(idx["y4"], 5)] = (idx["x4"], 2)
+    assert sorted(before.locked()) == ["x3", "x4", "y3", "y4"]
+    assert plan.quadruped(before, r0.edges(), BODY) is None
+    assert r.locked() == []

@@ -149,6 +149,19 @@ class Robot:
                     stack.append(p)
         return comp, loop
 
+    def locked(self):
+        """Modules that cannot turn: a loop of latches runs through the hinge
+        (from one hemisphere back to the other), so the two sides cannot move
+        apart.  A loop through one hemisphere only (the crawler's square,
+        held by the body modules' south hemispheres) locks nothing."""
+        out = []
+        for m in range(len(self.names)):
+            north, loop_n = self.side(m, NORTH)
+            south, loop_s = self.side(m, SOUTH)
+            if loop_n or loop_s or north & south:
+                out.append(self.names[m])
+        return out
+
     def connected(self):
         seen, stack = {0}, [0]
         while stack:

@@ -6,18 +6,25 @@ Target, "quadruped": at rest on flat ground (lattice.rest) the robot stands
 on exactly four modules, none of the body modules (--body, default the
 crawler's square x1..x4), so the body is off the ground; the connection
 graph differs from the start by at least one new latch (a reconfiguration,
-not only a new pose); the robot is one piece after every step.
+not only a new pose); the robot is one piece after every step; and every
+module stays free to turn: no loop of latches runs through a module's hinge
+(lattice.Robot.locked), which would lock it and the loop's other modules.
 
-Search order (the issue's): first the authors' script
-(SkillLearner.selfReconfigure: two modules turn 180 deg, four turn 90 deg,
-every module connects all its connectors, the two 180-deg modules release
-their north connectors) over every assignment of its roles to the robot's
-modules and every turning sense; then a breadth-first search over single
-steps (turn by +-90/180 deg, connect all of one module, release one
-connector), shortest first, ties broken by the step order below, so the
-result is deterministic.
+Search order: first the authors' script (SkillLearner.selfReconfigure: two
+modules turn 180 deg, four turn 90 deg, every module connects all its
+connectors, the two 180-deg modules release their north connectors) over
+every assignment of its roles to the robot's modules and every turning
+sense, the assignments keeping most of the authors' roles (module IDs in
+creation order: ussr-models.md section 7) first; where the script's own
+releases leave a loop that locks modules, one more release of a male
+connector that opens it; then a breadth-first search over single steps
+(turn by +-90/180 deg, connect all of one module, release one connector),
+shortest first, ties broken by the step order below, so the result is
+deterministic.  --choose picks one of the script's shapes by its change of
+the connection graph (as --enumerate names it), e.g. "+y4.2-y3.1 -x4.2-y4.5".
 
-Usage: plan.py ROBOT OUT [--check]   (--check: fail if OUT differs)
+Usage: plan.py ROBOT OUT [--check] [--choose CHANGE]
+       plan.py ROBOT --enumerate   (every shape the script reaches, a table)
 """
 import argparse
 import itertools
@@ -29,6 +36,10 @@ sys.path.insert(0, HERE)
 import lattice as L  # noqa: E402
 
 SETTLE_S = 3  # s after the last step for the robot to come to rest
+# The authors' roles by module ID (creation order): IDs 4, 5 turn 180 deg,
+# IDs 1, 2, 6, 7 turn 90 deg (ussr-models.md, "Faults and self-reconfiguration").
+AUTHORS_180 = (4, 5)
+AUTHORS_90 = (1, 2, 6, 7)
 
 
 def quadruped(robot, start_edges, body):
@@ -40,51 +51,127 @@ def quadruped(robot, start_edges, body):
     feet, down = r
     if len(feet) != 4 or any(robot.names[f] in body for f in feet):
         return None
+    if robot.locked():
+        return None
     return sorted(robot.names[f] for f in feet)
 
 
-def script_search(r0, body):
-    """The authors' script over role assignments and senses.  Returns
-    (count of assignments tried, count forming a connection, first plan
-    reaching the target or None)."""
-    n = len(r0.names)
-    start = r0.edges()
-    tried = joined = 0
+def roles_kept(a, b, c):
+    """How many of the script's six roles an assignment gives to the module
+    the authors gave it to (180 deg: a, b; 90 deg: c)."""
+    return len({a, b} & set(AUTHORS_180)) + len(set(c) & set(AUTHORS_90))
+
+
+def change(r0, r):
+    """The change of the connection graph, e.g. '+y4.2-y3.1 -x4.2-y4.5'."""
+    e0, e1 = set(r0.edges()), set(r.edges())
+    fmt = lambda e: f"{e[0]}.{e[1]}-{e[2]}.{e[3]}"  # noqa: E731
+    return " ".join([f"+{fmt(e)}" for e in sorted(e1 - e0)] +
+                    [f"-{fmt(e)}" for e in sorted(e0 - e1)])
+
+
+def assignments(n):
+    """(a, b, c) role assignments, most roles kept first, then in module
+    order."""
+    out = []
     for a, b in itertools.permutations(range(n), 2):
         rest = [m for m in range(n) if m not in (a, b)]
         for c in itertools.combinations(rest, 4):
-            for senses in itertools.product((1, -1), repeat=6):
-                tried += 1
-                turns = [(a, 2 * senses[0]), (b, 2 * senses[1])] + \
-                        [(m, s) for m, s in zip(c, senses[2:])]
-                r = r0
-                for m, q in turns:
-                    r = r.turn(m, q)
-                    if r is None:
-                        break
+            out.append((a, b, c))
+    return sorted(out, key=lambda abc: -roles_kept(*abc))
+
+
+def script_plans(r0, body, stats):
+    """Every plan of the authors' script (with at most one release more) that
+    reaches the target, in search order: yields (kept, steps, robot, feet),
+    kept = roles_kept; counts in stats the assignments x senses tried and
+    those forming a connection."""
+    n = len(r0.names)
+    start = r0.edges()
+    stats.update(tried=0, joined=0)
+    for a, b, c in assignments(n):
+        for senses in itertools.product((1, -1), repeat=6):
+            stats["tried"] += 1
+            turns = [(a, 2 * senses[0]), (b, 2 * senses[1])] + \
+                    [(m, s) for m, s in zip(c, senses[2:])]
+            r = r0
+            for m, q in turns:
+                r = r.turn(m, q)
                 if r is None:
+                    break
+            if r is None:
+                continue
+            steps = [("turn", dict(turns))]
+            made = []
+            for m in range(n):
+                r, mm = r.connect_all(m)
+                if mm:
+                    steps.append(("connect_all", m, mm))
+                made += mm
+            if not made:
+                continue
+            stats["joined"] += 1
+            for m in (a, b):
+                for k in (0, 2):
+                    if (m, k) in r.links:
+                        nxt = r.release(m, k)
+                        if nxt.connected():
+                            r = nxt
+                            steps.append(("release", m, k))
+            kept = roles_kept(a, b, c)
+            feet = quadruped(r, start, body)
+            if feet:
+                yield kept, steps, r, feet
+                continue
+            if not r.locked():
+                continue
+            # One more release, of a male connector in the locking loop.
+            for (m, k) in sorted(r.links):
+                if not L.MALE[k]:
                     continue
-                steps = [("turn", dict(turns))]
-                made = []
-                for m in range(n):
-                    r, mm = r.connect_all(m)
-                    if mm:
-                        steps.append(("connect_all", m, mm))
-                    made += mm
-                if not made:
+                nxt = r.release(m, k)
+                if not nxt.connected():
                     continue
-                joined += 1
-                for m in (a, b):
-                    for k in (0, 2):
-                        if (m, k) in r.links:
-                            nxt = r.release(m, k)
-                            if nxt.connected():
-                                r = nxt
-                                steps.append(("release", m, k))
-                feet = quadruped(r, start, body)
+                feet = quadruped(nxt, start, body)
                 if feet:
-                    return tried, joined, (steps, r, feet)
-    return tried, joined, None
+                    yield kept, steps + [("release", m, k)], nxt, feet
+
+
+def script_search(r0, body, choose=None):
+    """The first script plan in search order (or the first whose change is
+    `choose`).  Returns (tried, forming a connection, (steps, robot, feet)
+    or None)."""
+    st = {}
+    for kept, steps, r, feet in script_plans(r0, body, st):
+        if choose is None or change(r0, r) == choose:
+            return st["tried"], st["joined"], (steps, r, feet)
+    return st["tried"], st["joined"], None
+
+
+def enumerate_shapes(r0, body, stats):
+    """Every shape the script reaches: {change: [best roles kept, plans,
+    feet, first plan's steps]}."""
+    shapes = {}
+    for kept, steps, r, feet in script_plans(r0, body, stats):
+        ch = change(r0, r)
+        if ch not in shapes:
+            shapes[ch] = [kept, 0, feet, steps]
+        shapes[ch][1] += 1
+        shapes[ch][0] = max(shapes[ch][0], kept)
+    return shapes
+
+
+def describe(r0, steps):
+    names = r0.names
+    out = []
+    for s in steps:
+        if s[0] == "turn":
+            out.append("turn " + " ".join(f"{names[m]} {90 * q:+d}" for m, q in s[1].items()))
+        elif s[0] == "connect_all":
+            out.append(f"connect_all {names[s[1]]}")
+        else:
+            out.append(f"release {names[s[1]]}.{s[2]}")
+    return "; ".join(out)
 
 
 def moves(r):
@@ -167,19 +254,38 @@ def to_yaml(robot_path, r0, steps, final, feet, note):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("robot")
-    ap.add_argument("out")
+    ap.add_argument("out", nargs="?")
     ap.add_argument("--body", default="x1,x2,x3,x4")
     ap.add_argument("--depth", type=int, default=4)
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--choose", help="the script shape to write, by its change")
+    ap.add_argument("--enumerate", action="store_true",
+                    help="print every shape the script reaches and exit")
     a = ap.parse_args()
     body = set(a.body.split(","))
     r0 = L.Robot.load(a.robot)
-    tried, joined, found = script_search(r0, body)
+    if a.enumerate:
+        st = {}
+        shapes = enumerate_shapes(r0, body, st)
+        print(f"{st['tried']} role assignments x senses, {st['joined']} form a connection, "
+              f"{sum(v[1] for v in shapes.values())} plans reach {len(shapes)} shapes "
+              "with every module free")
+        print("| change | roles kept (of 6) | plans | feet | first plan |")
+        print("|---|---|---|---|---|")
+        for ch, (kept, count, feet, steps) in sorted(shapes.items(), key=lambda kv: (-kv[1][0], kv[0])):
+            print(f"| `{ch}` | {kept} | {count} | {' '.join(feet)} | {describe(r0, steps)} |")
+        return
+    if not a.out:
+        ap.error("OUT is required unless --enumerate is given")
+    tried, joined, found = script_search(r0, body, a.choose)
     note = (f"authors' script: {tried} role assignments x senses tried, {joined} form a "
             f"connection, ")
     if found:
-        note += "this one reaches the target"
         steps, final, feet = found
+        note += "this one reaches the target" + (f" ({a.choose})" if a.choose else "")
+    elif a.choose:
+        sys.exit(f"plan.py: error: the authors' script reaches no shape {a.choose!r} "
+                 "(fix: pick one from plan.py ROBOT --enumerate)")
     else:
         note += "none reaches the target; breadth-first search over single steps"
         res = bfs(r0, body, a.depth)
