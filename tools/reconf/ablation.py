@@ -15,7 +15,11 @@ costs a frozen learned quadruped gait (issue 28, item 2).
 Writes the raw velocities (m/s) as JSON; the intervals and the table are
 made from it by tools/sweep/experiments/fig3.py (results/REPORT.md).
 
-Usage: ablation.py OUT.json [--seeds 10] [--angles 90,0,45,180] [--jobs 2]
+The learning runs are kept in --work (default runs/fig3-ablation) and
+reused when their experiment is the same.  Each sim_host and rc_frozen runs
+in its own session, as the sweep runs its trials.
+
+Usage: ablation.py OUT.json [--seeds 10] [--angles 90,0,180] [--jobs 2] [--work DIR]
 """
 from __future__ import annotations
 
@@ -25,7 +29,6 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import yaml
@@ -40,7 +43,7 @@ FROZEN = ROOT / "build" / "bin" / "rc_frozen"
 WARMUP, ITERATIONS = 2, 20
 
 
-def learning_experiment(tmp: Path) -> tuple[Path, dict]:
+def learning_experiment(work: Path) -> tuple[Path, dict]:
     """The Fig. 3 learning experiment cut at its fault, paths made absolute."""
     doc = yaml.safe_load(EXPERIMENT.read_text())
     here = EXPERIMENT.parent
@@ -51,8 +54,12 @@ def learning_experiment(tmp: Path) -> tuple[Path, dict]:
     seq["sequence"] = str((here / seq["sequence"]).resolve())
     doc["events"] = [seq]
     doc["iterations"] = fault["iteration"]
-    path = tmp / "learning.yaml"
-    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    path = work / "learning.yaml"
+    text = yaml.safe_dump(doc, sort_keys=False)
+    if not path.is_file() or path.read_text() != text:
+        for old in work.glob("seed-*/summary.json"):
+            old.unlink()  # another experiment: its runs are not reused
+        path.write_text(text)
     return path, {"robot": doc["robot"], "sequence": seq["sequence"], "profile": doc["profile"],
                   "fault": fault, "learn_iterations": doc["iterations"]}
 
@@ -68,10 +75,12 @@ def greedy(log: Path, n_mod: int) -> str:
     return "".join(acts)
 
 
-def learn(exp: Path, seed: int, tmp: Path, n_mod: int) -> dict:
-    out = tmp / f"seed-{seed}"
-    subprocess.run([str(SIM_HOST), "--experiment", str(exp), "--seed", str(seed), "--quiet",
-                    "--out", str(out), "--overwrite"], check=True, stdout=subprocess.DEVNULL)
+def learn(exp: Path, seed: int, work: Path, n_mod: int) -> dict:
+    out = work / f"seed-{seed}"
+    if not (out / "summary.json").is_file():
+        subprocess.run([str(SIM_HOST), "--experiment", str(exp), "--seed", str(seed), "--quiet",
+                        "--out", str(out), "--overwrite"], check=True, stdout=subprocess.DEVNULL,
+                       start_new_session=True)
     v = json.loads((out / "summary.json").read_text())["velocity_mps"]
     return {"seed": seed, "actions": greedy(out / "run.lcmlog", n_mod),
             "learning_last20_mps": sum(v[-20:]) / 20}
@@ -82,7 +91,7 @@ def frozen(info: dict, actions: str, held: tuple[str, float] | None) -> float:
            str(WARMUP), str(ITERATIONS)]
     if held:
         cmd += [held[0], f"{held[1]:g}"]
-    r = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    r = subprocess.run(cmd, check=True, capture_output=True, text=True, start_new_session=True)
     return float(r.stdout)
 
 
@@ -90,18 +99,19 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out")
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--angles", default="90,0,45,180")
+    ap.add_argument("--angles", default="90,0,180")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "fig3-ablation")
     a = ap.parse_args()
     angles = [float(x) for x in a.angles.split(",")]
     for exe in (SIM_HOST, FROZEN):
         if not exe.exists():
             sys.exit(f"ablation.py: error: {exe.relative_to(ROOT)} is missing (fix: make -j2 sim_host {FROZEN.relative_to(ROOT)})")
     names = [m["name"] for m in yaml.safe_load((ROOT / "robots" / "atron-crawler.yaml").read_text())["modules"]]
-    with tempfile.TemporaryDirectory() as t, cf.ThreadPoolExecutor(a.jobs) as pool:
-        tmp = Path(t)
-        exp, info = learning_experiment(tmp)
-        gaits = list(pool.map(lambda s: learn(exp, s, tmp, len(names)), range(1, a.seeds + 1)))
+    a.work.mkdir(parents=True, exist_ok=True)
+    with cf.ThreadPoolExecutor(a.jobs) as pool:
+        exp, info = learning_experiment(a.work)
+        gaits = list(pool.map(lambda s: learn(exp, s, a.work, len(names)), range(1, a.seeds + 1)))
         jobs = {}
         for g in gaits:
             jobs[(g["seed"], None)] = pool.submit(frozen, info, g["actions"], None)

@@ -1,6 +1,6 @@
 # The log of the reconfiguration video (`make video-reconf`): the crawler
 # learns for one iteration, then carries out the planned self-reconfiguration
-# (robots/sequences/crawler-to-quadruped.yaml, about 9.4 s from t = 7 s) and
+# (robots/sequences/crawler-to-quadruped.yaml, about 11.6 s from t = 7 s) and
 # learns on as the quadruped; poses every 0.05 s so the turns and the latch
 # show smoothly.
 name: crawler-reconfiguration
