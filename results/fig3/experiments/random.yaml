@@ -16,7 +16,7 @@ events:
 - iteration: 250
   sequence: ../../../robots/sequences/crawler-to-quadruped.yaml
 - iteration: 500
-  fault: y1
+  fault: y3
   angle_deg: 90
 - iteration: 750
-  reactivate: y1
+  reactivate: y3
