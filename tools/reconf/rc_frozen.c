@@ -21,10 +21,10 @@
 #include <string.h>
 
 #include "gl_atron_actions.h"
-#include "ph_world.h"
-#include "rb_model.h"
-#include "rc_exec.h"
-#include "rc_sequence.h"
+#include "physics/ph_world.h"
+#include "robot/rb_model.h"
+#include "reconf/rc_exec.h"
+#include "reconf/rc_sequence.h"
 
 #define COMM_STEP 0.05 /* s, the Fig. 3 experiments' */
 #define PERIOD 7.0     /* s, T */
