@@ -73,8 +73,12 @@ test: deps
 test-c: $(C_TESTS)
 	@set -e; for t in $(C_TESTS); do echo "== $$t"; $$t --jobs 1; done
 
+# pytest-xdist on PYTEST_WORKERS processes (default: both cores), a test
+# file per worker (--dist loadfile: a file's module fixtures run once); the
+# ten slowest tests are listed at the end.
+PYTEST_WORKERS ?= 2
 test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host lcm-types lcm-java | $(PY)
-	$(PY) -m pytest -q tests/python
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadfile --durations=10 tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and
 # UndefinedBehaviorSanitizer, in a build folder of their own.

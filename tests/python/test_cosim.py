@@ -63,11 +63,14 @@ def test_crawler_learns(crawler_run):
     assert last > 1.5 * first, (first, last)
 
 
-def test_identical_runs_give_identical_logs(crawler_run, tmp_path):
-    tmp, exp = crawler_run
-    sim_host("--experiment", exp, "--seed", 7, "--out", tmp_path / "again", "--quiet")
+def test_identical_runs_give_identical_logs(tmp_path):
+    # Determinism is plumbing, not physics: 20 iterations (learning from
+    # the 4th on) exercise every message kind a longer run logs.
+    exp = experiment(tmp_path, iterations=20)
+    for out in ("one", "two"):
+        sim_host("--experiment", exp, "--seed", 7, "--out", tmp_path / out, "--quiet")
     for name in ("run.lcmlog", "summary.json"):
-        assert (tmp / "run" / name).read_bytes() == (tmp_path / "again" / name).read_bytes(), name
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes(), name
 
 
 def test_replay_matches_and_reports_a_changed_alpha(crawler_run):
