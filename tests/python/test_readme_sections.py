@@ -14,7 +14,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 # path, then commas, spaces, brackets or a comment's leader, then "Title"
-CITE = re.compile(r'(?P<path>[\w./-]*README(?:\.md)?)`?[ \t\n,(*#/]{1,12}(?:section\s+)?"(?P<title>[^"\n]+(?:\n[^"\n]+)?)"')
+# (a path may break after a slash: "controller_fmu/\n * README.md")
+CITE = re.compile(r'(?P<path>(?:[\w.-]+/(?:\n[ \t]*(?:\*|#|//)?[ \t]*)?)*README(?:\.md)?)`?[ \t\n,(*#/]{1,12}(?:section\s+)?"(?P<title>[^"\n]+(?:\n[^"\n]+)?)"')
 SKIP = ("results/", "tests/fmi_headers/")
 
 
@@ -44,7 +45,7 @@ def citations():
         except (UnicodeDecodeError, IsADirectoryError, FileNotFoundError):
             continue
         for m in CITE.finditer(text):
-            path = m.group("path")
+            path = re.sub(r"\s|\*|#|//", "", m.group("path").replace("/\n", "/"))
             readme = ROOT / (path if path.endswith(".md") else path + ".md")
             # a title broken over two comment lines
             title = re.sub(r"\s*\n\s*(?:[*#]|//)?\s*", " ", m.group("title")).strip()
