@@ -105,3 +105,14 @@ def test_shape_claims_are_judged_on_the_difference_of_two_windows():
     assert stats.sign_verdict(-0.3, 0.04, "none", effect=0.2) == "cannot tell"
     row = stats.comparison("drop", 0, -0.02, -0.1, 0.05, claim="drop", paper_text="yes")
     assert row["verdict"] == "cannot tell" and row["lo"] == -0.1 and row["paper_text"] == "yes"
+
+
+def test_the_fast_kaplan_meier_median_is_lifelines_median():
+    """km_median_point (used inside the bootstrap) equals lifelines' median
+    on random censored samples with ties."""
+    rng = np.random.default_rng(5)
+    for _ in range(30):
+        n = int(rng.integers(3, 15))
+        d = rng.integers(1, 8, n).astype(float)
+        e = rng.random(n) < 0.6
+        assert stats.km_median_point(d, e) == stats.km_median(d, e)["median"]

@@ -10,7 +10,7 @@ import statistics
 import subprocess
 from pathlib import Path
 
-from . import compare, experiments, spec as sp
+from . import compare, experiments, spec as sp, stats
 from .experiments import fig3, fig5
 from .text import ms as _ms
 
@@ -97,6 +97,31 @@ def _status(res: dict) -> str:
     wanted = sum(g["trials_wanted"] for g in res["groups"])
     return (f"**PARTIAL**: {res['trials_done']} trials done; groups complete "
             f"{sum(g['complete'] for g in res['groups'])} of {len(res['groups'])} (at least {wanted} trials wanted)")
+
+
+def _num(x, unit=""):
+    if x is None:
+        return "-"
+    nd = 0 if abs(x) >= 100 else 1 if abs(x) >= 10 else 2
+    return f"{x:.{nd}f}{unit}"
+
+
+def comparisons_table(exp, res: dict) -> list[str]:
+    """The experiment's comparisons with the paper, each with our 95 %
+    interval and its verdict by the one rule (stats.RULE)."""
+    rows = exp.comparisons(res) if hasattr(exp, "comparisons") else []
+    if not rows:
+        return []
+    out = ["Comparisons with the paper (95 % intervals; verdict by the rule in \"How a comparison is judged\"):", "",
+           "| quantity | paper | ours [95 % interval] | effect in question | n | verdict | how |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        u = f" {r['unit']}" if r["unit"] else ""
+        effect = (f"which side of {r['null']:g}" if r["claim"] in ("drop", "rise") else _num(r["effect"], u))
+        out.append(f"| {r['quantity']} | {r['paper_text']}{u if r['claim'] is None else ''} | {_num(r['est'])} "
+                   f"[{_num(r['lo'])}, {_num(r['hi'])}]{u} | {effect} | {r['n'] if r['n'] is not None else '-'} | "
+                   f"**{r['verdict']}** | {r['how']} |")
+    return out + [""]
 
 
 def _groups_table(res: dict) -> list[str]:
@@ -304,7 +329,7 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         state.append(f"{name}: {'complete' if res['complete'] else 'PARTIAL'}, {res['trials_done']} trials")
     whole = "complete" if all(": complete" in x for x in state) else "**PARTIAL**"
     out += [f"Overall: {whole} ({'; '.join(state)}). Trial times were measured on a 2-core machine "
-            "shared with other jobs.", ""]
+            "shared with other jobs.", "", "## How a comparison is judged", "", stats.RULE, ""]
     for name, tag in zip(NAMES, tags):
         path = root / tag / "results.json"
         cmd = f"make {name}{' QUICK=1' if quick else ''}"
@@ -319,7 +344,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
                 f"(a session that ran several sweeps together counts for each){_killed(t['sessions'])}. "
                 f"Code of the trials "
                 f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
-        out += experiments.ALL[name].table(res) + [""] + _groups_table(res) + _failed(res)
+        out += experiments.ALL[name].table(res) + [""] + comparisons_table(experiments.ALL[name], res) \
+            + _groups_table(res) + _failed(res)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     out += fig5.units(root, quick) + [fig5.blind_note(), ""] + compare.table(root, quick)

@@ -26,17 +26,24 @@ Kaplan-Meier median never reached). API:
         Kaplan-Meier median (lifelines) with its interval; a trial with
         observed False is censored at its duration (never converged by the
         end). None where the curve does not reach 0.5.
+    km_median_point(durations, observed) -> the median alone, fast (for resampling).
     bootstrap_fit(points, by="trials"|"medians", n_boot, seed)
                                     -> {"slope", "offset", "n", ...} each {"est", "lo", "hi"}
         Least squares time = slope * size + offset over the trials (converged
         ones) or over the per-size Kaplan-Meier medians; percentile bootstrap
         resampling trials within each size (seeded numpy Generator).
+    rate_ratio(k1, e1, k2, e2)      -> {"ratio", "lo", "hi"}
+        The second Poisson rate over the first, exact conditional interval.
     verdict(paper, lo, hi, effect)  -> "agrees" | "differs" | "cannot tell"
-    sign_verdict(lo, hi, claim, effect)
+    sign_verdict(lo, hi, claim, effect, null=0)
                                     -> the same for a shape claim ("drop",
-        "rise", "none") on the interval of a difference of two windows.
-    comparison(quantity, paper, est, lo, hi, effect, unit, n, how)
-                                    -> one comparison row (dict) with its verdict.
+        "rise", "none") on the interval of a difference of two windows
+        (null 0), or of a ratio (null 1).
+    comparison(quantity, paper, est, lo, hi, effect=, unit=, n=, how=, paper_text=, claim=, null=)
+                                    -> one comparison row (dict) with its verdict:
+        {"quantity", "paper", "paper_text", "est", "lo", "hi", "unit", "n",
+         "how", "effect", "claim", "null", "verdict"}. Every experiment's
+        comparisons(res) returns a list of these; report.py renders them.
 
 And for comparisons among our own conditions (CPG, links): versus(a, b),
 fall_share(stats) -- the two-standard-error rule those tables state.
@@ -143,10 +150,27 @@ def _line(x, y) -> tuple[float, float]:
     return float(a), float(b)
 
 
+def km_median_point(durations, observed) -> float | None:
+    """The Kaplan-Meier median alone (the first time the product-limit
+    estimate reaches 0.5, as lifelines' median_survival_time_), computed
+    directly: the bootstrap needs thousands, lifelines takes ~40 ms a fit.
+    tests/python/test_stats.py checks it equal to lifelines'."""
+    d = np.asarray(durations, float)
+    e = np.asarray(observed, bool)
+    log_s = 0.0  # lifelines' sum of log(n - deaths) - log(n), so ties at 0.5 fall alike
+    for t in np.unique(d[e]):
+        n = np.count_nonzero(d >= t)
+        with np.errstate(divide="ignore"):  # all at risk converge: log 0, S = 0
+            log_s += np.log(n - np.count_nonzero(e & (d == t))) - np.log(n)
+        if np.exp(log_s) <= 0.5:
+            return float(t)
+    return None
+
+
 def _medians(sizes: dict) -> tuple[list, list]:
     xs, ys = [], []
     for size, trials in sorted(sizes.items()):
-        m = km_median([t for t, _ in trials], [o for _, o in trials])["median"]
+        m = km_median_point([t for t, _ in trials], [o for _, o in trials])
         if m is not None:
             xs.append(size)
             ys.append(m)
@@ -200,29 +224,31 @@ def verdict(paper: float, lo: float | None, hi: float | None, effect: float | No
     return "cannot tell" if hi - lo > effect else "agrees"
 
 
-def sign_verdict(lo: float | None, hi: float | None, claim: str, effect: float | None = None) -> str:
-    """claim: "rise" (the difference is claimed > 0), "drop" (< 0), or
-    "none" (claimed 0; judged by verdict with the given effect)."""
+def sign_verdict(lo: float | None, hi: float | None, claim: str, effect: float | None = None,
+                 null: float = 0.0) -> str:
+    """claim: "rise" (the difference is claimed > null), "drop" (< null), or
+    "none" (claimed = null; judged by verdict with the given effect). null is
+    0 for a difference, 1 for a ratio."""
     if lo is None or hi is None:
         return "cannot tell"
     if claim == "none":
-        return verdict(0.0, lo, hi, effect)
-    pos, neg = lo > 0, hi < 0
+        return verdict(null, lo, hi, effect)
+    pos, neg = lo > null, hi < null
     if not (pos or neg):
         return "cannot tell"
     return "agrees" if pos == (claim == "rise") else "differs"
 
 
 def comparison(quantity: str, paper, est, lo, hi, *, effect=None, unit: str = "", n=None, how: str = "",
-               paper_text: str | None = None, claim: str | None = None) -> dict:
+               paper_text: str | None = None, claim: str | None = None, null: float = 0.0) -> dict:
     """One row of the report's comparisons with the paper. A numeric paper
     value is judged by verdict(); with claim set (shape claims), est/lo/hi
     are the difference of two windows and the row is judged by sign_verdict()."""
-    v = sign_verdict(lo, hi, claim, effect) if claim else verdict(paper, lo, hi, effect)
+    v = sign_verdict(lo, hi, claim, effect, null) if claim else verdict(paper, lo, hi, effect)
     return {"quantity": quantity, "paper": paper, "paper_text": paper_text if paper_text is not None else f"{paper:g}",
             "est": _f(est), "lo": _f(lo), "hi": _f(hi), "unit": unit, "n": n, "how": how,
             "effect": effect if effect is not None or claim else (abs(paper) if isinstance(paper, (int, float)) else None),
-            "claim": claim, "verdict": v}
+            "claim": claim, "null": null if claim else None, "verdict": v}
 
 
 def versus(a: dict, b: dict, higher_better: bool = True) -> str:
@@ -244,3 +270,15 @@ def fall_share(stats: dict) -> dict:
     """The share of trials that fell as the mean of a 0/1 outcome, for versus."""
     p = stats["fell"] / stats["trials"] if stats["trials"] else None
     return {"mean": p, "std": math.sqrt(p * (1 - p)) if p is not None else None, "n": stats["trials"]}
+
+
+def rate_ratio(k1: int, e1: float, k2: int, e2: float) -> dict:
+    """(k2 / e2) / (k1 / e1), two Poisson rates, with the exact conditional
+    interval: given k1 + k2 events, k2 is binomial; its Clopper-Pearson
+    interval, as odds, times e1 / e2. None bounds where there is no event."""
+    n = k1 + k2
+    if n == 0 or e1 <= 0 or e2 <= 0:
+        return {"ratio": None, "lo": None, "hi": None}
+    ci = st.binomtest(k2, n).proportion_ci(LEVEL, method="exact")
+    odds = lambda p: p / (1 - p) * e1 / e2 if p < 1 else None  # noqa: E731
+    return {"ratio": (k2 / e2) / (k1 / e1) if k1 else None, "lo": odds(ci.low), "hi": odds(ci.high)}

@@ -6,14 +6,18 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .. import plots
-from ..records import rnd
+from .. import plots, stats
+from ..records import rnd, time_to_90
 from ..text import diff, fmt, ms as ms_text
 
 # The paper's "cm/sec" (V-C); most likely cm per 7-s iteration (UNITS)
 PAPER_MILLIPEDE3 = {"learning": 13.3, "blind": 9.9}
 PAPER_ALL_GOOD = 40                   # "all the 40 experimental trials converged to good performing gaits"
 PERIOD_S = 7.0                        # the fig5 experiments' T
+# "Compared to blind random search optimization the convergence speed is
+# similar": similar = times to 90 % of the final velocity within this share
+# of the learning trials' mean time (our choice; the paper gives none).
+SIMILAR_SPEED = 0.25
 
 
 def metrics(groups, objs, sweep) -> dict:
@@ -31,8 +35,71 @@ def metrics(groups, objs, sweep) -> dict:
             bar = rn["mean"] + 2 * rn["std"]
             fins = [t["final_velocity_cms"] for t in lrn["trials"] if t["outcome"] == "completed"]
             good[robot] = {"above": sum(f > bar for f in fins), "of": len(fins), "threshold_cms": rnd(bar, 4)}
+    t90 = {}
+    for g in objs:
+        if g.cond.label in ("learning", "blind"):
+            t90.setdefault(Path(g.robot).stem, {})[g.cond.label] = [
+                time_to_90(r["velocity_mps"], r["period_s"], g.cond.iterations)
+                for r in g.selected()[0] if r["outcome"] == "completed"]
     return {"final_velocity_cms": out, "final_distance_cm_per_iteration": per_it,
-            "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good}
+            "paper_millipede3_cms": PAPER_MILLIPEDE3, "learning_above_random": good,
+            "t90_s": t90}
+
+
+def _finals(res, robot, cond) -> list[float]:
+    g = next((g for g in res["groups"] if g["robot"] == robot and g["condition"] == cond), None)
+    return [t["final_velocity_cms"] for t in g["trials"] if t["outcome"] == "completed"] if g else []
+
+
+def comparisons(res) -> list[dict]:
+    """The paper's Fig. 5 numbers and claims against ours (stats.verdict)."""
+    m, out = res["metrics"], []
+    for cond, paper in PAPER_MILLIPEDE3.items():
+        v = _finals(res, "atron-millipede3", cond)
+        if len(v) < 2:
+            continue
+        name = "learning" if cond == "learning" else "blind random search (ours)"
+        d = stats.mean_ci([x * PERIOD_S for x in v])
+        out.append(stats.comparison(f"Fig. 5: millipede-3, {name}, cm per 7-s iteration (the paper's \"cm/sec\" "
+                                    "as the authors' logged reward)", paper, d["mean"], d["lo"], d["hi"],
+                                    unit="cm", n=d["n"], how="t interval of the trials' final velocities x T"))
+        c = stats.mean_ci(v)
+        out.append(stats.comparison(f"Fig. 5: millipede-3, {name}, cm/s (the paper's unit taken literally)", paper,
+                                    c["mean"], c["lo"], c["hi"], unit="cm/s", n=c["n"],
+                                    how="t interval of the trials' final velocities"))
+    for robot in m["final_velocity_cms"]:
+        lrn, rn, bl = (_finals(res, robot, c) for c in ("learning", "random", "blind"))
+        if lrn and rn:
+            d = stats.diff_ci(rn, lrn)
+            out.append(stats.comparison(f"Fig. 5: {robot}, learning beats random movement (final velocity, learning "
+                                        "minus random)", 0, d["mean"], d["lo"], d["hi"], claim="rise",
+                                        paper_text="yes, significantly", unit="cm/s", n=d["n"],
+                                        how="Welch t interval of the difference"))
+        if lrn and bl:
+            d = stats.diff_ci(bl, lrn)
+            out.append(stats.comparison(f"Fig. 5: {robot}, learning finds better gaits than blind random search (ours) "
+                                        "(learning minus blind)", 0, d["mean"], d["lo"], d["hi"], claim="rise",
+                                        paper_text="yes, significantly", unit="cm/s", n=d["n"],
+                                        how="Welch t interval of the difference"))
+        t = (m.get("t90_s") or {}).get(robot, {})
+        if t.get("learning") and t.get("blind"):
+            d = stats.diff_ci(t["learning"], t["blind"])
+            effect = SIMILAR_SPEED * float(sum(t["learning"]) / len(t["learning"]))
+            out.append(stats.comparison(f"Fig. 5: {robot}, blind random search converges about as fast as learning "
+                                        "(time to 90 % of the final velocity, blind minus learning)", 0, d["mean"],
+                                        d["lo"], d["hi"], claim="none", effect=effect, paper_text="similar", unit="s",
+                                        n=d["n"], how=f"Welch t interval; similar: within {SIMILAR_SPEED:.0%} of "
+                                                      "learning's mean time"))
+    good = m.get("learning_above_random", {})
+    k, n = sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())
+    if n:
+        w = stats.wilson(k, n)
+        out.append(stats.comparison("Fig. 5: share of learning trials ending above random movement (mean + 2 sd)", 100.0,
+                                    100 * w["rate"], 100 * w["lo"], 100 * w["hi"], effect=20.0, unit="%",
+                                    paper_text=f"{PAPER_ALL_GOOD} of {PAPER_ALL_GOOD} =",
+                                    n=n, how=f"Wilson; {k} of {n}; Fisher exact against {PAPER_ALL_GOOD} of "
+                                             f"{PAPER_ALL_GOOD}: p = {stats.fisher(k, n, PAPER_ALL_GOOD, PAPER_ALL_GOOD):.2f}"))
+    return out
 
 
 def table(res):

@@ -2,12 +2,14 @@
 walker); final velocity and how often the walkers fall over."""
 from __future__ import annotations
 
-from .. import plots
+from .. import plots, stats
 from ..records import rate
 from ..text import ms as ms_text, pct
 
 PAPER_FALL = {"mtran-mini-walker": 0.23, "mtran-caterpillar": 0.08, "mtran-walker": 0.47}
 PERIOD_S = 1.5                        # the fig6 experiments' T
+PAPER_COMPLETED = 10                  # "based on 10 completed trials per robot": the falls' counts follow
+FALL_EFFECT = 20.0                    # percentage points: the smallest fall-rate difference called a difference
 
 
 def metrics(groups, objs, sweep) -> dict:
@@ -32,6 +34,39 @@ def metrics(groups, objs, sweep) -> dict:
             row["paper_fall_rate"] = PAPER_FALL.get(g["robot"])
         out.setdefault(g["robot"], {})[g["condition"]] = row
     return {"robots": out}
+
+
+def _finals(res, robot, cond) -> list[float]:
+    g = next((g for g in res["groups"] if g["robot"] == robot and g["condition"] == cond), None)
+    return [t["final_velocity_cms"] for t in g["trials"] if t["outcome"] == "completed"] if g else []
+
+
+def comparisons(res) -> list[dict]:
+    """Fall rates against the paper's (Wilson; Fisher's exact test against
+    its counts: k falls with 10 completed trials, k / (10 + k) nearest its
+    percentage), and learning against random movement."""
+    out = []
+    for robot, c in res["metrics"]["robots"].items():
+        lr = c.get("learning") or {}
+        paper = PAPER_FALL.get(robot)
+        if paper is not None and lr.get("trials_run"):
+            k, n = lr["fell"], lr["trials_run"]
+            w = stats.wilson(k, n)
+            pc = stats.counts_from_percent(100 * paper, PAPER_COMPLETED)
+            counts = f"{pc['k']} of {pc['n']}" + ("" if pc["exact"] else f" ({pc['pct_of_counts']:.0f} %, the nearest count)")
+            out.append(stats.comparison(f"Fig. 6: {robot}, share of learning trials ended by a fall", 100 * paper,
+                                        100 * w["rate"], 100 * w["lo"], 100 * w["hi"], effect=FALL_EFFECT, unit="%",
+                                        paper_text=f"{100 * paper:.0f}", n=n,
+                                        how=f"Wilson; {k} of {n}; paper's counts {counts}; Fisher exact p = "
+                                            f"{stats.fisher(k, n, pc['k'], pc['n']):.2f}"))
+        lrn, rn = _finals(res, robot, "learning"), _finals(res, robot, "random")
+        if lrn and rn:
+            d = stats.diff_ci(rn, lrn)
+            out.append(stats.comparison(f"Fig. 6: {robot}, learning beats random movement (final velocity, learning "
+                                        "minus random, completed trials)", 0, d["mean"], d["lo"], d["hi"],
+                                        claim="rise", paper_text="yes", unit="cm/s", n=d["n"],
+                                        how="Welch t interval of the difference"))
+    return out
 
 
 def table(res):
