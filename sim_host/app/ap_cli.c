@@ -18,6 +18,7 @@ void ap_cli_usage(FILE *f)
           "       sim_host --replay DIR/run.lcmlog [--fmu F.fmu] [--experiment E.yaml]\n"
           "                [--set NAME=VALUE]... [--fmu-timeout S]\n"
           "       sim_host --check-fmu F.fmu...\n"
+          "       sim_host --resolve E.yaml [--robot R.yaml]   (the experiment as run, JSON)\n"
           "       sim_host --check ROBOT.yaml...\n"
           "       sim_host --physics-only --robot R.yaml --gait G.yaml --duration S\n"
           "                [--profile P] [--seed N] [--trace OUT.csv]\n"

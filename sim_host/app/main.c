@@ -10,6 +10,7 @@
 #include "app/ap_cli.h"
 #include "app/ap_cosim.h"
 #include "app/ap_dump.h"
+#include "app/ap_resolve.h"
 #include "app/ap_run.h"
 #include "gait/gt_gait.h"
 #include "physics/ph_profile.h"
@@ -279,6 +280,8 @@ int main(int argc, char **argv)
         return ap_cosim_replay(argc, argv);
     if (is_mode(mode, "--check-fmu"))
         return ap_cosim_check_fmu(argc, argv);
+    if (is_mode(mode, "--resolve"))
+        return ap_resolve(argc, argv);
     if (is_mode(mode, "--physics-only") || is_mode(mode, "--dump-geometry") ||
         is_mode(mode, "--bench-step"))
         return ap_physics(argc, argv);
