@@ -401,6 +401,8 @@ def robots():
     r["atron-quadrupedal-gt"] = ("Gait-table quadrupedal, joint-limited ATRON (paper V-C)", m, l, {})
     m, l = snake("atron-limited", 7)
     r["atron-snake7"] = ("Snake, 7-module chain, joint-limited ATRON (paper V-C)", m, l, {})
+    m, l = snake("atron", 7)  # the basic strategy's rotations need full-turn modules
+    r["atron-snake7-basic"] = ("Snake, 7-module chain, ATRON, for the basic strategy (paper V-C: it entangles)", m, l, {})
     for n in (2, 3):
         m, l = millipede("atron-limited", n)
         r[f"atron-millipede{n}"] = (f"Millipede-{n}, {n} leg pairs, joint-limited ATRON (paper V-C)", m, l, {})

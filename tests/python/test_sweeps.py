@@ -58,7 +58,7 @@ def test_quick_run_of_all_four_writes_results_figures_and_report(quick):
             assert (quick / tag / f"{png}.png").stat().st_size > 10_000
     assert [g["trials_done"] for g in load(quick, "fig3-quick")["groups"]] == [2, 2]
     assert [g["legs"] for g in load(quick, "fig4-quick")["groups"]] == [4, 8]
-    assert len(load(quick, "fig5-quick")["groups"]) == 12
+    assert len(load(quick, "fig5-quick")["groups"]) == 14  # 4 robots x 3, and the basic strategy's snake x 2
     for g in load(quick, "fig6-quick")["groups"]:  # until 2 completed, at most 4 trials
         done = [t["outcome"] for t in g["trials"]]
         assert done.count("completed") == 2 or len(done) == 4
@@ -102,9 +102,10 @@ def test_figures_hold_the_expected_series(quick):
     assert labels(fig4.fig4b(r4).axes[0]) == ["divergences per hour"]
     f5 = fig5.fig5(load(quick, "fig5-quick"))
     assert [a.get_title() for a in f5.axes] == ["atron-snake7", "atron-millipede2", "atron-millipede3",
-                                                "atron-quadrupedal-gt"]
-    for a in f5.axes:
+                                                "atron-quadrupedal-gt", "atron-snake7-basic"]
+    for a in f5.axes[:4]:
         assert labels(a) == ["learning (n=2)", "random movement (n=2)", "blind random search (n=2)"]
+    assert labels(f5.axes[4]) == ["basic strategy (no gait table) (n=2)", "random movement, basic controller (n=2)"]
     f6 = fig6.fig6(load(quick, "fig6-quick"))
     assert len(f6.axes) == 3 and all(labels(a)[0].startswith("learning") for a in f6.axes)
 

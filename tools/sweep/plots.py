@@ -12,7 +12,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {"learning": ("tab:blue", "learning"), "random": ("tab:gray", "random movement"),
-         "blind": ("tab:orange", "blind random search")}
+         "blind": ("tab:orange", "blind random search"),
+         "basic": ("tab:green", "basic strategy (no gait table)"),
+         "basic-random": ("tab:olive", "random movement, basic controller")}
 
 
 def title(res: dict, text: str) -> str:

@@ -18,6 +18,11 @@ PERIOD_S = 7.0                        # the fig5 experiments' T
 # similar": similar = times to 90 % of the final velocity within this share
 # of the learning trials' mean time (our choice; the paper gives none).
 SIMILAR_SPEED = 0.25
+# "the basic learning strategy fails to converge" on the snake: fails = its
+# gain over random movement is below this share of the gait table's gain
+# on the snake (our choice; the paper gives no number).
+FAILS_SHARE = 0.5
+BASIC_ROBOT, TABLE_SNAKE = "atron-snake7-basic", "atron-snake7"
 
 
 def metrics(groups, objs, sweep) -> dict:
@@ -90,6 +95,7 @@ def comparisons(res) -> list[dict]:
                                         d["lo"], d["hi"], claim="none", effect=effect, paper_text="similar", unit="s",
                                         n=d["n"], how=f"Welch t interval; similar: within {SIMILAR_SPEED:.0%} of "
                                                       "learning's mean time"))
+    out += _basic_on_the_snake(res)
     good = m.get("learning_above_random", {})
     k, n = sum(v["above"] for v in good.values()), sum(v["of"] for v in good.values())
     if n:
@@ -102,12 +108,31 @@ def comparisons(res) -> list[dict]:
     return out
 
 
+def _basic_on_the_snake(res) -> list[dict]:
+    basic, base = _finals(res, BASIC_ROBOT, "basic"), _finals(res, BASIC_ROBOT, "basic-random")
+    lrn, rn = _finals(res, TABLE_SNAKE, "learning"), _finals(res, TABLE_SNAKE, "random")
+    if not (basic and base and lrn and rn):
+        return []
+    d = stats.diff_ci(base, basic)
+    effect = FAILS_SHARE * (sum(lrn) / len(lrn) - sum(rn) / len(rn))
+    g = next(g for g in res["groups"] if g["robot"] == BASIC_ROBOT and g["condition"] == "basic")
+    return [stats.comparison(
+        "Fig. 5 text: the basic strategy (no gait table) fails on the snake (final velocity, basic learning minus "
+        "random movement with the basic controller)", 0, d["mean"], d["lo"], d["hi"], claim="none", effect=effect,
+        paper_text="fails to converge", unit="cm/s", n=d["n"],
+        how=f"Welch t interval; fails: gain below {FAILS_SHARE:.0%} of the gait table's gain on the snake "
+            f"({effect / FAILS_SHARE:.2f} cm/s); {g['upside_down_trials']} of {g['trials_done']} basic trials "
+            "turned upside down")]
+
+
 def table(res):
     m = res["metrics"]
     fv, per_it = m["final_velocity_cms"], m.get("final_distance_cm_per_iteration", {})
     rows = ["| robot | learning, cm/s (cm per iteration) | random | blind random search (ours) | paper |",
             "|---|---|---|---|---|"]
     for robot, c in fv.items():
+        if robot == BASIC_ROBOT:
+            continue
         paper = (f"learning {PAPER_MILLIPEDE3['learning']}, blind {PAPER_MILLIPEDE3['blind']} \"cm/sec\" "
                  "(most likely cm per iteration)" if robot == "atron-millipede3" else "not stated (better than random)")
         cells = [f"{ms_text(c.get(k), 2)} ({ms_text(per_it.get(robot, {}).get(k), 1)})" for k in ("learning", "random", "blind")]
@@ -118,6 +143,13 @@ def table(res):
     rows += ["", "| quantity | paper | measured | difference |", "|---|---|---|---|",
              f"| learning trials ending above random movement (mean + 2 sd) | {PAPER_ALL_GOOD} of {PAPER_ALL_GOOD} | "
              f"{total[0]} of {total[1]} ({each}) | {total[0] - total[1]} |"]
+    basic = fv.get(BASIC_ROBOT)
+    if basic:
+        at = rows.index("")
+        rows[at:at] = [
+            "", f"The basic strategy (Algorithm 1, no gait table; `atron_basic`) on the same snake of full-turn "
+            f"ATRON modules ({BASIC_ROBOT}): basic learning {ms_text(basic.get('basic'), 2)} cm/s, random movement "
+            f"with its controller {ms_text(basic.get('basic-random'), 2)} cm/s."]
     for cond, paper in PAPER_MILLIPEDE3.items():
         got = ((per_it.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
         v = ((fv.get("atron-millipede3") or {}).get(cond) or {}).get("mean")
