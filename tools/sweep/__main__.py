@@ -149,7 +149,7 @@ def _run_locked(args, root: Path, sweeps: list) -> int:
 def cmd_report(args) -> int:
     from . import experiments, report
     root = sp.results_root()
-    for name in experiments.ALL:
+    for name in experiments.SWEEPS:
         s = sp.load(name, args.quick)
         groups = runner.groups_of(s, root, True)
         if any(g.records for g in groups):

@@ -11,7 +11,7 @@ import subprocess
 from pathlib import Path
 
 from . import compare, experiments, spec as sp, stats
-from .experiments import fig3, fig5
+from .experiments import fig3, fig5, sensitivity
 from .text import ms as _ms
 
 NAMES = list(experiments.PAPER)
@@ -350,6 +350,8 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     out += fig5.units(root, quick) + [fig5.blind_note(), ""] + compare.table(root, quick)
     out += fig3.rebuild_section(root, quick)
+    if not quick:
+        out += sensitivity.section(root)
     out += extra_sections(root, quick)
     if not quick:
         out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here(workers))

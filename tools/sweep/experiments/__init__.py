@@ -12,10 +12,13 @@ its analysis, its tables, its comparison rows and its figures:
 `spec.py` names a sweep's experiment in its `analysis:` key."""
 from __future__ import annotations
 
-from . import cpg, fig3, fig4, fig5, fig6, links
+from . import cpg, fig3, fig4, fig5, fig6, links, sensitivity
 
 PAPER = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6}
 # Beyond the paper (issue 18): their own section, after the paper's; the make target of each.
 EXTRA = {"cpg": cpg, "links": links}
 EXTRA_TARGETS = {"cpg": "fig-cpg", "links": "fig-links"}
 ALL = {**PAPER, **EXTRA}
+# Every sweep `sweep report` refreshes: the experiments', and the physics
+# variants of some of them (sensitivity.py; each analysed as its figure).
+SWEEPS = list(ALL) + sensitivity.SWEEPS
