@@ -31,9 +31,9 @@ NOISE = re.compile(r"(?i)no such file|\berror\b|not found|warning")
 LCM_ENV = {**os.environ, "LCM_DEFAULT_URL": "memq://"}
 
 
-def sh(cmd, cwd, **kw):
+def sh(cmd, cwd, timeout=900, **kw):
     r = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True,
-                       timeout=900, **kw)
+                       timeout=timeout, **kw)
     assert r.returncode == 0, f"{cmd}: {r.stdout}\n{r.stderr}"
     return r
 
@@ -46,7 +46,8 @@ def clones(tmp_path_factory):
         c.parent.mkdir(parents=True, exist_ok=True)
         sh(["git", "clone", "--quiet", "--no-hardlinks", ROOT, c], base)
     env = {k: v for k, v in os.environ.items() if k not in ("VENV", "MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
-    run = sh(["nice", "make", "-j2", "run"], a, env=env)  # its own venv, from nothing
+    # its own venv, from nothing: 17.6 min under load (README), most of it pip
+    run = sh(["nice", "make", "-j2", "run"], a, timeout=3600, env=env)
     noise = [line for line in (run.stdout + run.stderr).splitlines() if NOISE.search(line)]
     assert noise == [], noise
     sh(["nice", "make", "-j2", f"VENV={VENV}", "all"], b, env=env)
