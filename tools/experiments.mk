@@ -7,7 +7,7 @@
 SWEEP      := $(PY) -m sweep
 SWEEP_ARGS := $(if $(QUICK),--quick) $(if $(WORKERS),--workers $(WORKERS))
 
-.PHONY: fig3 fig3-rebuild fig4 fig5 fig6 fig-cpg fig-links reproduce report sweep-ready bench-sweep
+.PHONY: fig3 fig3-rebuild fig4 fig5 fig6 fig-cpg fig-links cpg-tune reproduce report sweep-ready bench-sweep
 
 sweep-ready: deps
 	@$(MAKE) --no-print-directory fmus sim_host lcm-types
@@ -24,6 +24,12 @@ fig-cpg: sweep-ready
 
 fig-links: sweep-ready
 	nice $(SWEEP) run links $(SWEEP_ARGS) --no-logs
+
+# Issue 29: the CPG learners' settings tuned on the crawler and millipede-2
+# only (tools/experiments/cpg-tune.yaml), into results/cpg-tune/TUNING.md;
+# the chosen settings are frozen in the cpg-*.yaml experiments.
+cpg-tune: sweep-ready
+	env PYTHONPATH=tools $(PY) tools/cpg_tune.py $(if $(WORKERS),--workers $(WORKERS))
 
 # All four at the paper's trial counts and durations (hours on 2 cores;
 # interrupt and rerun at will: finished trials are kept).

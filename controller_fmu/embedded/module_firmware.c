@@ -87,13 +87,18 @@ static void gait_table_module(void)
 }
 
 /* An M-TRAN-like CPG module: two oscillators on one coupled phase, their six
- * parameters learned by hill climbing (SPSA shares the code). */
+ * parameters learned by hill climbing or SPSA (chosen by a register, so both
+ * are linked), an evaluation of the incumbent every fifth iteration. */
 static void cpg_module(void)
 {
     static const gl_cpg_config cfg = {.actuators = 2, .connectors = 6, .frequency = (gl_real)0.667,
                                       .coupling = 2, .window = (gl_real)1.5, .every = 1,
-                                      .lo = {(gl_real)-1.57, (gl_real)-1.57}, .hi = {(gl_real)1.57, (gl_real)1.57}};
-    static const gl_climb_config ccfg = {GL_CLIMB_HILL, 6, 0x24, (gl_real)0.1, (gl_real)0.1, 2};
+                                      .lo = {(gl_real)-0.52, (gl_real)-0.52}, .hi = {(gl_real)0.52, (gl_real)0.52},
+                                      .off_lo = {(gl_real)-0.26, (gl_real)-0.26},
+                                      .off_hi = {(gl_real)0.26, (gl_real)0.26}};
+    const gl_climb_config ccfg = {.method = (gl_climb_method)(reward_count_register & 1), .n = 6,
+                                  .wrap_mask = 0x24, .sigma = (gl_real)0.05, .adapt = (gl_real)0.2,
+                                  .step = (gl_real)0.02, .stability = 20, .calibrate = 3};
     static const gl_iteration_config icfg = {(gl_real)1.5, (gl_real)0.2};
     gl_real u0[GL_CLIMB_MAX] = {0};
     gl_iteration_init(&gl_size_iteration, 0);
@@ -104,9 +109,12 @@ static void cpg_module(void)
         gl_real now = (gl_real)tick * (gl_real)0.01;
         for (int c = 0; c < GL_MAX_CONNECTORS; c++)
             msgs[c] = connector_register[c];
-        if (gl_iteration_tick(&gl_size_iteration, &icfg, now, now + (gl_real)0.01,
-                              reward_count_register, msgs, 6) == GL_BOUNDARY_REWARD)
+        gl_boundary b = gl_iteration_tick(&gl_size_iteration, &icfg, now, now + (gl_real)0.01,
+                                          reward_count_register, msgs, 6);
+        if (b == GL_BOUNDARY_REWARD)
             gl_climb_reward(&gl_size_climb, &ccfg, reward_register);
+        if (b != GL_BOUNDARY_NONE)
+            gl_climb_next(&gl_size_climb, &ccfg, gl_size_iteration.iteration % 5 == 0);
         gl_cpg_receive(&gl_size_cpg, &cfg, now, msgs);
         gl_cpg_advance(&gl_size_cpg, &cfg, now, (gl_real)0.01);
         for (uint8_t k = 0; k < 2; k++)

@@ -134,7 +134,8 @@ static void print_unit_definitions(void)
         {"s", "<BaseUnit s=\"1\"/>"},
         {"rad", "<BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.295779513082323\"/>"},
         {"rad/s", "<BaseUnit s=\"-1\" rad=\"1\"/>"},
-        {"m/s", "<BaseUnit m=\"1\" s=\"-1\"/>"}};
+        {"m/s", "<BaseUnit m=\"1\" s=\"-1\"/>"},
+        {"Hz", "<BaseUnit s=\"-1\"/>"}};
     printf("  <UnitDefinitions>\n");
     for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
         if (unit_used(units[i][0]))

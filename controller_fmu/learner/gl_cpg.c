@@ -49,6 +49,8 @@ int gl_cpg_config_check(const gl_cpg_config *cfg, const char **field)
     for (uint8_t k = 0; !*field && k < cfg->actuators; k++)
         if (!(cfg->lo[k] < cfg->hi[k]))
             *field = "limits";
+        else if (!(cfg->lo[k] <= cfg->off_lo[k] && cfg->off_lo[k] < cfg->off_hi[k] && cfg->off_hi[k] <= cfg->hi[k]))
+            *field = "offset_range";
     return *field ? -1 : 0;
 }
 
@@ -58,13 +60,9 @@ bool gl_cpg_config_equal(const gl_cpg_config *a, const gl_cpg_config *b)
                 a->frequency == b->frequency && a->coupling == b->coupling &&
                 a->window == b->window && a->every == b->every;
     for (int k = 0; same && k < GL_MAX_ACTUATORS; k++)
-        same = a->lo[k] == b->lo[k] && a->hi[k] == b->hi[k];
+        same = a->lo[k] == b->lo[k] && a->hi[k] == b->hi[k] && a->off_lo[k] == b->off_lo[k] &&
+               a->off_hi[k] == b->off_hi[k];
     return same;
-}
-
-static bool finite(gl_real x)
-{
-    return x - x == 0; /* false for NaN and infinities, without libm */
 }
 
 static bool is_phase(gl_real x)
@@ -78,7 +76,7 @@ int gl_cpg_state_check(const gl_cpg *c, const char **what)
           : !(c->detune > -1 && c->detune < 1)           ? "cpg: clock error outside (-1, 1)"
                                                          : NULL;
     for (int i = 0; !*what && i < GL_MAX_CONNECTORS; i++)
-        if (!is_phase(c->heard_phi[i]) || !finite(c->heard_at[i]) || !finite(c->last_heard[i]))
+        if (!is_phase(c->heard_phi[i]) || !gl_finite(c->heard_at[i]) || !gl_finite(c->last_heard[i]))
             *what = "cpg: a neighbour's phase or time is not a finite phase or time";
     return *what ? -1 : 0;
 }
@@ -154,17 +152,20 @@ gl_oscillator gl_cpg_oscillator(const gl_cpg_config *cfg, uint8_t k, const gl_re
 {
     gl_real span = cfg->hi[k] - cfg->lo[k];
     const gl_real *p = u + GL_CPG_PARAMS * k;
-    gl_oscillator o = {p[GL_CPG_AMPLITUDE] * span / 2, cfg->lo[k] + p[GL_CPG_OFFSET] * span,
+    gl_oscillator o = {p[GL_CPG_AMPLITUDE] * span / 2,
+                       cfg->off_lo[k] + p[GL_CPG_OFFSET] * (cfg->off_hi[k] - cfg->off_lo[k]),
                        p[GL_CPG_PHASE] * GL_TWO_PI};
     return gl_cpg_clip(cfg, k, o);
 }
 
 void gl_cpg_normalise(const gl_cpg_config *cfg, uint8_t k, gl_oscillator o, gl_real *u)
 {
+    gl_real olo = cfg->off_lo[k], ohi = cfg->off_hi[k];
+    o.offset = o.offset < olo ? olo : (o.offset > ohi ? ohi : o.offset);
     o = gl_cpg_clip(cfg, k, o);
     gl_real span = cfg->hi[k] - cfg->lo[k];
     gl_real *p = u + GL_CPG_PARAMS * k;
     p[GL_CPG_AMPLITUDE] = 2 * o.amplitude / span;
-    p[GL_CPG_OFFSET] = (o.offset - cfg->lo[k]) / span;
+    p[GL_CPG_OFFSET] = (o.offset - olo) / (ohi - olo);
     p[GL_CPG_PHASE] = gl_wrap_phase(o.phase) / GL_TWO_PI;
 }

@@ -45,6 +45,8 @@ typedef struct {
     uint16_t every;                 /* PHASE words every this many steps, >= 1 */
     gl_real lo[GL_MAX_ACTUATORS];   /* command limits per actuator */
     gl_real hi[GL_MAX_ACTUATORS];
+    gl_real off_lo[GL_MAX_ACTUATORS]; /* learned offsets range over [off_lo, off_hi] */
+    gl_real off_hi[GL_MAX_ACTUATORS]; /* within [lo, hi] */
 } gl_cpg_config;
 
 /* The physical oscillator parameters of one actuator. */
@@ -82,9 +84,11 @@ static inline void gl_cpg_sent(gl_cpg *c) { c->steps++; }
 gl_oscillator gl_cpg_clip(const gl_cpg_config *cfg, uint8_t k, gl_oscillator o);
 /* Learned parameters are normalised to [0, 1] (gl_climb.h), three per
  * actuator at u[3k + gl_cpg_param]: amplitude = u_a (hi - lo) / 2, offset
- * = lo + u_o (hi - lo), phase = 2 pi u_p; the result is clipped. */
+ * = off_lo + u_o (off_hi - off_lo), phase = 2 pi u_p; the result is clipped
+ * (so offset +- amplitude stays in [lo, hi]). */
 gl_oscillator gl_cpg_oscillator(const gl_cpg_config *cfg, uint8_t k, const gl_real *u);
-/* The inverse for a start vector (amplitude and offset clipped first). */
+/* The inverse for a start vector (amplitude clipped first, offset into
+ * [off_lo, off_hi]). */
 void gl_cpg_normalise(const gl_cpg_config *cfg, uint8_t k, gl_oscillator o, gl_real *u);
 /* Command of actuator k at the current phase, within [lo, hi]. */
 gl_real gl_cpg_command(const gl_cpg *c, const gl_cpg_config *cfg, uint8_t k, gl_oscillator o);

@@ -43,6 +43,28 @@ def test_commands_stay_within_the_limits_and_runs_repeat(fmu_id):
     assert np.array_equal(runs[0]["command[1]"], runs[1]["command[1]"]), "same seed, same run"
 
 
+@pytest.mark.parametrize("fmu_id", CPG_IDS)
+def test_evaluations_on_schedule_and_commands_within_the_envelope(fmu_id):
+    """Iterations k % eval_every == 0 play the incumbent (greedy 1), every
+    other iteration explores; in position drive the learned offsets stay
+    within pose +- offset_range * envelope and the commands within pose +-
+    envelope (the gait tables' set-points), whatever sigma does."""
+    path = str(fmu_path(fmu_id))
+    period = 1.5 if fmu_id.startswith("mtran") else 7.0
+    pose = 0.2
+    out = ["iteration", "greedy", "command[1]", "param[1,2]", "envelope", "offset_range", "drive"]
+    r = simulate_fmu(path, stop_time=40 * period, output_interval=0.05, output=out,
+                     start_values={"seed": 5, "module_id": 1, "sigma": 0.5, "eval_every": 4, "pose[1]": pose},
+                     input=rewards(40, period))
+    assert np.array_equal(r["greedy"], (r["iteration"] % 4 == 0).astype(r["greedy"].dtype))
+    assert set(r["iteration"]) >= set(range(30))
+    env, rng = r["envelope"][0], r["offset_range"][0]
+    if r["drive"][0] == 1:  # position: around the pose
+        assert np.all(np.abs(r["param[1,2]"] - pose) <= rng * env + 1e-9)
+        assert np.all(np.abs(r["command[1]"] - pose) <= env + 1e-9)
+        assert np.ptp(r["param[1,2]"]) > 0.5 * rng * env, "sigma 0.5 explores the whole offset range"
+
+
 TWO_MODULES = """name: atron-pair
 description: "two linked joint-limited ATRON modules (test)"
 modules:

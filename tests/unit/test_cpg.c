@@ -9,7 +9,8 @@
 static gl_cpg_config atron_limited(void)
 {
     gl_cpg_config c = {.actuators = 1, .connectors = 8, .frequency = 1.0 / 7, .coupling = 1.0,
-                       .window = 7.0, .every = 1, .lo = {-GL_PI / 2}, .hi = {GL_PI / 2}};
+                       .window = 7.0, .every = 1, .lo = {-GL_PI / 3}, .hi = {GL_PI / 3},
+                       .off_lo = {-GL_PI / 6}, .off_hi = {GL_PI / 6}}; /* the FMU's defaults, pose 0 */
     return c;
 }
 
@@ -114,7 +115,7 @@ Test(cpg, amplitude_and_offset_respect_the_joint_limits)
 {
     gl_cpg_config cfg = atron_limited();
     cfg.actuators = 2;
-    cfg.lo[1] = -1.047, cfg.hi[1] = 1.047; /* a speed limit, velocity drive */
+    cfg.lo[1] = cfg.off_lo[1] = -1.047, cfg.hi[1] = cfg.off_hi[1] = 1.047; /* a speed limit, velocity drive */
     gl_rng rng;
     gl_rng_seed(&rng, 9, 1);
     gl_cpg c;
@@ -135,6 +136,8 @@ Test(cpg, amplitude_and_offset_respect_the_joint_limits)
         gl_oscillator m = gl_cpg_oscillator(&cfg, k, norm);
         cr_assert_leq(m.offset + m.amplitude, cfg.hi[k] + 1e-12);
         cr_assert_geq(m.offset - m.amplitude, cfg.lo[k] - 1e-12);
+        cr_assert(m.offset >= cfg.off_lo[k] - 1e-12 && m.offset <= cfg.off_hi[k] + 1e-12,
+                  "learned offset %g outside [%g, %g]", m.offset, cfg.off_lo[k], cfg.off_hi[k]);
     }
     /* Within the limits nothing is clipped, and normalising round-trips. */
     gl_oscillator o = {0.4, 0.3, 1.2}, back;
@@ -158,4 +161,8 @@ Test(cpg, bad_settings_are_named)
     cfg.hi[0] = cfg.lo[0];
     cr_assert_eq(gl_cpg_config_check(&cfg, &f), -1);
     cr_assert_str_eq(f, "limits");
+    cfg = atron_limited();
+    cfg.off_hi[0] = GL_PI / 2; /* offsets beyond the envelope */
+    cr_assert_eq(gl_cpg_config_check(&cfg, &f), -1);
+    cr_assert_str_eq(f, "offset_range");
 }

@@ -14,6 +14,9 @@
 #define DEFAULT_CONNECTORS 8
 #define DEFAULT_DRIVE 0
 #define DEFAULT_LOWER (-1.047)
+/* the whole speed range: a learned offset turns the joint round */
+#define DEFAULT_ENVELOPE 1.047
+#define DEFAULT_OFFSET_RANGE 1.0
 #define DEFAULT_UPPER 1.047
 #define DEFAULT_PERIOD 7.0
 #define DEFAULT_FREQUENCY (1.0 / 7.0)

@@ -13,6 +13,9 @@
 #define DEFAULT_CONNECTORS 8
 #define DEFAULT_DRIVE 1
 #define DEFAULT_LOWER (-1.5707963267948966)
+/* commands within pose +- 60 deg, the gait tables' set-points; offsets pose +- 30 deg */
+#define DEFAULT_ENVELOPE (1.0471975511965976)
+#define DEFAULT_OFFSET_RANGE 0.5
 #define DEFAULT_UPPER 1.5707963267948966
 #define DEFAULT_PERIOD 7.0
 #define DEFAULT_FREQUENCY (1.0 / 7.0)

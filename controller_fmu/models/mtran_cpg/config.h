@@ -13,6 +13,9 @@
 #define DEFAULT_CONNECTORS 6
 #define DEFAULT_DRIVE 1
 #define DEFAULT_LOWER (-1.5707963267948966)
+/* commands within pose +- 30 deg, the gait tables' set-points; offsets pose +- 15 deg */
+#define DEFAULT_ENVELOPE (0.5235987755982988)
+#define DEFAULT_OFFSET_RANGE 0.5
 #define DEFAULT_UPPER 1.5707963267948966
 #define DEFAULT_PERIOD 1.5
 #define DEFAULT_FREQUENCY (1.0 / 1.5)
