@@ -29,7 +29,7 @@ fig-links: sweep-ready
 # only (tools/experiments/cpg-tune.yaml), into results/cpg-tune/TUNING.md;
 # the chosen settings are frozen in the cpg-*.yaml experiments.
 cpg-tune: sweep-ready
-	env PYTHONPATH=tools $(PY) tools/cpg_tune.py $(if $(WORKERS),--workers $(WORKERS))
+	$(PY) tools/cpg_tune.py $(if $(WORKERS),--workers $(WORKERS))
 
 # All four at the paper's trial counts and durations (hours on 2 cores;
 # interrupt and rerun at will: finished trials are kept).

@@ -21,7 +21,8 @@ def test_conditions_override_controller_and_links():
     assert len(s.conditions) == 3 * 2 * 7
     c = next(c for c in s.conditions if c.label == "cpg-walker-m60-r00")
     assert c.experiment_doc["links"]["loss"] == 0.6 and c.experiment_doc["links"]["reward_loss"] == 0
-    assert c.experiment_doc["controller"] == {"strategy": 0, "phase_every": 5}, "the file's keys are kept"
+    assert c.experiment_doc["controller"] == {"strategy": 0, "phase_every": 5, "eval_every": 5, "sigma": 0.08,
+                                              "adapt": 0.2}, "the file's keys are kept"
     p = next(c for c in s.conditions if c.label == "paper-crawler-m00-r30")
     assert p.experiment_doc["links"] == {"loss": 0, "delay_steps": 0, "baud": 19200, "reward_loss": 0.3}
     cpg = spec.load("cpg", quick=True)
@@ -100,7 +101,7 @@ def test_links_results_figures_and_report_from_scripted_trials(tmp_path, monkeyp
     assert "**QUICK: reduced trials and iterations, a smoke test, not a result.**" in text
     # Trials reach 0.011 and 0.0121 m/s against 0.02 and 0.022 without loss: 55 %.
     line = next(x for x in text.splitlines() if x.startswith("| walker | paper | 90 % | 0 % |"))
-    assert "(55 % of no loss; worse)" in line and line.endswith("| 0/2 | 2 |"), line
+    assert "(55 % of no loss; worse)" in line and line.endswith("| 0/2 | 0/0 | 2 |"), line
     assert "## cpg\n\nNot run yet (`make fig-cpg QUICK=1`)." in text
     full = "\n".join(report.extra_sections(tmp_path, quick=False))
     assert "Not run in full yet (`make fig-links`).\n\n**QUICK smoke test only** (`make fig-links QUICK=1`" in full
@@ -132,8 +133,10 @@ def test_falls_are_counted_timed_and_shown_where_no_trial_completed(tmp_path, mo
     row = res["metrics"]["robots"]["mtran-walker"]
     assert (row["spsa"]["fell"], row["spsa"]["completed"], row["spsa"]["trials"]) == (4, 0, 4), "QUICK max_trials 4"
     assert row["spsa"]["fall_median_s"] == 16 * 1.5 and row["hill"]["fall_median_s"] is None
-    line = next(x for x in cpg.table(res) if x.startswith("| mtran-walker |"))
-    assert f"0/{row['hill']['trials']}, 4/4 (median 0.4 min)" in line, line
+    line = next(x for x in cpg.table(res) if x.startswith("| mtran-walker | CPG SPSA |"))
+    assert "| 4/4 (median 0.4 min) |" in line and "| 4 (0) |" in line, line
+    line = next(x for x in cpg.table(res) if x.startswith("| mtran-walker | CPG hill |"))
+    assert f"| 0/{row['hill']['trials']} |" in line, line
     ax = cpg.cpg(res).axes[list(res["metrics"]["robots"]).index("mtran-walker")]
     assert any("CPG, SPSA: no trial completed" in t.get_text() for t in ax.texts)
 
@@ -164,3 +167,17 @@ def test_fall_rates_are_judged_like_the_other_measures():
     assert stats.versus(rate(0, 10), rate(8, 10), higher_better=False) == "better"
     assert stats.versus({"mean": None, "std": None, "n": 0}, {"mean": 2.5, "std": 0.3, "n": 10}) == \
         "no completed trial"
+
+
+def test_a_cpg_trial_is_measured_by_its_incumbent_in_the_evaluation_iterations():
+    """Evaluations (k % 5 == 0) at 0.01 m/s for the first 50 iterations,
+    then 0.03; exploring iterations always 0.005: the final velocity is the
+    incumbent's 3 cm/s, the exploring one 0.5, the climb factor 3, and the
+    time to 90 % the end of the first window holding a 3 cm/s evaluation."""
+    v = [(0.01 if k < 50 else 0.03) if k % 5 == 0 else 0.005 for k in range(100)]
+    t = cpg.trial_numbers(v, 7.0, 100, 5)
+    assert t["final_cms"] == pytest.approx(3.0) and t["explore_cms"] == pytest.approx(0.5)
+    assert t["start_cms"] == pytest.approx(1.0) and t["climb"] == pytest.approx(3.0)
+    assert t["t90_s"] == 51 * 7.0
+    assert cpg.trial_numbers(v, 7.0, 100, 1)["final_cms"] == pytest.approx(np.mean(v[90:]) * 100), \
+        "eval_every 1 (the paper's strategy): every iteration counts"

@@ -13,6 +13,9 @@ reward_distance: horizontal
 poses_every: 0
 controller:
   strategy: 0
+  eval_every: 5      # greedy evaluation: iterations k % 5 == 0 play the incumbent (issue 29)
+  sigma: 0.08        # hill climbing's first step and 1/5-rule rate, frozen from make cpg-tune
+  adapt: 0.2         # (results/cpg-tune/TUNING.md); SPSA's settings: tools/experiments/sweeps/cpg.yaml
 links:
   loss: 0
   delay_steps: 0

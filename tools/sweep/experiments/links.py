@@ -3,10 +3,9 @@ reward loss), the paper's strategy against the CPG."""
 from __future__ import annotations
 
 from ..plots import plt, title
-from ..records import family_stats
 from ..stats import versus
-from ..text import falls, ms as ms_text
-from .cpg import FAMILY
+from ..text import falls
+from .cpg import FAMILY, ci_text, eval_every, family_stats
 
 
 def metrics(groups, objs, sweep) -> dict:
@@ -15,8 +14,10 @@ def metrics(groups, objs, sweep) -> dict:
     for g in objs:
         fam, robot, m, r = g.cond.label.split("-")
         links = g.cond.experiment_doc.get("links", {})
-        stats = family_stats(g.selected()[0], g.cond.iterations)
-        stats.pop("series")
+        every = 1 if fam == "paper" else eval_every(g.cond)  # the CPG: its incumbent (cpg.py)
+        stats = family_stats(g.selected()[0], g.cond.iterations, every)
+        for key in ("series", "exploring_series", "per_trial"):
+            stats.pop(key)
         stats.update({"message_loss": links.get("loss", 0), "reward_loss": links.get("reward_loss", 0)})
         out.setdefault(robot, {}).setdefault(fam, []).append(stats)
     for robot in out.values():
@@ -31,7 +32,8 @@ def metrics(groups, objs, sweep) -> dict:
 
 def table(res):
     rows = ["| robot | strategy | message loss | reward loss | final velocity (cm/s) | time to 90 % (s) | "
-            "fell/trials (median robot time of the falls) | completed |", "|---|---|---|---|---|---|---|---|"]
+            "climb factor | fell/trials (median robot time of the falls) | upside down: trials | completed |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for robot, fams in res["metrics"]["robots"].items():
         for fam, settings in fams.items():
             base = next((x for x in settings if x["message_loss"] == 0 and x["reward_loss"] == 0), None)
@@ -43,10 +45,14 @@ def table(res):
                            f"of no loss; {x['vs_no_loss']})")
                 rows.append(f"| {robot} | {'paper' if fam == 'paper' else 'CPG hill climbing'} | "
                             f"{100 * x['message_loss']:.0f} % | {100 * x['reward_loss']:.0f} % | "
-                            f"{ms_text(x['final_velocity_cms'], 2)}{rel} | {ms_text(x['t90_s'], 0)} | "
-                            f"{falls(x)} | {x['completed']} |")
-    rows += ["", "Against no loss: better or worse when the means differ by more than twice the standard "
-             "error of their difference (completed trials), otherwise no clear difference.",
+                            f"{ci_text(x['final_velocity_cms'], 2)}{rel} | {ci_text(x['t90_s'], 0)} | "
+                            f"{ci_text(x['climb_factor'], 1)} | {falls(x)} | "
+                            f"{x['upside_down_s']['trials']}/{x['upside_down_s']['of']} | {x['completed']} |")
+    rows += ["", "Final velocity, time to 90 % and climb factor as in the CPG table (the CPG's incumbent, "
+             "measured in its greedy evaluation iterations; the paper's strategy over all iterations), "
+             "mean [95 % Student t interval] over completed trials. Against no loss: better or worse when "
+             "the means differ by more than twice the standard error of their difference (completed "
+             "trials), otherwise no clear difference.",
              "", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
              "broadcast is missed): with every reward received, message loss cannot change it, so its "
              "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
