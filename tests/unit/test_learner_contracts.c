@@ -127,16 +127,17 @@ Test(contracts, table_config_equality_sees_every_field)
 
 static gl_climb_config climb_cfg(gl_climb_method m)
 {
-    return (gl_climb_config){m, 3, 0x4, (gl_real)0.1, (gl_real)0.5, (gl_real)2.0};
+    return (gl_climb_config){.method = m, .n = 3, .wrap_mask = 0x4, .sigma = (gl_real)0.1, .adapt = (gl_real)0.2,
+                             .step = (gl_real)0.02, .stability = 20, .calibrate = 3};
 }
 
 Test(contracts, climb_config_ranges)
 {
     gl_climb_config c = climb_cfg(GL_CLIMB_HILL);
     EXPECT_CHECK(gl_climb_config_check, c, 1, "");
-    c.n = 1, c.sigma = (gl_real)0.5, c.forget = 0;
+    c.n = 1, c.sigma = (gl_real)0.5, c.adapt = 0, c.step = (gl_real)0.5, c.stability = 0, c.calibrate = 1;
     EXPECT_CHECK(gl_climb_config_check, c, 1, "");
-    c.n = GL_CLIMB_MAX, c.sigma = TINY, c.forget = 1, c.gain = TINY;
+    c.n = GL_CLIMB_MAX, c.sigma = TINY, c.adapt = 1, c.step = TINY, c.calibrate = 255;
     EXPECT_CHECK(gl_climb_config_check, c, 1, "");
     c = climb_cfg(GL_CLIMB_HILL), c.method = GL_CLIMB_COUNT;
     EXPECT_CHECK(gl_climb_config_check, c, 0, "strategy");
@@ -148,12 +149,20 @@ Test(contracts, climb_config_ranges)
     EXPECT_CHECK(gl_climb_config_check, c, 0, "sigma");
     c.sigma = (gl_real)0.5 + TINY;
     EXPECT_CHECK(gl_climb_config_check, c, 0, "sigma");
-    c = climb_cfg(GL_CLIMB_HILL), c.forget = -TINY;
-    EXPECT_CHECK(gl_climb_config_check, c, 0, "forget");
-    c.forget = 1 + TINY;
-    EXPECT_CHECK(gl_climb_config_check, c, 0, "forget");
-    c = climb_cfg(GL_CLIMB_SPSA), c.gain = 0;
-    EXPECT_CHECK(gl_climb_config_check, c, 0, "gain");
+    c = climb_cfg(GL_CLIMB_HILL), c.adapt = -TINY;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "adapt");
+    c.adapt = 1 + TINY;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "adapt");
+    c = climb_cfg(GL_CLIMB_SPSA), c.step = 0;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "step");
+    c.step = (gl_real)0.5 + TINY;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "step");
+    c = climb_cfg(GL_CLIMB_SPSA), c.stability = -TINY;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "stability");
+    c.stability = INFINITY;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "stability");
+    c = climb_cfg(GL_CLIMB_SPSA), c.calibrate = 0;
+    EXPECT_CHECK(gl_climb_config_check, c, 0, "calibrate");
 }
 
 Test(contracts, climb_config_equality_sees_every_field)
@@ -168,10 +177,14 @@ Test(contracts, climb_config_equality_sees_every_field)
     cr_expect(!gl_climb_config_equal(&a, &b), "wrap_mask");
     b = a, b.sigma = (gl_real)0.2;
     cr_expect(!gl_climb_config_equal(&a, &b), "sigma");
-    b = a, b.forget = (gl_real)0.6;
-    cr_expect(!gl_climb_config_equal(&a, &b), "forget");
-    b = a, b.gain = (gl_real)2.5;
-    cr_expect(!gl_climb_config_equal(&a, &b), "gain");
+    b = a, b.adapt = (gl_real)0.6;
+    cr_expect(!gl_climb_config_equal(&a, &b), "adapt");
+    b = a, b.step = (gl_real)0.03;
+    cr_expect(!gl_climb_config_equal(&a, &b), "step");
+    b = a, b.stability = 21;
+    cr_expect(!gl_climb_config_equal(&a, &b), "stability");
+    b = a, b.calibrate = 4;
+    cr_expect(!gl_climb_config_equal(&a, &b), "calibrate");
 }
 
 static gl_climb climb_state(const gl_climb_config *cfg)
@@ -202,23 +215,41 @@ Test(contracts, climb_state_check_takes_each_documented_value_and_no_other)
     EXPECT_STATE(c, h, 0, "kept 2");
     c.kept = -2;
     EXPECT_STATE(c, h, 0, "kept -2");
-    c = climb_state(&h), c.has_record = 1, c.half = 1;
-    EXPECT_STATE(c, h, 1, "flags at 1");
-    c.has_record = 2;
-    EXPECT_STATE(c, h, 0, "has_record 2");
-    c = climb_state(&h), c.half = 2;
-    EXPECT_STATE(c, h, 0, "half 2");
+    c = climb_state(&h), c.pending = 1, c.has_plus = 1, c.n_meas = GL_CLIMB_MEAS, c.play = GL_PLAY_CANDIDATE;
+    EXPECT_STATE(c, h, 1, "flags at 1, measurements full, a candidate playing");
+    c.pending = 2;
+    EXPECT_STATE(c, h, 0, "pending 2");
+    c = climb_state(&h), c.has_plus = 2;
+    EXPECT_STATE(c, h, 0, "has_plus 2");
+    c = climb_state(&h), c.n_meas = GL_CLIMB_MEAS + 1;
+    EXPECT_STATE(c, h, 0, "too many measurements");
+    c = climb_state(&h), c.play = GL_PLAY_PLUS;
+    EXPECT_STATE(c, h, 0, "an SPSA play in hill climbing");
+    c = climb_state(&h), c.accepted = 2, c.judged = 1;
+    EXPECT_STATE(c, h, 0, "more kept than judged");
+    c = climb_state(&h), c.s = h.sigma / 8;
+    EXPECT_STATE(c, h, 1, "step at its lower bound");
+    c.s = 4 * h.sigma;
+    EXPECT_STATE(c, h, 1, "step at its upper bound");
+    c.s = 4 * h.sigma + TINY;
+    EXPECT_STATE(c, h, 0, "step above its bound");
+    c.s = h.sigma / 8 - TINY;
+    EXPECT_STATE(c, h, 0, "step below its bound");
     c = climb_state(&h), c.record = INFINITY;
     EXPECT_STATE(c, h, 0, "record infinite");
     c = climb_state(&h), c.r_plus = NAN;
     EXPECT_STATE(c, h, 0, "r_plus NaN");
+    c = climb_state(&h), c.g_sum = NAN;
+    EXPECT_STATE(c, h, 0, "g_sum NaN");
     for (int i = 0; i < h.n; i++) {
-        c = climb_state(&h), c.best[i] = 0, c.x[i] = 1;
+        c = climb_state(&h), c.best[i] = 0, c.x[i] = 1, c.cand[i] = 1;
         EXPECT_STATE(c, h, 1, "parameters at 0 and 1");
         c.best[i] = -TINY;
         EXPECT_STATE(c, h, 0, "best below 0");
         c = climb_state(&h), c.x[i] = 1 + TINY;
         EXPECT_STATE(c, h, 0, "x above 1");
+        c = climb_state(&h), c.cand[i] = -TINY;
+        EXPECT_STATE(c, h, 0, "candidate below 0");
     }
     c = climb_state(&s);
     EXPECT_STATE(c, s, 1, "a fresh SPSA learner");
@@ -226,6 +257,14 @@ Test(contracts, climb_state_check_takes_each_documented_value_and_no_other)
     EXPECT_STATE(c, s, 0, "an SPSA direction 0");
     c = climb_state(&s), c.delta[0] = 1, c.delta[1] = -1;
     EXPECT_STATE(c, s, 1, "directions +-1");
+    for (int p = GL_PLAY_INCUMBENT; p <= GL_PLAY_MINUS; p++) {
+        c = climb_state(&s), c.play = (uint8_t)p;
+        EXPECT_STATE(c, s, p != GL_PLAY_CANDIDATE, "SPSA plays the incumbent, + or -");
+    }
+    c = climb_state(&s), c.a = -TINY;
+    EXPECT_STATE(c, s, 0, "a negative gain");
+    c.a = INFINITY;
+    EXPECT_STATE(c, s, 0, "an infinite gain");
 }
 
 static gl_cpg_config cpg_cfg(void)
@@ -239,7 +278,7 @@ static gl_cpg_config cpg_cfg(void)
     c.window = (gl_real)2.0;
     c.every = 5;
     for (int k = 0; k < GL_MAX_ACTUATORS; k++)
-        c.lo[k] = -1, c.hi[k] = 1;
+        c.lo[k] = -1, c.hi[k] = 1, c.off_lo[k] = (gl_real)-0.5, c.off_hi[k] = (gl_real)0.5;
     return c;
 }
 
@@ -267,6 +306,14 @@ Test(contracts, cpg_config_ranges_and_equality)
     EXPECT_CHECK(gl_cpg_config_check, c, 0, "phase_every");
     c = cpg_cfg(), c.lo[1] = c.hi[1];
     EXPECT_CHECK(gl_cpg_config_check, c, 0, "limits");
+    c = cpg_cfg(), c.off_lo[1] = c.lo[1], c.off_hi[1] = c.hi[1];
+    EXPECT_CHECK(gl_cpg_config_check, c, 1, "");
+    c.off_lo[1] = c.lo[1] - TINY;
+    EXPECT_CHECK(gl_cpg_config_check, c, 0, "offset_range");
+    c = cpg_cfg(), c.off_hi[1] = c.hi[1] + TINY;
+    EXPECT_CHECK(gl_cpg_config_check, c, 0, "offset_range");
+    c = cpg_cfg(), c.off_hi[1] = c.off_lo[1];
+    EXPECT_CHECK(gl_cpg_config_check, c, 0, "offset_range");
 
     gl_cpg_config a = cpg_cfg(), b = a;
     cr_expect(gl_cpg_config_equal(&a, &b));
@@ -287,6 +334,10 @@ Test(contracts, cpg_config_ranges_and_equality)
         cr_expect(!gl_cpg_config_equal(&a, &b), "lo %d", k);
         b = a, b.hi[k] = (gl_real)0.5;
         cr_expect(!gl_cpg_config_equal(&a, &b), "hi %d", k);
+        b = a, b.off_lo[k] = (gl_real)-0.25;
+        cr_expect(!gl_cpg_config_equal(&a, &b), "off_lo %d", k);
+        b = a, b.off_hi[k] = (gl_real)0.25;
+        cr_expect(!gl_cpg_config_equal(&a, &b), "off_hi %d", k);
     }
 }
 
