@@ -21,6 +21,7 @@ Means come with 95 % Student t intervals, fall shares with Wilson's.
 """
 from __future__ import annotations
 
+import json
 import statistics
 import warnings
 from pathlib import Path
@@ -204,13 +205,18 @@ def share_text(w: dict | None) -> str:
 NAMES = {"paper": "paper", "hill": "CPG hill", "spsa": "CPG SPSA"}
 
 
-def tuning_table() -> list[str]:
-    """results/cpg-tune/TUNING.md (make cpg-tune), if it was run."""
+def tuning_table(robots) -> list[str]:
+    """results/cpg-tune/TUNING.md (make cpg-tune), if it was run, and the
+    robots of this sweep it never used."""
     from .. import spec as sp
     path = sp.results_root() / "cpg-tune" / "TUNING.md"
     if not path.is_file():
         return ["Tuning: not run (`make cpg-tune`)."]
-    return path.read_text().rstrip("\n").split("\n")
+    tuned = json.loads((path.parent / "tuning.json").read_text())["grid"]["robots"]
+    unseen = [r for r in robots if r not in {Path(t).stem for t in tuned}]
+    return path.read_text().rstrip("\n").split("\n") + [
+        "", "The settings chosen there are frozen in tools/experiments/cpg-*.yaml (hill climbing) and "
+        "tools/experiments/sweeps/cpg.yaml (SPSA). Robots never used for tuning: " + ", ".join(unseen) + "."]
 
 
 def table(res):
@@ -248,7 +254,7 @@ def table(res):
              "(Fig. 6 settings). Upside down: sim_host's watch (more than 120 deg for 3 s). Versus the "
              "paper: better or worse when the means differ by more than twice the standard error of their "
              "difference, otherwise no clear difference (shorter time and fewer falls are better).", ""]
-    return rows + tuning_table()
+    return rows + tuning_table(list(res["metrics"]["robots"]))
 
 
 def cpg(res: dict):
