@@ -92,7 +92,7 @@ Test(climb, spsa_climbs_to_the_optimum_through_noise)
     }
 }
 
-Test(climb, the_old_forgetting_rule_would_not_have_climbed_this_far)
+Test(climb, a_random_walk_of_the_same_steps_ends_far_away)
 {
     /* Baseline for the tolerance above: a random walk of the same steps
      * (every candidate kept) ends far from the optimum. */
