@@ -89,7 +89,6 @@ $(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
 $(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
 	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<
 
-# The fall watch on real worlds; shares the physics tests' helpers.
 # The fall watch on real worlds (test_fall*.c); shares the physics tests' helpers.
 CO_WORLD_TESTS := $(filter $(BUILD)/tests/test_fall%,$(CO_TESTS))
 $(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(CO_LIBA) \
@@ -98,3 +97,10 @@ $(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(C
 	@echo "CC   $@"
 	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -o $@ $< tests/physics/tp_util.c $(CO_LIBA) \
 	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion
+
+# The other cosim suites test one part on its own (test_folder.c, ...).
+CO_UNIT_TESTS := $(filter-out $(CO_WORLD_TESTS) $(BUILD)/tests/test_fmu_import,$(CO_TESTS))
+$(CO_UNIT_TESTS): $(BUILD)/tests/%: tests/cosim/%.c $(CO_LIBA) $(BUILD)/lib/libsimhost.a
+	@mkdir -p $(@D)
+	@echo "CC   $@"
+	$(Q)$(CC) $(CO_CFLAGS) -o $@ $< $(CO_LIBA) $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion
