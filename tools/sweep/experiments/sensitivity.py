@@ -77,15 +77,15 @@ def rows(root: Path) -> list[dict]:
            {"quantity": f"Fig. 4: convergence time per module, fit over the converged trials, 10-{SLOPE_UP_TO} modules",
             "paper": fig4.PAPER_FIT[0], "effect": None, "unit": "s/module",
             "variants": {"ussr-asran (as ran)": _slope(f4), f"ussr-asran-hash (git {HASH_RUN})": _slope(h4),
-                         "ussr-asran+contacts50 (5 trials per size)": _slope(s4)}}]
+                         "ussr-asran+contacts50": _slope(s4)}}]
     for robot in ("mtran-mini-walker", "mtran-walker"):
         out.append({"quantity": f"Fig. 6: {robot}, learning trials ended by a fall, %",
                     "paper": 100 * fig6.PAPER_FALL[robot], "effect": fig6.FALL_EFFECT, "unit": "%",
                     "variants": {"ussr-mtran-asran (as ran)": _falls(f6, robot),
-                                 "ussr-mtran-asran+contacts50 (10 trials)": _falls(s6, robot)}})
+                                 "ussr-mtran-asran+contacts50": _falls(s6, robot)}})
     for r in out:
         for v in r["variants"].values():
-            if v:
+            if v and v["lo"] is not None:
                 v["verdict"] = stats.verdict(r["paper"], v["lo"], v["hi"], r["effect"])
     return out
 
@@ -104,13 +104,13 @@ def section(root: Path) -> list[str]:
            "`ussr-asran-hash` is the same physics with ODE's hash space finding the contacts in another order (its "
            f"trials are the ATRON sweeps at git {HASH_RUN}); `+contacts50` keeps USSR's 50 contacts per pair instead "
            "of 8; `realistic` drops USSR's quirks (no damping hack, real friction, dt 5 ms). Commands: `python -m "
-           "sweep run sens-fig5 sens-fig4 sens-fig6`. 95 % intervals and verdicts against the paper by the rule "
+           "sweep run sens-fig5 sens-fig4 sens-fig6` (planned: 10 trials per variant, 5 per Fig. 4 size; n is what had run; a sweep stopped early keeps its finished trials). 95 % intervals and verdicts against the paper by the rule "
            "above (n: trials; for the fit, converged trials).", ""]
     for r in rows(root):
         nd = 0 if r["unit"] == "%" else 1
         out += [f"**{r['quantity']}** (paper {r['paper']:g}):", ""]
         out += [f"- {name}: {_cell(v, nd)}" for name, v in r["variants"].items()]
-        verdicts = {v["verdict"] for v in r["variants"].values() if v}
-        out += ["", "Every variant run gives the same verdict." if len(verdicts) == 1 else
+        verdicts = {v["verdict"] for v in r["variants"].values() if v and "verdict" in v}
+        out += ["", "Every variant with an interval gives the same verdict." if len(verdicts) == 1 else
                 f"The verdict depends on the physics ({', '.join(sorted(verdicts))}).", ""]
     return out
