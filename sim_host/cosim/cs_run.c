@@ -16,12 +16,6 @@
 #include "cosim/cs_watchdog.h"
 #include "gaitlearn_event_t.h"
 
-const char *cs_outcome_name(cs_outcome o)
-{
-    static const char *const names[] = {"completed", "fell", "physics_failure", "interrupted"};
-    return names[o];
-}
-
 static double wall_now(void)
 {
     struct timespec ts;

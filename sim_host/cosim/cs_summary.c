@@ -9,6 +9,13 @@
 
 #include <jansson.h>
 
+/* As summary.json, the END event and the command line name them. */
+const char *cs_outcome_name(cs_outcome o)
+{
+    static const char *const names[] = {"completed", "fell", "physics_failure", "interrupted"};
+    return names[o];
+}
+
 /* A string the summary cannot hold (jansson takes UTF-8 only) is refused
  * before the run, not after it. */
 int cs_summary_strings_ok(const cs_trial *r, sh_err *err)
