@@ -11,7 +11,7 @@ APT_PACKAGES=(
   libode-dev libccd-dev liblcm-dev liblcm-bin libglib2.0-dev
   libcriterion-dev libexpat1-dev libzip-dev libyaml-dev libjansson-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev valgrind
   python3-venv
   openjdk-17-jdk-headless maven
   libtbb12

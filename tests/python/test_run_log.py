@@ -44,3 +44,23 @@ def test_a_message_takes_its_serial_time_and_none_unlimited(run, tmp_path):
     sim_host("--experiment", exp, "--seed", 4, "--out", tmp_path / "run", "--quiet")
     sent = lcm_log.table(tmp_path / "run" / "run.lcmlog", "NEIGHBOUR")
     assert sent and all(m["deliver_utime"] == m["sim_utime"] for m in sent), "baud 0 is unlimited"
+
+
+def test_a_diverging_message_is_named_by_its_fmi_variable(tmp_path):
+    """A CPG controller's phase words depend on its coupling: replayed with
+    another coupling, the first message that differs is named by the FMI
+    variable that sent it, msg_out[c + 1] for connector c (1-based, as the
+    modelDescription names them), the first the log holds at that time."""
+    from conftest import fmu_path
+    exp = experiment(tmp_path, fmu=fmu_path("atron_cpg_continuous"), period=2.0, iterations=3,
+                     controller="{}")
+    sim_host("--experiment", exp, "--seed", 3, "--out", tmp_path / "run", "--quiet")
+    log = tmp_path / "run" / "run.lcmlog"
+    r = sim_host("--replay", log, "--set", "coupling=0.5", check=False)
+    assert r.returncode == 1, r.stdout
+    import re
+    m = re.search(r"first divergence at t = ([0-9.]+) s, module \S+ \((\d+)\), variable msg_out\[(\d+)\]", r.stdout)
+    assert m, r.stdout
+    t_us, module, name = round(float(m.group(1)) * 1e6), int(m.group(2)), int(m.group(3))
+    sent = [x for x in lcm_log.table(log, "NEIGHBOUR") if x["sim_utime"] == t_us and x["sender_module"] == module]
+    assert sent and name == sent[0]["sender_connector"] + 1, (name, sent[:2])
