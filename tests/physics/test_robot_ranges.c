@@ -132,3 +132,27 @@ Test(robot_ranges, names_up_to_31_characters)
             rb_model_free(m);
     }
 }
+
+/* A connector's gender is its own module type's (ATRON: even index male;
+ * M-TRAN: 0-2 male, 3-5 female), so a link between an ATRON and an M-TRAN
+ * module takes each end's gender from its own table. */
+Test(robot_ranges, each_end_of_a_link_has_its_own_types_gender)
+{
+    const char *cases[][2] = {
+        {"[a.1, b.4]", "joins two female connectors"}, /* ATRON 1 female, M-TRAN 4 female */
+        {"[a.0, b.1]", "joins two male connectors"},   /* ATRON 0 male, M-TRAN 1 male */
+        {"[b.4, a.1]", "joins two female connectors"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "name: mixed\nmodules:\n  - {name: a, type: atron, pos: [0, 0, 0]}\n"
+                 "  - {name: b, type: mtran, pos: [0, 0, 3]}\nconnections:\n  - %s\n", cases[i][0]);
+        sh_err err = {0};
+        rb_model *m = tp_load_text(text, &err, NULL, 0);
+        cr_expect_null(m, "%s loads", cases[i][0]);
+        cr_expect(strstr(err.msg, cases[i][1]), "%s: %s", cases[i][0], err.msg);
+        if (m)
+            rb_model_free(m);
+    }
+}
