@@ -156,3 +156,15 @@ Test(robot_ranges, each_end_of_a_link_has_its_own_types_gender)
             rb_model_free(m);
     }
 }
+
+/* A file without its modules list is faulted at its first line (sh_err:
+ * FILE:LINE: message), where the list belongs. */
+Test(robot_ranges, a_missing_modules_list_is_reported_at_line_1)
+{
+    char path[256], want[300];
+    sh_err err = {0};
+    rb_model *m = tp_load_text("name: empty\ndescription: no modules\n", &err, path, sizeof path);
+    cr_assert_null(m);
+    snprintf(want, sizeof want, "%s:1: no 'modules' list", path);
+    cr_expect(strstr(err.msg, want), "want \"%s\" in \"%s\"", want, err.msg);
+}
