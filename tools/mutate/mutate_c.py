@@ -163,7 +163,7 @@ def main():
     ap.add_argument("--all", action="store_true", help="every site, no sampling")
     ap.add_argument("--seed", help="the sampling seed (campaign.yaml's seed)")
     ap.add_argument("--folder", action="append", help="only this folder (repeatable)")
-    ap.add_argument("--match", help="only mutants whose key contains this text")
+    ap.add_argument("--match", action="append", help="only mutants whose key contains this text (repeatable: any)")
     ap.add_argument("--list", action="store_true", help="print the sampled keys and stop")
     ap.add_argument("--jobs", type=int, default=2, help="make -j for each mutant's build")
     ap.add_argument("--build", default="build", help="the build folder whose mutate/ holds the scratch tree")
@@ -187,7 +187,7 @@ def main():
         all_sites = folder_sites(folder)
         chosen = sample(all_sites, per, seed, folder)
         if a.match:
-            chosen = [s for s in chosen if a.match in s.key]
+            chosen = [s for s in chosen if any(m in s.key for m in a.match)]
         plan[folder] = (len(all_sites), chosen)
     if a.list:
         for folder, (n, chosen) in plan.items():
