@@ -174,3 +174,25 @@ Test(fall_rules, just_under_the_angle_is_not_upside_down)
     ph_world_destroy(w);
     rb_model_free(m);
 }
+
+/* A robot as it is built is upright, whatever its modules' own rotations:
+ * the up axis is measured against the built pose (one module alone, where
+ * the parts' positions say nothing and only their rotations count). */
+Test(fall_rules, a_robot_as_built_is_upright)
+{
+    const char *rots[] = {"[[z, 30]]", "[[z, 60]]", "[[x, 30], [z, 20]]", "[[y, 70]]"};
+    for (size_t i = 0; i < sizeof rots / sizeof rots[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "name: one\nmodules:\n  - {name: a, type: atron, pos: [0, 0, 0], rot: %s}\n",
+                 rots[i]);
+        sh_err err;
+        rb_model *m = tp_load_text(text, &err, NULL, 0);
+        cr_assert_not_null(m, "%s", err.msg);
+        ph_world *w = ph_world_create(m, ph_profile_find("ussr"), &err);
+        cr_assert_not_null(w, "%s", err.msg);
+        double tilt = ph_world_up_tilt(w) * 180 / SH_PI;
+        cr_expect(tilt < 0.01, "rot %s: built tilted %.3f deg", rots[i], tilt);
+        ph_world_destroy(w);
+        rb_model_free(m);
+    }
+}
