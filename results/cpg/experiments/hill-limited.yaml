@@ -10,3 +10,6 @@ reward_distance: horizontal
 poses_every: 0
 controller:
   strategy: 0
+  eval_every: 5
+  sigma: 0.08
+  adapt: 0.2

@@ -10,6 +10,10 @@ reward_distance: horizontal
 poses_every: 0
 controller:
   strategy: 1
+  eval_every: 5
+  sigma: 0.08
+  adapt: 0.2
+  step: 0.03
 links:
   loss: 0
   delay_steps: 0

@@ -11,4 +11,8 @@ poses_every: 0
 stop_on_fall: authors
 controller:
   strategy: 1
+  eval_every: 5
+  sigma: 0.08
+  adapt: 0.2
   phase_every: 5
+  step: 0.03

@@ -10,6 +10,9 @@ reward_distance: horizontal
 poses_every: 0
 controller:
   strategy: 0
+  eval_every: 5
+  sigma: 0.08
+  adapt: 0.2
 links:
   loss: 0.1
   reward_loss: 0

@@ -11,6 +11,9 @@ poses_every: 0
 stop_on_fall: authors
 controller:
   strategy: 0
+  eval_every: 5
+  sigma: 0.08
+  adapt: 0.2
   phase_every: 5
 links:
   loss: 0.6
