@@ -1,5 +1,5 @@
 """A short co-simulation run under valgrind's memcheck frees what it
-allocates: no block definitely lost (tests/leak/sim_host.supp lists the
+allocates: no block definitely or possibly lost (tests/leak/sim_host.supp lists the
 one a library loses, not sim_host's).  Fast where `make test-leaks` and
 `make test-asan` are thorough; part of `make mutate`'s cosim suites."""
 from __future__ import annotations
@@ -15,7 +15,7 @@ def test_a_run_loses_no_memory(tmp_path):
     robot = tmp_path / "one.yaml"
     robot.write_text("name: one\nmodules:\n  - {name: a, type: atron, pos: [0, 0, 0]}\n")
     exp = experiment(tmp_path, robot=robot, period=1.0, iterations=2)
-    r = subprocess.run(["valgrind", "-q", "--leak-check=full", "--errors-for-leak-kinds=definite",
+    r = subprocess.run(["valgrind", "-q", "--leak-check=full", "--errors-for-leak-kinds=definite,possible",
                         "--error-exitcode=9", f"--suppressions={ROOT / 'tests/leak/sim_host.supp'}",
                         str(SIM_HOST), "--experiment", str(exp), "--seed", "1", "--out", str(tmp_path / "run"),
                         "--quiet"], capture_output=True, text=True, timeout=600)
