@@ -9,10 +9,10 @@ cd "$(dirname "$0")/.."
 APT_PACKAGES=(
   build-essential pkg-config zip unzip
   libode-dev libccd-dev liblcm-dev liblcm-bin libglib2.0-dev
-  libcriterion-dev libexpat1-dev libzip-dev libyaml-dev libjansson-dev
+  libcriterion-dev libexpat1-dev libzip-dev zlib1g-dev libyaml-dev libjansson-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   clang libclang-rt-14-dev valgrind
-  python3-venv
+  python3-venv libpython3.11
   openjdk-17-jdk-headless maven
   libtbb12
   xvfb xauth

@@ -188,7 +188,7 @@ def test_bad_sweep_file_is_refused_with_file_and_fix(tmp_path):
     p = sweep_cmd(["run", str(bad)], tmp_path)
     out, _ = p.communicate(timeout=60)
     assert p.returncode == 1
-    assert f"{bad}: conditions[0].robots: robots/nope.yaml does not exist (fix:" in out
+    assert f"{bad}: conditions[0].robots: 'robots/nope.yaml' does not exist (fix:" in out
     assert not any(tmp_path.glob("bad/trials/**/trial.json"))
 
 

@@ -219,16 +219,6 @@ def table(res):
             cells.append(f"{ms_text(m, 2)} cm/s{per_it}")
         rows.append(f"| end of {name} phase (last 20 %, mean +- sd) | {cells[0]} | {cells[1]} |")
     rows += _effects_table(res["metrics"].get("effects") or [])
-    from .. import report  # at call time: report imports the experiments
-    if not hasattr(report, "comparisons_table"):
-        # Until the report renders every experiment's comparisons() itself.
-        rows += ["", "Comparisons with the paper (95 % intervals; the verdict: a claimed drop or rise agrees when "
-                 "the interval excludes 0 on its side, differs when on the other, cannot tell when it holds 0; "
-                 "a claimed absence of a drop agrees when the interval holds 0 and is narrower than the stated "
-                 "effect):", "", "| claim | paper | ours [95 % interval] | n | verdict | how |", "|---|---|---|---|---|---|"]
-        for c in comparisons(res):
-            rows.append(f"| {c['quantity']} | {c['paper_text']} | {_ci({'mean': c['est'], 'lo': c['lo'], 'hi': c['hi']})} "
-                        f"{c['unit']} | {c['n']} | **{c['verdict']}** | {c['how']} |")
     rows += _reconf_table(res["metrics"].get("reconfiguration") or {})
     rows += ablation_table(res["metrics"].get("ablation"))
     rows += _stills(res.get("sweep", ""))
