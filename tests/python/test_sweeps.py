@@ -136,7 +136,9 @@ def wait_for_trials(folder: Path, n: int, proc, limit=120.0):
 
 
 def test_interrupted_and_killed_sweep_resumes_to_the_same_results(quick, tmp_path):
-    tag, n = "fig5-quick", 24
+    from sweep import spec
+    tag = "fig5-quick"
+    n = sum(len(c.robots) * c.trials for c in spec.load("fig5", quick=True).conditions)  # 28 since the basic strategy
     folder = tmp_path / tag
     p = sweep_cmd(["run", "fig5", "--quick", "--workers", "2"], tmp_path, start_new_session=True)
     wait_for_trials(folder, 1, p)
