@@ -22,14 +22,24 @@ static bool loads(const char *type, const char *extra, const char *tail, char *m
     return m != NULL;
 }
 
+/* `fmt` with the value put in, or `fmt` as it is when it takes none (a
+ * double passed for no conversion, or for "", is undefined). */
+static void put_value(char *out, size_t len, const char *fmt, double v)
+{
+    if (strchr(fmt, '%'))
+        snprintf(out, len, fmt, v);
+    else
+        snprintf(out, len, "%s", fmt);
+}
+
 static void expect_range(const char *type, const char *fmt, const char *tail_fmt, const double *ok, int n_ok,
                          const double *bad, int n_bad, const char *word)
 {
     char extra[256], tail[256], msg[1024];
     for (int i = 0; i < n_ok + n_bad; i++) {
         double v = i < n_ok ? ok[i] : bad[i - n_ok];
-        snprintf(extra, sizeof extra, fmt, v);
-        snprintf(tail, sizeof tail, tail_fmt, v);
+        put_value(extra, sizeof extra, fmt, v);
+        put_value(tail, sizeof tail, tail_fmt, v);
         bool got = loads(type, extra, tail, msg, sizeof msg);
         if (i < n_ok)
             cr_expect(got, "%s%s = %.9g must load: %s", extra, tail, v, msg);
@@ -43,7 +53,7 @@ static void expect_range(const char *type, const char *fmt, const char *tail_fmt
 Test(robot_ranges, rotation_angles_within_a_turn_either_way)
 {
     const double ok[] = {360, -360, 0}, bad[] = {360.001, -360.001};
-    expect_range("atron", ", rot: [[x, %.9g]]", "%.0s", ok, 3, bad, 2, "out of range");
+    expect_range("atron", ", rot: [[x, %.9g]]", "", ok, 3, bad, 2, "out of range");
 }
 
 Test(robot_ranges, rotation_axes_are_x_y_z)
@@ -79,39 +89,39 @@ Test(robot_ranges, positions_within_the_lattice_bound_either_way)
 Test(robot_ranges, limited_joint_poses_within_the_limits_either_way)
 {
     const double ok[] = {90, -90, 0}, bad[] = {90.01, -90.01};
-    expect_range("mtran", ", pose: [%.9g, 0]", "%.0s", ok, 3, bad, 2, "outside the joint limits");
-    expect_range("mtran", ", pose: [0, %.9g]", "%.0s", ok, 3, bad, 2, "outside the joint limits");
+    expect_range("mtran", ", pose: [%.9g, 0]", "", ok, 3, bad, 2, "outside the joint limits");
+    expect_range("mtran", ", pose: [0, %.9g]", "", ok, 3, bad, 2, "outside the joint limits");
 }
 
 Test(robot_ranges, endless_joint_poses_within_a_turn_either_way)
 {
     const double ok[] = {360, -360}, bad[] = {360.01, -360.01};
-    expect_range("atron", ", pose: [%.9g]", "%.0s", ok, 2, bad, 2, "out of range");
+    expect_range("atron", ", pose: [%.9g]", "", ok, 2, bad, 2, "out of range");
 }
 
 Test(robot_ranges, settle_from_0_to_60_s)
 {
     const double ok[] = {0, 60}, bad[] = {-0.001, 60.001};
-    expect_range("atron", "%.0s", "parameters: {settle: %.9g}\n", ok, 2, bad, 2, "settle");
+    expect_range("atron", "", "parameters: {settle: %.9g}\n", ok, 2, bad, 2, "settle");
 }
 
 Test(robot_ranges, lattice_above_0_up_to_1_m)
 {
     const double ok[] = {1, 0.001}, bad[] = {0, -0.08, 1.001};
-    expect_range("atron", "%.0s", "lattice: %.9g\n", ok, 2, bad, 3, "lattice");
+    expect_range("atron", "", "lattice: %.9g\n", ok, 2, bad, 3, "lattice");
 }
 
 Test(robot_ranges, fall_sampling_period_above_0_up_to_an_hour)
 {
     const double ok[] = {3600, 0.001}, bad[] = {0, -0.5, 3600.01};
-    expect_range("mtran", "%.0s", "falls: {module: a, below_m: 0.05, every: %.9g, more_than: 3}\n", ok, 2, bad,
+    expect_range("mtran", "", "falls: {module: a, below_m: 0.05, every: %.9g, more_than: 3}\n", ok, 2, bad,
                  3, "out of range");
 }
 
 Test(robot_ranges, fall_count_limit_from_0)
 {
     const double ok[] = {0, 1, 1000}, bad[] = {-1, -100};
-    expect_range("mtran", "%.0s", "falls: {module: a, below_m: 0.05, every: 0.5, more_than: %.0f}\n", ok, 3,
+    expect_range("mtran", "", "falls: {module: a, below_m: 0.05, every: 0.5, more_than: %.0f}\n", ok, 3,
                  bad, 2, "out of range");
 }
 
