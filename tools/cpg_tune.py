@@ -1,5 +1,5 @@
 """`make cpg-tune` (issue 29): the CPG learners' settings swept on the two
-tuning robots (tools/experiments/cpg-tune.yaml says which, and how a
+tuning robots (tools/experiments/tuning/cpg-tune.yaml says which, and how a
 setting is scored), results in results/cpg-tune/: one record per trial
 (resumable: a trial whose record matches its derived experiment is not run
 again), tuning.json and TUNING.md, the table the report quotes.
@@ -25,7 +25,7 @@ from sweep import spec as sp
 from sweep.trial import SIM_HOST, write_json_atomic
 
 ROOT = sp.ROOT
-GRID = ROOT / "tools" / "experiments" / "cpg-tune.yaml"
+GRID = ROOT / "tools" / "experiments" / "tuning" / "cpg-tune.yaml"
 STRATEGY = {"hill": 0, "spsa": 1}
 
 

@@ -26,7 +26,7 @@ fig-links: sweep-ready
 	nice $(SWEEP) run links $(SWEEP_ARGS) --no-logs
 
 # Issue 29: the CPG learners' settings tuned on the crawler and millipede-2
-# only (tools/experiments/cpg-tune.yaml), into results/cpg-tune/TUNING.md;
+# only (tools/experiments/tuning/cpg-tune.yaml), into results/cpg-tune/TUNING.md;
 # the chosen settings are frozen in the cpg-*.yaml experiments.
 cpg-tune: sweep-ready
 	$(PY) tools/cpg_tune.py $(if $(WORKERS),--workers $(WORKERS))

@@ -29,7 +29,7 @@ def test_the_readme_table_is_the_generators():
 
 def test_the_table_holds_for_every_connection_of_the_atron_robots():
     """Each connection's two connectors face the step between the modules'
-    positions and its opposite (578 connections of the 15 files)."""
+    positions and its opposite (584 connections of the 16 files)."""
     n = 0
     for f in sorted((ROOT / "robots").glob("atron-*.yaml")):
         robot = yaml.safe_load(f.read_text())
@@ -40,7 +40,7 @@ def test_the_table_holds_for_every_connection_of_the_atron_robots():
             assert gen_robots.step_of([tuple(r) for r in mods[ma]["rot"]], ca) == step, (f.name, a, b)
             assert gen_robots.step_of([tuple(r) for r in mods[mb]["rot"]], cb) == tuple(-v for v in step)
             n += 1
-    assert n == 578
+    assert n == 584
 
 
 def test_the_hand_written_robot_of_the_readme_passes_check():

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import yaml
+
 from conftest import ROOT
 from test_cosim import experiment, lcm_log, sim_host
 
@@ -28,11 +30,12 @@ def test_the_crawler_reconfigures_while_learning(tmp_path):
     ev = kinds(out)
     names = [k for _, k, _, _ in ev]
     assert names.count("RECONF_START") == 1 and names.count("RECONF_DONE") == 1, ev
-    assert names.count("RECONF_STEP") == 3 and "RECONF_FAILED" not in names
-    assert [d for _, k, _, d in ev if k == "LATCH"] == ["y4.2 latched to y3.1"]
+    steps = yaml.safe_load(SEQUENCE.read_text())["steps"]  # one RECONF_STEP each
+    assert names.count("RECONF_STEP") == len(steps) == 4 and "RECONF_FAILED" not in names
+    assert [d for _, k, _, d in ev if k == "LATCH"] == ["y4.2 latched to y3.1", "x4.2 released from y4.5"]
     start = next(t for t, k, _, _ in ev if k == "RECONF_START")
     done = next(t for t, k, _, _ in ev if k == "RECONF_DONE")
-    assert start == 14_000_000 and 9.0 < (done - start) * 1e-6 < 10.0
+    assert start == 14_000_000 and 11.0 < (done - start) * 1e-6 < 12.5  # turns, latch, release, wait 3 s
     # The one reward broadcast inside the reconfiguration is marked and
     # reaches none of the modules it drives (all eight on the crawler).
     assert [d for _, k, _, d in ev if k == "RECONF_REWARD"] == ["iteration 2"]
@@ -43,7 +46,7 @@ def test_the_crawler_reconfigures_while_learning(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["outcome"] == "completed"
     [rc] = summary["reconfigurations"]
-    assert rc["iteration"] == 2 and rc["outcome"] == "done" and 9.0 < rc["duration_s"] < 10.0
+    assert rc["iteration"] == 2 and rc["outcome"] == "done" and 11.0 < rc["duration_s"] < 12.5
     # The controllers replay from the log alone: the withheld rewards are
     # in it as inputs that never came.
     r = sim_host("--replay", out / "run.lcmlog")

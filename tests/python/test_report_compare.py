@@ -24,11 +24,15 @@ def _root(tmp_path):
 def test_previous_json_holds_every_quantity_of_the_results(tmp_path):
     """results/previous.json is `sweep snapshot` of an earlier complete run
     (its source names the commit): the same quantities, with the same paper
-    values, as the results on disk, so every row of the table has both."""
+    values, as the results on disk, so every row of the table has both;
+    except Fig. 3, rerun since with another quadruped and fault (issue 28),
+    whose claims are new quantities (the table shows '-' for the old run)."""
     prev = json.loads((ROOT / "results" / "previous.json").read_text())
     new = compare.numbers(_root(tmp_path))
-    assert "commit" in prev["source"] and set(prev["numbers"]) == set(new)
-    for key, row in new.items():
+    kept = {k for k in new if not k.startswith("fig3.")}
+    assert "commit" in prev["source"] and kept == {k for k in prev["numbers"] if not k.startswith("fig3.")}
+    assert any(k.startswith("fig3.") for k in new)
+    for key, row in ((k, new[k]) for k in kept):
         old = prev["numbers"][key]
         assert (old["quantity"], old["paper"]) == (row["quantity"], row["paper"]), key
         assert old["value"] and row["value"]

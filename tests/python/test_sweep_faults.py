@@ -302,11 +302,11 @@ def test_a_second_sweep_on_the_same_folder_waits_and_says_who_holds_it(tmp_path)
 
 
 def test_a_session_ended_by_a_full_disk_is_not_left_running(tmp_path):
-    """RESULTS on a 140 kB file system: the first trial (an 81 kB log) fits,
+    """RESULTS on a 180 kB file system: the first trial (a 107 kB log) fits,
     the second does not; the session's record ends as error."""
     results = tmp_path / "small"
     results.mkdir()
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=140k", "tmpfs", str(results)],
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=180k", "tmpfs", str(results)],
                       capture_output=True).returncode:
         pytest.skip("cannot mount a small tmpfs here (needs root)")
     try:

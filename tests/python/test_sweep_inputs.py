@@ -5,6 +5,7 @@ outside the results folder (or inside it, but its own folder)."""
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -142,9 +143,10 @@ def test_logs_name_the_sequence_and_a_sweeps_experiment_without_the_machines_pat
     import lcm_log
     exp = ROOT / "tools/experiments" / f"test-seq-{os.getpid()}.yaml"
     text = (ROOT / "tools/experiments/fig3-learning.yaml").read_text()
+    text = re.sub(r"  - \{iteration: \d+, (fault|reactivate): .*\}\n", "", text)  # the sequence alone
+    assert "fault:" not in text and "reactivate:" not in text
     exp.write_text(text.replace("iterations: 1000", "iterations: 2").replace(
-        "iteration: 250, sequence", "iteration: 1, sequence").replace(
-        "  - {iteration: 500, fault: y1, angle_deg: 90}\n", "").replace("  - {iteration: 750, reactivate: y1}\n", ""))
+        "iteration: 250, sequence", "iteration: 1, sequence"))
     try:
         p = subprocess.run([str(ROOT / "build/bin/sim_host"), "--experiment", str(exp), "--out",
                             str(tmp_path / "run"), "--quiet"], cwd=tmp_path, capture_output=True, text=True,
