@@ -26,6 +26,7 @@ help:
 	@echo "make deps      install Debian packages and the Python venv (.venv)"
 	@echo "make fmus      build, zip and list the controller FMUs in $(BUILD)/fmus"
 	@echo "make ssp ROBOT=robots/X.yaml  the robot's controller network as an SSP package in $(BUILD)/ssp"
+	@echo "make physics-fmu ROBOT=robots/X.yaml [PROFILE=P]  the robot's ODE world as an FMU in $(BUILD)/physics-fmus"
 	@echo "make run       main job: a learning trial of the ATRON crawler, log in runs/crawler"
 	@echo "make python-fmu  the learner written in Python as an FMU (pythonfmu); run-python: the main job with it"
 	@echo "make test      all tests (C unit tests with Criterion, Python tests with pytest)"
@@ -59,6 +60,7 @@ include controller_fmu/controller_fmu.mk
 # cosim.mk first: sim_host.mk links its library into the sim_host binary.
 include sim_host/cosim/cosim.mk
 include sim_host/sim_host.mk
+include physics_fmu/physics_fmu.mk
 include viewer/viewer.mk
 include tests/fuzz/fuzz.mk
 include tests/leak/leak.mk
@@ -77,7 +79,7 @@ test-c: $(C_TESTS)
 # file per worker (--dist loadfile: a file's module fixtures run once); the
 # ten slowest tests are listed at the end.
 PYTEST_WORKERS ?= 2
-test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host lcm-types lcm-java | $(PY)
+test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java | $(PY)
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadfile --durations=10 tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and

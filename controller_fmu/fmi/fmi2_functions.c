@@ -53,14 +53,16 @@ typedef struct {
     double time, start_time, stop_time;
     bool stop_defined;
     void *data;
+    void *ext;                /* the part outside the data (fmu_ext), or NULL */
     fmu_var *vars;            /* every variable by value reference, looked up once */
     char guid[40];            /* computed once: it hashes every variable name */
     size_t n_vars;
 } instance;
 
-/* A serialised FMU state: this header, then the model data.  Native byte
- * order and no pointers, so it restores in a fresh process on this
- * platform; the GUID guards against restoring into another model. */
+/* A serialised FMU state: this header, then the model data, then ext_size
+ * bytes of the part outside it (fmu_ext; none for the controllers).
+ * Native byte order and no pointers, so it restores in a fresh process on
+ * this platform; the GUID guards against restoring into another model. */
 #define STATE_MAGIC 0x474c4653u /* "GLFS" */
 typedef struct {
     uint32_t magic;
@@ -70,7 +72,7 @@ typedef struct {
     int32_t dirty;
     double time, start_time, stop_time;
     int32_t stop_defined;
-    int32_t pad;
+    uint32_t ext_size;
 } state_header;
 
 /* ---- logging ------------------------------------------------------------ */
@@ -171,13 +173,71 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t n,
     return fmi2OK;
 }
 
+static void report(const fmi2CallbackFunctions *cb, fmi2String name, const char *msg,
+                   const char *arg);
+
+/* The model reaches the part outside its data through this pointer. */
+static void put_ext(void *data, void *ext)
+{
+    if (M->ext)
+        memcpy((char *)data + M->ext_offset, &ext, sizeof ext);
+}
+
 static void set_start_values(instance *in)
 {
     fmu_set_start_values(M, in->data);
+    put_ext(in->data, in->ext);
     in->dirty = true;
 }
 
-static void report(const fmi2CallbackFunctions *cb, fmi2String name, const char *msg, const char *arg)
+/* fmi2Instantiate's resourceLocation as a path: a file URI ("file:///a/b"
+ * or "file:/a/b", %XX escapes decoded).  Returns false if it is none. */
+static bool resource_path(const char *uri, char *out, size_t len)
+{
+    if (!uri || strncmp(uri, "file:", 5) != 0)
+        return false;
+    const char *p = uri + 5;
+    if (strncmp(p, "///", 3) == 0)
+        p += 2;
+    else if (strncmp(p, "//localhost/", 12) == 0)
+        p += 11;
+    if (*p != '/')
+        return false;
+    size_t n = 0;
+    for (; *p; p++) {
+        int c = (unsigned char)*p;
+        if (c == '%') {
+            unsigned v;
+            if (!p[1] || !p[2] || sscanf(p + 1, "%2x", &v) != 1 || v == 0)
+                return false;
+            c = (int)v;
+            p += 2;
+        }
+        if (n + 1 >= len)
+            return false;
+        out[n++] = (char)c;
+    }
+    out[n] = 0;
+    return true;
+}
+
+/* The part outside the data, made from the resources folder. */
+static void *make_ext(const fmi2CallbackFunctions *cb, fmi2String name, const char *uri)
+{
+    char path[4096], msg[600] = "";
+    if (!resource_path(uri, path, sizeof path)) {
+        report(cb, name, "resourceLocation must be a file URI of the FMU's resources folder; got ",
+               uri ? uri : "NULL");
+        return NULL;
+    }
+    void *ext = M->ext->create(path, msg, sizeof msg);
+    if (!ext)
+        report(cb, name, msg, NULL);
+    return ext;
+}
+
+static void report(const fmi2CallbackFunctions *cb, fmi2String name, const char *msg,
+                   const char *arg)
 {
     if (cb && cb->logger)
         cb->logger(cb->componentEnvironment, name ? name : "?", fmi2Error, "logStatusError",
@@ -188,7 +248,6 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
                               fmi2String resourceLocation, const fmi2CallbackFunctions *cb,
                               fmi2Boolean visible, fmi2Boolean loggingOn)
 {
-    (void)resourceLocation;
     (void)visible;
     char own_guid[40];
     fmu_guid(M, own_guid);
@@ -209,6 +268,9 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
                "expected ", own_guid);
         return NULL;
     }
+    void *ext = M->ext ? make_ext(cb, name, resourceLocation) : NULL;
+    if (M->ext && !ext)
+        return NULL;
     size_t n_vars = fmu_var_count(M);
     instance *in = calloc(1, sizeof *in);
     char *nm = malloc(strlen(name) + 1);
@@ -219,6 +281,8 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
         free(nm);
         free(data);
         free(vars);
+        if (ext)
+            M->ext->destroy(ext);
         report(cb, name, "out of memory", NULL);
         return NULL;
     }
@@ -232,6 +296,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
     in->cb.componentEnvironment = cb->componentEnvironment;
     in->name = nm;
     in->data = data;
+    in->ext = ext;
     in->state = S_INSTANTIATED;
     for (int k = 0; k < N_CATS; k++)
         in->log_on[k] = loggingOn;
@@ -247,6 +312,8 @@ void fmi2FreeInstance(fmi2Component c)
     instance *in = (instance *)c;
     if (!in)
         return;
+    if (in->ext)
+        M->ext->destroy(in->ext);
     free(in->data);
     free(in->name);
     free(in->vars);
@@ -285,6 +352,8 @@ static fmi2Status settle(instance *in, const char *fn)
     if (M->check(in->data, msg, sizeof msg) != 0)
         return fail(in, fn, "%s", msg);
     M->setup(in->data, in->start_time);
+    if (M->ext && M->ext->start(in->ext, in->data, in->start_time, msg, sizeof msg) != 0)
+        return fail(in, fn, "%s", msg);
     in->dirty = false;
     return fmi2OK;
 }
@@ -507,9 +576,14 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 
 /* ---- FMU state ---------------------------------------------------------- */
 
-static size_t state_size(void)
+static size_t ext_size(const instance *in)
 {
-    return sizeof(state_header) + M->data_size;
+    return M->ext ? M->ext->state_size(in->ext) : 0;
+}
+
+static size_t state_size(const instance *in)
+{
+    return sizeof(state_header) + M->data_size + ext_size(in);
 }
 
 static void write_state(const instance *in, unsigned char *buf)
@@ -524,8 +598,12 @@ static void write_state(const instance *in, unsigned char *buf)
     h.start_time = in->start_time;
     h.stop_time = in->stop_time;
     h.stop_defined = in->stop_defined;
+    h.ext_size = (uint32_t)ext_size(in);
     memcpy(buf, &h, sizeof h);
     memcpy(buf + sizeof h, in->data, M->data_size);
+    put_ext(buf + sizeof h, NULL);
+    if (M->ext)
+        M->ext->save(in->ext, buf + sizeof h + M->data_size);
 }
 
 /* Every variable of the table in its declared range. */
@@ -556,14 +634,14 @@ static bool good_state(const instance *in, const unsigned char *buf, size_t size
     state_header h;
     const char *guid = in->guid;
     const unsigned live = S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_TERMINATED;
-    if (size != state_size()) {
+    if (size != state_size(in)) {
         snprintf(why, len, "state has %zu bytes; an FMU state of %s has %zu", size, M->identifier,
-                 state_size());
+                 state_size(in));
         return false;
     }
     memcpy(&h, buf, sizeof h);
     const char *bad = NULL;
-    if (h.magic != STATE_MAGIC || h.data_size != M->data_size)
+    if (h.magic != STATE_MAGIC || h.data_size != M->data_size || h.ext_size != ext_size(in))
         bad = "not an FMU state of this project";
     else if (memchr(h.guid, 0, sizeof h.guid) == NULL || strcmp(h.guid, guid) != 0)
         bad = "state belongs to another FMU (GUID differs)";
@@ -584,9 +662,13 @@ static bool good_state(const instance *in, const unsigned char *buf, size_t size
     const unsigned char *data = buf + sizeof h;
     if (!variables_in_range(in, data, why, len))
         return false;
+    char msg[300] = "";
+    if (M->ext && M->ext->check(in->ext, data + M->data_size, h.ext_size, msg, sizeof msg) != 0) {
+        snprintf(why, len, "state is inconsistent: %s", msg);
+        return false;
+    }
     if (h.dirty)
         return true; /* the internal state is recomputed when initialisation ends */
-    char msg[300] = "";
     if (M->check(data, msg, sizeof msg) != 0 || M->validate(data, msg, sizeof msg) != 0) {
         snprintf(why, len, "state is inconsistent: %s", msg);
         return false;
@@ -594,7 +676,9 @@ static bool good_state(const instance *in, const unsigned char *buf, size_t size
     return true;
 }
 
-static void read_state(instance *in, const unsigned char *buf)
+/* Returns false (the instance is then broken: Error state) only if the
+ * part outside the data failed to load the checked bytes. */
+static bool read_state(instance *in, const unsigned char *buf, char *why, size_t len)
 {
     state_header h;
     memcpy(&h, buf, sizeof h);
@@ -605,6 +689,9 @@ static void read_state(instance *in, const unsigned char *buf)
     in->stop_time = h.stop_time;
     in->stop_defined = h.stop_defined;
     memcpy(in->data, buf + sizeof h, M->data_size);
+    put_ext(in->data, in->ext);
+    return !M->ext ||
+           M->ext->load(in->ext, buf + sizeof h + M->data_size, h.ext_size, why, len) == 0;
 }
 
 typedef struct {
@@ -619,11 +706,14 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
         return fmi2Error;
     state_blob *b = *state; /* reuse a previous state, as the spec allows */
     if (!b) {
-        b = malloc(sizeof *b + state_size());
+        b = malloc(sizeof *b + state_size(in));
         if (!b)
             return fail(in, "fmi2GetFMUstate", "out of memory");
-        b->size = state_size();
+        b->size = state_size(in);
         *state = b;
+    } else if (b->size != state_size(in)) {
+        return fail(in, "fmi2GetFMUstate", "the FMUstate to reuse holds %zu bytes; this "
+                    "instance's state has %zu (fix: pass a NULL FMUstate)", b->size, state_size(in));
     }
     write_state(in, b->bytes);
     return fmi2OK;
@@ -638,7 +728,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
     char why[300];
     if (!good_state(in, b->bytes, b->size, why, sizeof why))
         return fail(in, "fmi2SetFMUstate", "%s", why);
-    read_state(in, b->bytes);
+    if (!read_state(in, b->bytes, why, sizeof why))
+        return fail(in, "fmi2SetFMUstate", "%s", why);
     return fmi2OK;
 }
 

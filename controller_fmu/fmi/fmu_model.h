@@ -40,6 +40,28 @@ typedef struct {
 
 #define FMU_STEP_DISCARD 1
 
+/* Optional: a part of an instance that lives outside the model data and
+ * so outside its byte copies (the physics FMU's ODE world, physics_fmu/).
+ * The controllers have none.  It is made once in fmi2Instantiate from the
+ * FMU's resources folder and reached by the model through the pointer the
+ * layer keeps at fmu_model.ext_offset in the model data (zero in every
+ * serialised state).  An FMU state holds state_size(ext) bytes of it after
+ * the model data. */
+typedef struct {
+    /* NULL with the reason in msg refuses the instantiation. */
+    void *(*create)(const char *resources, char *msg, size_t len);
+    void (*destroy)(void *ext);
+    /* After the model's setup, when initialisation ends: (re)starts the
+     * part from the parameters; 0, or -1 with the reason in msg. */
+    int (*start)(void *ext, void *data, double start_time, char *msg, size_t len);
+    size_t (*state_size)(const void *ext);
+    void (*save)(const void *ext, void *buf);
+    /* 0 if the bytes can be loaded, else -1 with the reason; load then
+     * returns 0, or -1 with the reason (the instance is then broken). */
+    int (*check)(const void *ext, const void *buf, size_t n, char *msg, size_t len);
+    int (*load)(void *ext, const void *buf, size_t n, char *msg, size_t len);
+} fmu_ext;
+
 typedef struct {
     const char *identifier;  /* modelIdentifier and .so name */
     const char *name;
@@ -73,6 +95,10 @@ typedef struct {
      * start of fmi2Instantiate, before anything is allocated; the fault
      * injector (tests/fmus) uses it to hang there on purpose. */
     void (*instantiating)(const char *instance_name);
+    /* Optional (NULL for the controllers): the part outside the model
+     * data, and where the model data holds the pointer to it. */
+    const fmu_ext *ext;
+    size_t ext_offset;
 } fmu_model;
 
 /* Each FMU defines exactly one model (a constant, not mutable state). */

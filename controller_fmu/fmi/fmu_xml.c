@@ -135,7 +135,8 @@ static void print_unit_definitions(void)
         {"rad", "<BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.295779513082323\"/>"},
         {"rad/s", "<BaseUnit s=\"-1\" rad=\"1\"/>"},
         {"m/s", "<BaseUnit m=\"1\" s=\"-1\"/>"},
-        {"Hz", "<BaseUnit s=\"-1\"/>"}};
+        {"Hz", "<BaseUnit s=\"-1\"/>"},
+        {"m", "<BaseUnit m=\"1\"/>"}};
     printf("  <UnitDefinitions>\n");
     for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
         if (unit_used(units[i][0]))
@@ -206,13 +207,16 @@ static int model_description(int argc, char **argv, const fmu_deps *deps)
            "  variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">\n");
     printf("  <CoSimulation modelIdentifier=\"%s\" canHandleVariableCommunicationStepSize=\"true\"\n"
            "    canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\"\n"
-           "    canSerializeFMUstate=\"true\">\n    <SourceFiles>\n",
+           "    canSerializeFMUstate=\"true\">\n",
            M->identifier);
+    /* No file names: a binary-only FMU (the physics FMU needs ODE). */
+    if (argc > 1)
+        printf("    <SourceFiles>\n");
     for (int i = 1; i < argc; i++) {
         const char *base = strrchr(argv[i], '/');
         printf("      <File name=\"%s\"/>\n", base ? base + 1 : argv[i]);
     }
-    printf("    </SourceFiles>\n  </CoSimulation>\n");
+    printf("%s  </CoSimulation>\n", argc > 1 ? "    </SourceFiles>\n" : "");
     print_unit_definitions();
     print_type_definitions();
     printf("  <LogCategories>\n"

@@ -90,4 +90,17 @@ int ph_world_glitches(const ph_world *w);
  * over every step so far: what the solver's contact rows scale with. */
 void ph_world_contact_count(const ph_world *w, long *pairs, long *contacts);
 
+/* The world's whole mutable state as plain bytes (physics/ph_state.c): a
+ * state saved from a world restores into any world built from the same
+ * model and profile (with the same latches), which then steps exactly as
+ * the saved one did (tests/physics/test_state.c).  restore checks the bytes
+ * first and changes nothing when it returns -1 (the reason in err). */
+size_t ph_world_state_size(const ph_world *w);
+/* Not const: a body whose orientation ODE cannot be given back exactly is
+ * first snapped by an ulp or two (physics/ph_state.c, why). */
+void ph_world_state_save(ph_world *w, void *buf);
+/* 0 if the bytes would restore into this world, else -1 with the reason. */
+int ph_world_state_check(const ph_world *w, const void *buf, size_t n, sh_err *err);
+int ph_world_state_restore(ph_world *w, const void *buf, size_t n, sh_err *err);
+
 #endif

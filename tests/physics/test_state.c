@@ -1,0 +1,95 @@
+/* ph_world_state_*: a saved state restores into the same or a fresh world
+ * of the same model and profile, and both go on step for step as the saved
+ * world did; bytes that do not fit are refused and change nothing. */
+#include <criterion/criterion.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tp_util.h"
+
+/* Every joint turning at its own speed: the bodies roll, slide and touch. */
+static void drive(ph_world *w, const rb_model *m)
+{
+    for (int i = 0; i < m->n_mod; i++)
+        ph_world_set_command(w, i, 0, PH_MODE_VELOCITY, 0.3 * (i + 1) * (i % 2 ? -1 : 1));
+}
+
+/* COM and every joint angle after each of n steps. */
+static void trace(ph_world *w, const rb_model *m, int n, double *out)
+{
+    for (int s = 0; s < n; s++) {
+        cr_assert_eq(ph_world_step(w, 1), 0);
+        ph_world_com(w, out);
+        out += 3;
+        for (int i = 0; i < m->n_mod; i++)
+            *out++ = ph_world_joint_angle(w, i, 0);
+    }
+}
+
+static void check_profile(const char *robot, const char *profile)
+{
+    rb_model *m = tp_load(robot);
+    const ph_profile *p = profile ? ph_profile_find(profile) : ph_profile_default(m->mod[0].type);
+    cr_assert_not_null(p);
+    ph_world *a = tp_world(m, p), *b = tp_world(m, p);
+    drive(a, m);
+    cr_assert_eq(ph_world_step(a, 300), 0);
+    size_t n = ph_world_state_size(a);
+    unsigned char *st = malloc(n);
+    ph_world_state_save(a, st);
+    int steps = 400, per = 3 + m->n_mod;
+    double *ref = malloc(sizeof(double) * steps * per), *got = malloc(sizeof(double) * steps * per);
+    trace(a, m, steps, ref);
+    sh_err err = {0};
+    cr_assert_eq(ph_world_state_restore(a, st, n, &err), 0, "%s", err.msg);
+    trace(a, m, steps, got);
+    cr_expect_eq(memcmp(ref, got, sizeof(double) * steps * per), 0, "%s: same world differs", profile);
+    cr_assert_eq(ph_world_state_restore(b, st, n, &err), 0, "%s", err.msg);
+    memset(got, 0, sizeof(double) * steps * per);
+    trace(b, m, steps, got);
+    cr_expect_eq(memcmp(ref, got, sizeof(double) * steps * per), 0, "%s: fresh world differs", profile);
+    cr_expect_eq(ph_world_time(b), ph_world_time(a));
+    free(ref);
+    free(got);
+    free(st);
+    ph_world_destroy(a);
+    ph_world_destroy(b);
+    rb_model_free(m);
+}
+
+Test(state, restores_exactly_default_profile)
+{
+    check_profile("robots/atron-crawler.yaml", NULL);
+}
+
+Test(state, restores_exactly_hash_space_and_fixed_latches)
+{
+    check_profile("robots/atron-crawler.yaml", "ussr-asran-fixed");
+}
+
+Test(state, refuses_bytes_that_do_not_fit)
+{
+    rb_model *m = tp_load("robots/atron-crawler.yaml"), *s = tp_load("robots/atron-snake7.yaml");
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    ph_world *a = tp_world(m, p), *other = tp_world(s, p);
+    size_t n = ph_world_state_size(a);
+    unsigned char *st = malloc(n), *keep = malloc(n), *now = malloc(n);
+    ph_world_state_save(a, st);
+    memcpy(keep, st, n);
+    sh_err err = {0};
+    cr_expect_eq(ph_world_state_restore(other, st, n, &err), -1);
+    cr_expect(strstr(err.msg, "another robot"), "%s", err.msg);
+    cr_expect_eq(ph_world_state_restore(a, st, n - 1, &err), -1);
+    st[n - 1] ^= 0x7f; /* the broad phase's order */
+    cr_expect_eq(ph_world_state_restore(a, st, n, &err), -1);
+    cr_expect(strstr(err.msg, "permutation"), "%s", err.msg);
+    ph_world_state_save(a, now);
+    cr_expect_eq(memcmp(now, keep, n), 0, "a refused state changed the world");
+    free(st);
+    free(keep);
+    free(now);
+    ph_world_destroy(a);
+    ph_world_destroy(other);
+    rb_model_free(m);
+    rb_model_free(s);
+}
