@@ -36,6 +36,7 @@ CHANNEL_TYPES = {
     "NEIGHBOUR": gaitlearn.neighbour_msg_t,
     "INPUT": gaitlearn.module_input_t,
     "JOINTS": gaitlearn.joints_t,
+    "COMMANDS": gaitlearn.commands_t,
     "LEARNER": gaitlearn.learner_state_t,
     "POSES": gaitlearn.poses_t,
     "CHECKSUM": gaitlearn.log_check_t,

@@ -308,8 +308,9 @@ int ap_cosim_replay(int argc, char **argv)
                r.module_name, r.module, r.variable, r.detail);
         return 1;
     }
-    printf("replay: no divergence: %ld steps, %ld learner states and %ld messages match %s\n",
-           r.steps, r.states_checked, r.messages_checked, o.log);
+    printf("replay: no divergence: %ld steps, %ld learner states, %ld messages and %ld modules' "
+           "commands match %s\n", r.steps, r.states_checked, r.messages_checked, r.commands_checked,
+           o.log);
     return 0;
 }
 

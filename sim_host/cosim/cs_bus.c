@@ -12,6 +12,7 @@
 
 #include "common/sh_rng.h"
 #include "cosim/cs_log.h"
+#include "gaitlearn_commands_t.h"
 #include "gaitlearn_event_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
@@ -327,6 +328,14 @@ void cs_bus_joints(cs_bus *b, int64_t now, int n, const float *angles)
     b->now = now;
     gaitlearn_joints_t m = {.sim_utime = now, .n_modules = n, .angle = (float *)angles};
     PUBLISH(b, "JOINTS", gaitlearn_joints_t, &m);
+}
+
+void cs_bus_commands(cs_bus *b, int64_t now, int n, const int32_t *mode, const double *command)
+{
+    b->now = now;
+    gaitlearn_commands_t m = {.sim_utime = now, .n_values = n, .mode = (int32_t *)mode,
+                              .command = (double *)command};
+    PUBLISH(b, "COMMANDS", gaitlearn_commands_t, &m);
 }
 
 void cs_bus_poses(cs_bus *b, int64_t now, const double com[3], int n, const int8_t *n_parts,

@@ -3,7 +3,7 @@
  * Everything that crosses between modules, and everything worth keeping of
  * a run, is an LCM message on an in-process memq:// instance: neighbour
  * messages (NEIGHBOUR), the reward broadcast (REWARD), what reached each
- * controller (INPUT, JOINTS), learner states (LEARNER), module poses
+ * controller (INPUT, JOINTS), what they commanded (COMMANDS), learner states (LEARNER), module poses
  * (POSES), run events (EVENT) and, first, the run's make-up (RUN_INFO).  One raw subscriber writes every message to the run's event log
  * with the simulated time as timestamp, so identical runs give identical
  * logs.  Neighbour messages and rewards reach the modules only through
@@ -65,6 +65,8 @@ void cs_bus_event(cs_bus *b, int64_t now, int kind, int module, const char *deta
 void cs_bus_learner(cs_bus *b, int64_t now, int module, int32_t iteration, int n_choices,
                     const int16_t *choices, int n_q, const double *q);
 void cs_bus_joints(cs_bus *b, int64_t now, int n, const float *angles);
+/* n actuator commands (mode, value), module after module. */
+void cs_bus_commands(cs_bus *b, int64_t now, int n, const int32_t *mode, const double *command);
 void cs_bus_input(cs_bus *b, int64_t now, int module, bool has_reward, int32_t reward_iteration,
                   double reward, const int32_t *msg_in);
 /* The first message of a log: what the run is made of. */

@@ -253,6 +253,7 @@ static const struct {
     {"EVENT", "event_t", "lbiS"},
     {"GEOMETRY", "geometry_t", "lSc(Sbc(bn(lll)n(s))c(bbblll))N(b)"},
     {"JOINTS", "joints_t", "lN(i)"},
+    {"COMMANDS", "commands_t", "lN(i)=(l)"},
     {"LEARNER", "learner_state_t", "liin(s)n(l)"},
     {"INPUT", "module_input_t", "libiliiiiiiii"},
     {"NEIGHBOUR", "neighbour_msg_t", "llibibib"},

@@ -14,6 +14,7 @@
 #include "cosim/cs_path.h"
 #include "cosim/cs_record.h"
 #include "fmu/fi_fmu.h"
+#include "gaitlearn_commands_t.h"
 #include "gaitlearn_joints_t.h"
 #include "gaitlearn_learner_state_t.h"
 #include "gaitlearn_module_input_t.h"
@@ -46,6 +47,13 @@ typedef struct {
     float *angle;
 } joints;
 typedef VEC(joints) joints_vec;
+typedef struct {
+    int64_t t;
+    int n;
+    int32_t *mode;
+    double *command;
+} commands;
+typedef VEC(commands) commands_vec;
 
 #define PUSH(vec, item)                                                          \
     do {                                                                         \
@@ -67,6 +75,7 @@ typedef struct {
     sent_vec out;
     state_vec st;
     joints_vec jt;
+    commands_vec cm;
     int64_t end;
     long rewards;      /* REWARD events: a run logs one per iteration it finished */
 } recording;
@@ -81,6 +90,11 @@ static void free_recording(recording *rec)
     for (size_t i = 0; i < rec->jt.n; i++)
         free(rec->jt.v[i].angle);
     free(rec->jt.v);
+    for (size_t i = 0; i < rec->cm.n; i++) {
+        free(rec->cm.v[i].mode);
+        free(rec->cm.v[i].command);
+    }
+    free(rec->cm.v);
 }
 
 /* RUN_INFO comes first and says what the run was; everything after it
@@ -200,6 +214,15 @@ static int take_event(recording *rec, const lcm_eventlog_event_t *ev, const char
         m.angle = NULL; /* ownership moves into the recording */
         m.n_modules = 0;
         PUSH(rec->jt, j);
+    } else if (strcmp(ch, "COMMANDS") == 0) {
+        gaitlearn_commands_t m;
+        if (gaitlearn_commands_t_decode(d, 0, n, &m) < 0)
+            return bad_event(ev, path, "cannot be decoded", err);
+        commands c = {m.sim_utime, m.n_values, m.mode, m.command};
+        m.mode = NULL; /* ownership moves into the recording */
+        m.command = NULL;
+        m.n_values = 0;
+        PUSH(rec->cm, c);
     }
     return 0;
 oom:
@@ -300,11 +323,55 @@ static void compare_sent(cs_replay_result *r, const recording *rec, int m, int c
         diverge(r, rec, now, m, var, "replay %d, log %d", (int)payload, (int)s->payload);
 }
 
+/* The run logs COMMANDS at its first step and whenever a command changed,
+ * so the last one at or before `now` is what every module commanded. */
+static void compare_commands(cs_replay_result *r, const recording *rec, const fi_fmu *f,
+                             const cs_controller *c, int m, int at, const commands *want,
+                             const fmi2Integer *mode, const fmi2Real *cmd, int64_t now)
+{
+    for (int k = 0; k < c->n_act; k++) {
+        if (mode[k] != want->mode[at + k])
+            return diverge(r, rec, now, m, var_name(f, c->vr_mode[k], FI_INTEGER),
+                           "replay %d, log %d", (int)mode[k], (int)want->mode[at + k]);
+        if (cmd[k] != want->command[at + k])
+            return diverge(r, rec, now, m, var_name(f, c->vr_command[k], FI_REAL),
+                           "replay %.17g, log %.17g", cmd[k], want->command[at + k]);
+    }
+    r->commands_checked++;
+}
+
 /* ---- the replay loop --------------------------------------------------------- */
 
 typedef struct {
-    size_t in, out, st, jt;
+    size_t in, out, st, jt, cm;
 } cursors;
+
+/* The COMMANDS in force at `now`, or NULL (a log written before sim_host
+ * logged commands has none: nothing to compare).  A log that has them must
+ * have them from the first step on, for the modules this replay drives. */
+static const commands *commands_at(cs_replay_result *r, const recording *rec,
+                                   const cs_controller *ctl, int n, int64_t now, cursors *cur)
+{
+    if (cur->cm < rec->cm.n && rec->cm.v[cur->cm].t == now)
+        cur->cm++;
+    if (rec->cm.n == 0)
+        return NULL;
+    if (cur->cm == 0) {
+        diverge(r, rec, now, 0, "command", "the log has no actuator commands for the run's "
+                "first step");
+        return NULL;
+    }
+    const commands *want = &rec->cm.v[cur->cm - 1];
+    int values = 0;
+    for (int i = 0; i < n; i++)
+        values += ctl[i].n_act;
+    if (want->n != values) {
+        diverge(r, rec, want->t, 0, "command", "the log's COMMANDS hold %d actuator commands; "
+                "this FMU's controllers of the robot give %d", want->n, values);
+        return NULL;
+    }
+    return want;
+}
 
 static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu *f,
                         cs_controller *ctl, int n, int64_t now, double t, double h, cursors *cur)
@@ -321,13 +388,17 @@ static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu 
         double angle = 0;
         if (cur->jt < rec->jt.n && rec->jt.v[cur->jt].t == now)
             angle = rec->jt.v[cur->jt].angle[i];
+        else if (ctl[i].reads_angle)
+            return diverge(r, rec, now, i, "angle", "the controller reads its joint angle; the "
+                           "log has none for this step");
         int32_t it = in ? in->reward_iteration : 0;
         double reward = in ? in->reward : 0;
         cs_controller_inputs(&ctl[i], in && in->has_reward ? &it : NULL, &reward, angle, msgs);
     }
     if (cur->jt < rec->jt.n && rec->jt.v[cur->jt].t == now)
         cur->jt++;
-    for (int i = 0; i < n && !r->diverged; i++) {
+    const commands *want = commands_at(r, rec, ctl, n, now, cur);
+    for (int i = 0, at = 0; i < n && !r->diverged; at += ctl[i++].n_act) {
         cs_controller *c = &ctl[i];
         fmi2Integer mode[CS_MAX_JOINTS], out[CS_MAX_CONNECTORS];
         fmi2Real cmd[CS_MAX_JOINTS];
@@ -339,9 +410,18 @@ static void replay_step(cs_replay_result *r, const recording *rec, const fi_fmu 
         for (int k = 0; k < c->n_conn && !r->diverged; k++)
             if (out[k])
                 compare_sent(r, rec, i, k, out[k], now, &cur->out);
+        if (!r->diverged && want)
+            compare_commands(r, rec, f, c, i, at, want, mode, cmd, now);
         if (!r->diverged && c->iteration != before)
             compare_state(r, rec, f, c, i, now, &cur->st);
     }
+}
+
+/* Appends a sentence to the result's note. */
+static void note(cs_replay_result *r, const char *text)
+{
+    size_t n = strlen(r->note);
+    snprintf(r->note + n, sizeof r->note - n, "%s%s", n ? "; " : "", text);
 }
 
 /* A file named by the log failed to load: say that the log named it. */
@@ -474,6 +554,15 @@ int cs_replay(const cs_replay_opts *o, cs_replay_result *r, sh_err *err)
         else if (!r->diverged && cur.out < rec.out.n)
             diverge(r, &rec, rec.out.v[cur.out].t, rec.out.v[cur.out].module, "msg_out",
                     "the log has a message the replay never sent");
+        else if (!r->diverged && cur.cm < rec.cm.n)
+            diverge(r, &rec, rec.cm.v[cur.cm].t, 0, "command",
+                    "the log has actuator commands the replay never reached");
+        else if (!r->diverged && cur.jt < rec.jt.n)
+            diverge(r, &rec, rec.jt.v[cur.jt].t, 0, "angle",
+                    "the log has joint angles the replay never fed");
+        if (!r->diverged && rec.cm.n == 0)
+            note(r, "the log holds no actuator commands (written by a sim_host from before "
+                 "they were logged): only messages and learner states compared");
     }
     cs_controllers_close(ctl, rec.info.n_modules);
     fi_fmu_close(fmu);

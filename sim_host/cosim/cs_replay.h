@@ -2,8 +2,8 @@
  *
  * Every input a controller saw is in the log (INPUT: rewards and messages
  * as they arrived; JOINTS: the angles it was given), and so is what it
- * produced (NEIGHBOUR: the words it sent; LEARNER: its choices and value
- * estimates at each new iteration).  Replay instantiates the FMUs as the
+ * produced (NEIGHBOUR: the words it sent; COMMANDS: its actuator commands;
+ * LEARNER: its choices and value estimates at each new iteration).  Replay instantiates the FMUs as the
  * run did (RUN_INFO), feeds the recorded inputs step by step and compares
  * every recorded output.  The first difference is reported with its time,
  * module and variable: this is how a changed controller is regression-
@@ -32,6 +32,7 @@ typedef struct {
     char variable[64];
     char detail[256];          /* "replay X, log Y" */
     long steps, states_checked, messages_checked;
+    long commands_checked;     /* a module's commands at a step */
     char sources[1200];        /* where the robot, experiment and FMU came from */
     char note[600];            /* "" or: --fmu is not the run's FMU */
 } cs_replay_result;

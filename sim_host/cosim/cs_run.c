@@ -55,6 +55,23 @@ static void log_run_info(cs_trial *r, uint64_t seed)
     cs_bus_run_info(r->bus, &m);
 }
 
+/* The COMMANDS buffers, once the controllers say how many actuators each
+ * module drives. */
+static int commands_alloc(cs_trial *r, sh_err *err)
+{
+    r->cmd_at = calloc((size_t)r->n, sizeof *r->cmd_at);
+    for (int i = 0; r->cmd_at && i < r->n; i++) {
+        r->cmd_at[i] = r->n_cmd;
+        r->n_cmd += r->ctl[i].n_act;
+    }
+    r->cmd_mode = calloc((size_t)r->n_cmd + 1, sizeof *r->cmd_mode);
+    r->cmd = calloc((size_t)r->n_cmd + 1, sizeof *r->cmd);
+    if (!r->cmd_at || !r->cmd_mode || !r->cmd)
+        return sh_err_set(err, "sim_host", 0, "out of memory");
+    r->cmd_changed = true; /* the first step is logged whatever it commands */
+    return 0;
+}
+
 static int setup(cs_trial *r, const cs_opts *o, sh_err *err)
 {
     const cs_experiment *e = r->exp = o->exp;
@@ -108,11 +125,16 @@ static int setup(cs_trial *r, const cs_opts *o, sh_err *err)
     if (!(r->bus = cs_bus_create(r->n, &e->links, o->seed, r->folder.log_path, err)))
         return -1;
     cs_watchdog_set_log(cs_bus_log_part(r->bus), cs_bus_flush_log, r->bus);
-    return cs_controllers_open(&r->ctl, r->fmu, r->model, e, o->seed, err);
+    if (cs_controllers_open(&r->ctl, r->fmu, r->model, e, o->seed, err))
+        return -1;
+    return commands_alloc(r, err);
 }
 
 static void teardown(cs_trial *r)
 {
+    free(r->cmd_mode);
+    free(r->cmd);
+    free(r->cmd_at);
     cs_controllers_close(r->ctl, r->n);
     if (r->world)
         ph_world_destroy(r->world);
@@ -190,6 +212,10 @@ static void take_outputs(cs_trial *r, int i, int64_t now)
     for (int k = 0; k < c->n_act; k++) {
         if (!isfinite(cmd[k]))
             return fail_module(r, i, now, "non-finite actuator command", false);
+        int at = r->cmd_at[i] + k;
+        r->cmd_changed |= r->cmd_mode[at] != mode[k] || r->cmd[at] != cmd[k];
+        r->cmd_mode[at] = mode[k];
+        r->cmd[at] = cmd[k];
         if (!r->faulted[i] && !rc_exec_drives(&r->reconf, i))
             ph_world_set_command(r->world, i, k, mode[k] ? PH_MODE_POSITION : PH_MODE_VELOCITY,
                                  cmd[k]);
@@ -242,6 +268,11 @@ static void step_controllers(cs_trial *r, int64_t now, double t, double h)
         else
             take_outputs(r, i, now);
     }
+    /* What the controllers commanded, whether or not a fault or a
+     * reconfiguration held the joint: replay compares it. */
+    if (r->cmd_changed)
+        cs_bus_commands(r->bus, now, r->n_cmd, r->cmd_mode, r->cmd);
+    r->cmd_changed = false;
 }
 
 /* ---- iteration boundaries ------------------------------------------------- */

@@ -35,6 +35,12 @@ typedef struct {
     double *fault_angle;
     double *velocity;      /* per completed iteration, m/s */
     float *angles;
+    /* COMMANDS: every module's actuator commands, packed (module i's from
+     * cmd_at[i]); logged at a step where one changed, and at the first */
+    int32_t *cmd_mode;
+    double *cmd;
+    int *cmd_at, n_cmd;
+    bool cmd_changed;
     double (*pose_pos)[3], (*pose_quat)[4], *pose_joint; /* POSES buffers */
     int8_t *n_parts, *n_joints;
     rb_model *targets[CS_MAX_EVENTS]; /* reconfigure events: the robot each becomes */

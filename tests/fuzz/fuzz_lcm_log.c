@@ -8,6 +8,7 @@
 
 #include "cosim/cs_log.h"
 #include "fz_file.h"
+#include "gaitlearn_commands_t.h"
 #include "gaitlearn_event_t.h"
 #include "gaitlearn_geometry_t.h"
 #include "gaitlearn_joints_t.h"
@@ -33,6 +34,7 @@ static void decode(const lcm_eventlog_event_t *ev)
     else if (strcmp(c, "EVENT") == 0) DECODE(gaitlearn_event_t, ev);
     else if (strcmp(c, "GEOMETRY") == 0) DECODE(gaitlearn_geometry_t, ev);
     else if (strcmp(c, "JOINTS") == 0) DECODE(gaitlearn_joints_t, ev);
+    else if (strcmp(c, "COMMANDS") == 0) DECODE(gaitlearn_commands_t, ev);
     else if (strcmp(c, "LEARNER") == 0) DECODE(gaitlearn_learner_state_t, ev);
     else if (strcmp(c, "INPUT") == 0) DECODE(gaitlearn_module_input_t, ev);
     else if (strcmp(c, "NEIGHBOUR") == 0) DECODE(gaitlearn_neighbour_msg_t, ev);

@@ -14,7 +14,7 @@ public class DecodeLog {
         gaitlearn.run_info_t.class, gaitlearn.event_t.class, gaitlearn.reward_t.class,
         gaitlearn.neighbour_msg_t.class, gaitlearn.module_input_t.class, gaitlearn.joints_t.class,
         gaitlearn.learner_state_t.class, gaitlearn.poses_t.class, gaitlearn.geometry_t.class,
-        gaitlearn.log_check_t.class,
+        gaitlearn.log_check_t.class, gaitlearn.commands_t.class,
     };
 
     public static void main(String[] args) throws Exception {

@@ -18,7 +18,7 @@ from test_cosim import experiment, sim_host
 sys.path.insert(0, str(ROOT / "tools"))
 import lcm_log  # noqa: E402
 
-CHANNELS = {"RUN_INFO", "GEOMETRY", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "LEARNER", "POSES",
+CHANNELS = {"RUN_INFO", "GEOMETRY", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "COMMANDS", "LEARNER", "POSES",
             "CHECKSUM"}
 
 

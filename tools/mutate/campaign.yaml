@@ -27,6 +27,11 @@ folders:
     # quick ones first: a mutant stops at its first failing suite
     run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py tests/python/test_run_log.py",
           "pytest tests/python/test_bad_inputs.py", "tests/cosim/test_falls.c", "pytest tests/python/test_run_leaks.py"]
+  # The FMU importer (part of sim_host/cosim when issue 34 named five folders).
+  sim_host/fmu:
+    make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu"]
+    run: ["tests/cosim/test_fmu_import.c", "pytest tests/python/test_run_log.py",
+          "pytest tests/python/test_bad_inputs.py -k 'tampered_fmu or fmu_fault'"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]
