@@ -60,12 +60,13 @@ def folder_sites(folder):
     return out
 
 
-def sample(sites, n, seed, folder):
+def draw_order(sites, seed, folder):
+    """Every site of the folder in a seeded random order: the campaign
+    takes them in turn until it has per_folder counted mutants (an
+    equivalent or stillborn one is replaced by the next), so one survivor
+    weighs 1/per_folder of the score."""
     sites = sorted(sites, key=lambda s: s.key)
-    if n is None or n >= len(sites):
-        return sites
-    rng = random.Random(f"{seed}:{folder}")
-    return sorted(rng.sample(sites, n), key=lambda s: (s.file, s.key))
+    return random.Random(f"{seed}:{folder}").sample(sites, len(sites))
 
 
 def sync_tree(tree):
@@ -185,15 +186,21 @@ def main():
     plan = {}
     for folder in folders:
         all_sites = folder_sites(folder)
-        chosen = sample(all_sites, per, seed, folder)
+        order = draw_order(all_sites, seed, folder)
         if a.match:
-            chosen = [s for s in chosen if any(m in s.key for m in a.match)]
-        plan[folder] = (len(all_sites), chosen)
-    if a.list:
-        for folder, (n, chosen) in plan.items():
-            print(f"# {folder}: {len(chosen)} of {n} sites")
-            for s in chosen:
-                print(f"{s.key}   [line {s.line}]")
+            order = [s for s in order if any(m in s.key for m in a.match)]
+        plan[folder] = (len(all_sites), order)
+    if a.list:   # the first draws: equivalent ones (marked) are replaced, as stillborn ones will be
+        for folder, (n, order) in plan.items():
+            shown, counted = [], 0
+            for s in order:
+                if per is not None and counted == per:
+                    break
+                eq = base_key(s.key) in equivalents
+                counted += not eq
+                shown.append(f"{s.key}   [line {s.line}]{'   (equivalent)' if eq else ''}")
+            print(f"# {folder}: {counted} of {n} sites, in draw order")
+            print("\n".join(shown))
         return 0
 
     work = ROOT / a.build / "mutate"
@@ -228,15 +235,18 @@ def main():
                 print(f"mutate: baseline {short(b)} {secs:.1f} s (limit {limits[b]:.0f} s)", flush=True)
 
     results = []
-    total = sum(len(c) for _, c in plan.values())
+    total = sum(len(o) if per is None else min(per, len(o)) for _, o in plan.values())  # counted ones
     k = 0
-    for folder, (n_sites, chosen) in plan.items():
+    for folder, (n_sites, order) in plan.items():
         spec = folders[folder]
         goals = expand(spec["make"], tree, build)
         if spec.get("build_runs", True):
             goals += goals_of(expand(spec["run"], tree, build))
         binaries = expand(spec["run"], tree, build)
-        for s in chosen:
+        counted = 0
+        for s in order:
+            if per is not None and counted == per:
+                break
             k += 1
             res = {"folder": folder, "key": s.key, "file": s.file, "line": s.line, "op": s.op}
             reason = equivalents.get(base_key(s.key))
@@ -245,6 +255,7 @@ def main():
             else:
                 res.update(run_mutant(s, tree, build, goals, binaries, limits, cfg, logdir / "mutant.log", a.jobs))
             results.append(res)
+            counted += res["status"] in ("killed", "timed out", "survived")
             extra = res.get("by") or res.get("reason") or ""
             print(f"[{k}/{total}] {res['status']:<10} {s.key}  (line {s.line}) {extra}", flush=True)
     elapsed = time.monotonic() - t_start
@@ -287,13 +298,13 @@ def run_mutant(s, tree, build, goals, binaries, limits, cfg, logpath, jobs):
 
 def table(plan, results):
     rows = []
-    for folder, (n_sites, chosen) in plan.items():
+    for folder, (n_sites, _) in plan.items():
         rs = [r for r in results if r["folder"] == folder]
         c = {st: sum(1 for r in rs if r["status"] == st)
              for st in ("killed", "timed out", "survived", "equivalent", "stillborn")}
         detected = c["killed"] + c["timed out"]
         counted = detected + c["survived"]
-        rows.append({"folder": folder, "sites": n_sites, "sampled": len(chosen), **c,
+        rows.append({"folder": folder, "sites": n_sites, "sampled": len(rs), **c,
                      "score": detected / counted if counted else None})
     return rows
 
