@@ -1,8 +1,12 @@
-/* Loading FMU archives: the project's FMUs load, and every unsafe or
- * inconsistent archive is refused with a message naming the entry. */
+/* Loading FMU archives: the project's FMUs load, every unsafe or
+ * inconsistent archive is refused with a message naming the entry, and
+ * an FMU's resources/ are unpacked for it. */
 #include <criterion/criterion.h>
+#include <dirent.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <zip.h>
 
 #include "fmu/fi_fmu.h"
@@ -225,4 +229,60 @@ Test(fmu_import, guid_mismatch_is_reported_at_instantiation)
     cr_assert_null(fi_inst_new(f, "m0", &err));
     cr_assert(strstr(err.msg, "GUID mismatch"), "%s", err.msg);
     fi_fmu_close(f);
+}
+
+/* fi_fmu.h: the FMU's resources/ are unpacked beside its binary, in a
+ * private folder under $TMPDIR, folders as folders and files with their
+ * bytes, and the folder goes at fi_fmu_close. */
+static void add_resources(zip_t *out)
+{
+    static const char top[] = "top", deep[] = "deep bytes\n";
+    cr_assert_geq(zip_dir_add(out, "resources/", 0), 0);
+    cr_assert_geq(zip_dir_add(out, "resources/sub/", 0), 0);
+    zip_file_add(out, "resources/top.txt", zip_source_buffer(out, top, 3, 0), 0);
+    zip_file_add(out, "resources/sub/data.txt", zip_source_buffer(out, deep, 11, 0), 0);
+}
+
+static void expect_file(const char *path, const char *bytes)
+{
+    char got[64] = {0};
+    FILE *f = fopen(path, "rb");
+    cr_assert_not_null(f, "%s was not unpacked", path);
+    size_t n = fread(got, 1, sizeof got - 1, f);
+    fclose(f);
+    cr_expect(n == strlen(bytes) && memcmp(got, bytes, n) == 0, "%s holds \"%s\"", path, got);
+}
+
+Test(fmu_import, resources_are_unpacked_as_in_the_archive_and_removed_at_close)
+{
+    const char *fmu = tampered("res.fmu", NULL, add_resources);
+    char tmp[300], found[700], path[800];
+    snprintf(tmp, sizeof tmp, "%s/tmp", tmpdir);
+    cr_assert_eq(mkdir(tmp, 0700), 0);
+    const char *old = getenv("TMPDIR");
+    char saved[512] = "";
+    if (old)
+        snprintf(saved, sizeof saved, "%s", old);
+    setenv("TMPDIR", tmp, 1);
+    sh_err err = {0};
+    fi_fmu *f = fi_fmu_open(fmu, &err);
+    old ? setenv("TMPDIR", saved, 1) : unsetenv("TMPDIR");
+    cr_assert(f, "%s", err.msg);
+    DIR *d = opendir(tmp);
+    struct dirent *e;
+    found[0] = 0;
+    while ((e = readdir(d)))
+        if (strncmp(e->d_name, "gaitlearn-fmu-", 14) == 0)
+            snprintf(found, sizeof found, "%s/%s", tmp, e->d_name);
+    closedir(d);
+    cr_assert(found[0], "no private folder in %s", tmp);
+    struct stat st;
+    snprintf(path, sizeof path, "%s/resources/sub", found);
+    cr_expect(stat(path, &st) == 0 && S_ISDIR(st.st_mode), "%s is no folder", path);
+    snprintf(path, sizeof path, "%s/resources/sub/data.txt", found);
+    expect_file(path, "deep bytes\n");
+    snprintf(path, sizeof path, "%s/resources/top.txt", found);
+    expect_file(path, "top");
+    fi_fmu_close(f);
+    cr_expect_neq(stat(found, &st), 0, "%s is left after fi_fmu_close", found);
 }

@@ -64,3 +64,19 @@ def test_a_diverging_message_is_named_by_its_fmi_variable(tmp_path):
     t_us, module, name = round(float(m.group(1)) * 1e6), int(m.group(2)), int(m.group(3))
     sent = [x for x in lcm_log.table(log, "NEIGHBOUR") if x["sim_utime"] == t_us and x["sender_module"] == module]
     assert sent and name == sent[0]["sender_connector"] + 1, (name, sent[:2])
+
+
+def test_a_channel_name_with_a_non_printable_byte_is_refused_at_its_event(run, tmp_path):
+    """cs_log.h: every event is checked before replay; the message names
+    the event and its byte offset, and no line (a log has none)."""
+    import bad_input_recipes as recipes
+    src = recipes.events(run / "run.lcmlog")
+    k = recipes.first(src, "JOINTS")
+    n, t, _, d = src[k]
+    bad = tmp_path / "bad.lcmlog"
+    bad.write_bytes(recipes.pack(src[:k] + [(n, t, "JOI\x01TS", d)] + src[k + 1:]))
+    r = sim_host("--replay", bad, check=False)
+    assert r.returncode == 1 and r.stdout == "", r.stdout
+    assert r.stderr == (f"sim_host: error: {bad}: event {k} at byte {recipes.offset(src, k)}: the channel "
+                        "name has a non-printable byte: the log is corrupt (fix: use an intact copy of the "
+                        "log, or run the experiment again)\n")

@@ -5,7 +5,7 @@
 # built from it, "!" drops some.  `make` lists extra goals rebuilt before the suites run (the
 # FMU binaries the FMI suites dlopen).
 seed: 34
-per_folder: 10          # sites sampled per folder (make mutate MUTATE_ALL=1: every site)
+per_folder: 20          # counted mutants per folder, drawn in a seeded order (MUTATE_ALL=1: every site)
 goal: 0.85              # the share of non-equivalent mutants to kill in each folder
 timeout_factor: 4       # a suite's limit: 4x its unmutated time + timeout_extra_s
 timeout_extra_s: 10
@@ -35,7 +35,7 @@ folders:
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]
-    run: ["{build}/tests/test_physics --filter @(model|robot_ranges|overlap_depth|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*",
+    run: ["{build}/tests/test_physics --filter @(model|robot_ranges|overlap_depth|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*", "{build}/tests/test_fall_rules",
           "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []

@@ -253,11 +253,14 @@ def main():
             if reason:
                 res.update(status="equivalent", reason=reason)
             else:
+                t0 = time.monotonic()
                 res.update(run_mutant(s, tree, build, goals, binaries, limits, cfg, logdir / "mutant.log", a.jobs))
+                res["seconds"] = round(time.monotonic() - t0, 1)
             results.append(res)
             counted += res["status"] in ("killed", "timed out", "survived")
             extra = res.get("by") or res.get("reason") or ""
-            print(f"[{k}/{total}] {res['status']:<10} {s.key}  (line {s.line}) {extra}", flush=True)
+            took = f" {res['seconds']:.0f} s" if "seconds" in res else ""
+            print(f"[{k}/{total}] {res['status']:<10} {s.key}  (line {s.line}) {extra}{took}", flush=True)
     elapsed = time.monotonic() - t_start
 
     rows = table(plan, results)
