@@ -237,36 +237,41 @@ def main():
     results = []
     total = sum(len(o) if per is None else min(per, len(o)) for _, o in plan.values())  # counted ones
     k = 0
-    for folder, (n_sites, order) in plan.items():
-        spec = folders[folder]
-        goals = expand(spec["make"], tree, build)
-        if spec.get("build_runs", True):
-            goals += goals_of(expand(spec["run"], tree, build))
-        binaries = expand(spec["run"], tree, build)
-        counted = 0
-        for s in order:
-            if per is not None and counted == per:
-                break
-            k += 1
-            res = {"folder": folder, "key": s.key, "file": s.file, "line": s.line, "op": s.op}
-            reason = equivalents.get(base_key(s.key))
-            if reason:
-                res.update(status="equivalent", reason=reason)
-            else:
-                t0 = time.monotonic()
-                res.update(run_mutant(s, tree, build, goals, binaries, limits, cfg, logdir / "mutant.log", a.jobs))
-                res["seconds"] = round(time.monotonic() - t0, 1)
-            results.append(res)
-            counted += res["status"] in ("killed", "timed out", "survived")
-            extra = res.get("by") or res.get("reason") or ""
-            took = f" {res['seconds']:.0f} s" if "seconds" in res else ""
-            print(f"[{k}/{total}] {res['status']:<10} {s.key}  (line {s.line}) {extra}{took}", flush=True)
+    stopped = None
+    try:   # a stopped campaign (SIGTERM, Ctrl-C) still reports what it ran
+        for folder, (n_sites, order) in plan.items():
+            spec = folders[folder]
+            goals = expand(spec["make"], tree, build)
+            if spec.get("build_runs", True):
+                goals += goals_of(expand(spec["run"], tree, build))
+            binaries = expand(spec["run"], tree, build)
+            counted = 0
+            for s in order:
+                if per is not None and counted == per:
+                    break
+                k += 1
+                res = {"folder": folder, "key": s.key, "file": s.file, "line": s.line, "op": s.op}
+                reason = equivalents.get(base_key(s.key))
+                if reason:
+                    res.update(status="equivalent", reason=reason)
+                else:
+                    t0 = time.monotonic()
+                    res.update(run_mutant(s, tree, build, goals, binaries, limits, cfg, logdir / "mutant.log", a.jobs))
+                    res["seconds"] = round(time.monotonic() - t0, 1)
+                results.append(res)
+                counted += res["status"] in ("killed", "timed out", "survived")
+                extra = res.get("by") or res.get("reason") or ""
+                took = f" {res['seconds']:.0f} s" if "seconds" in res else ""
+                print(f"[{k}/{total}] {res['status']:<10} {s.key}  (line {s.line}) {extra}{took}", flush=True)
+    except (KeyboardInterrupt, SystemExit) as e:
+        stopped = f"stopped ({type(e).__name__}) after {k - 1} mutants"
+        print(f"mutate: {stopped}; the table counts the finished ones", flush=True)
     elapsed = time.monotonic() - t_start
 
     rows = table(plan, results)
     print_table(rows, elapsed)
     out = Path(a.json) if a.json else work / "c-report.json"
-    out.write_text(json.dumps({"seed": seed, "per_folder": per, "elapsed_s": round(elapsed, 1),
+    out.write_text(json.dumps({"seed": seed, "per_folder": per, "elapsed_s": round(elapsed, 1), "stopped": stopped,
                                "folders": rows, "mutants": results}, indent=1) + "\n")
     survivors = [r for r in results if r["status"] == "survived"]
     if survivors:
@@ -276,8 +281,7 @@ def main():
     low = [r["folder"] for r in rows if r["score"] is not None and r["score"] < cfg["goal"]]
     if low:
         print(f"mutate: below the goal of {cfg['goal']:.0%}: {', '.join(low)}")
-        return 1
-    return 0
+    return 1 if low or stopped else 0
 
 
 def run_mutant(s, tree, build, goals, binaries, limits, cfg, logpath, jobs):
