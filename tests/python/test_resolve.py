@@ -1,22 +1,30 @@
 """`sim_host --resolve`: every experiment file as the host runs it, every
-default filled in and its physics profile resolved, as JSON; the same
-settings tools/sweep reads from physics/profiles.yaml (spec.py)."""
+default filled in and its physics profile resolved, as JSON (what
+tools/sweep hashes, spec.py); each profile's fields as physics/profiles.yaml
+gives them through its `from` chain (read here on its own, as a check)."""
 from __future__ import annotations
 
 import json
 import subprocess
-import sys
 
 import pytest
+import yaml
 
 from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import spec  # noqa: E402
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 EXPERIMENTS = sorted((ROOT / "tools" / "experiments").glob("*.yaml"))
 WORDS = {"solver": {"quickstep": "quickstep", "exact": "exact"}}
+
+
+def profile(name: str) -> dict:
+    """The profile's fields, its `from` chain applied (a per-module-type map
+    names every type, so it replaces the one it inherits)."""
+    data = yaml.safe_load((ROOT / "sim_host/physics/profiles.yaml").read_text())
+    entries = {**data["bases"], **data["profiles"]}
+    e = entries[name]
+    out = profile(e["from"]) if "from" in e else {}
+    return {**out, **{k: v for k, v in e.items() if k != "from"}}
 
 
 def resolve(*args):
@@ -32,8 +40,8 @@ def test_every_experiment_resolves_with_its_profile_as_spec_reads_it(path):
     exp, phys = doc["experiment"], doc["physics"]
     assert exp["name"] and exp["period"] > 0 and exp["iterations"] > 0 and exp["stop_on_fall"] in ("false", "true", "authors")
     assert (ROOT / exp["robot"]).is_file() and exp["fmu"].endswith(".fmu")
-    # The profile: what spec.py resolves from profiles.yaml, field by field.
-    py = json.loads(spec.profile_settings(exp["profile"]))[exp["profile"]]
+    # The profile: profiles.yaml's fields through the `from` chain, field by field.
+    py = profile(exp["profile"])
     for key, value in py.items():
         got = phys["robots"] if key == "robots" else phys[key]
         want = float(value) if isinstance(value, str) and key not in ("robots", "solver", "hemispheres",

@@ -1,58 +1,100 @@
 """The spec hash of a sweep trial (tools/sweep/spec.py): a finished trial
-counts only while its experiment, the settings of its physics profile
-(sim_host/physics/profiles.yaml, `from` resolved), its robot file and its
-seed are unchanged; every trial committed in results/ counts today."""
+counts only while what `sim_host --resolve` prints for its derived
+experiment (every default filled in, its physics profile resolved through
+its `from` chain), its robot file and its seed are unchanged; a change
+elsewhere leaves it; every trial committed in results/ counts today."""
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 from sweep import runner, spec  # noqa: E402
 
-EXP = "name: e\nprofile: ussr-asran\nperiod: 7.0\n"
 ROBOT = "robots/atron-crawler.yaml"
+BASE = (ROOT / "tools/experiments/crawler-learning.yaml").read_text()
 
 
-def profiles_with(tmp_path, monkeypatch, old: str, new: str) -> None:
-    text = spec.PROFILES.read_text()
-    assert old in text
-    path = tmp_path / "profiles.yaml"
-    path.write_text(text.replace(old, new, 1))
-    monkeypatch.setattr(spec, "PROFILES", path)
+def hash_of(tmp_path, text: str, robot: str = ROBOT, seed: int = 1) -> str:
+    """The hash of a trial of the experiment `text` (paths as from
+    tools/experiments/), as a sweep derives it into its results folder."""
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(text.replace("../../", f"{ROOT}/"))
+    return spec.spec_hash(spec.resolved(exp, robot), robot, seed)
 
 
-def test_a_field_the_profile_inherits_changes_the_hash(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
-    # ussr-asran takes its iterations from the base atron-ussr, two `from`s up
-    profiles_with(tmp_path, monkeypatch, "    iterations: 15\n", "    iterations: 10\n")
-    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) != before
+def test_the_hash_is_of_what_sim_host_resolves(tmp_path):
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(BASE.replace("../../", f"{ROOT}/"))
+    got = spec.resolved(exp, ROBOT)
+    out = subprocess.run([str(spec.SIM_HOST), "--resolve", str(exp), "--robot", ROBOT], cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    doc = json.loads(out)
+    doc["experiment"]["fmu"] = "build/fmus/atron_basic.fmu"  # made relative to the checkout
+    assert json.loads(got["text"]) == doc
+    assert got["experiment"]["robot"] == ROBOT and got["physics"]["name"] == "ussr-asran"
 
 
-def test_a_per_module_map_changes_the_hash(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
-    profiles_with(tmp_path, monkeypatch, "guard_torque: {atron: 15, atron-limited: 15, mtran: 8}\n    bang_bang",
-                  "guard_torque: {atron: 15, atron-limited: 15, mtran: 9}\n    bang_bang")
-    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) != before
+def test_a_field_the_profile_inherits_is_covered(tmp_path, monkeypatch):
+    # ussr-asran takes its quickstep iterations from the base atron-ussr,
+    # two `from`s up: sim_host prints it, and the hash covers what it prints.
+    profiles = yaml.safe_load((ROOT / "sim_host/physics/profiles.yaml").read_text())
+    assert "iterations" not in profiles["profiles"]["ussr-asran"]
+    before = hash_of(tmp_path, BASE)
+    real = spec.resolved
+
+    def edited(exp, robot):
+        doc = json.loads(real(exp, robot)["text"])
+        assert doc["physics"]["iterations"] == profiles["bases"]["atron-ussr"]["iterations"]
+        doc["physics"]["iterations"] += 1  # as a changed profiles.yaml would print it
+        return {**doc, "text": json.dumps(doc, sort_keys=True)}
+    monkeypatch.setattr(spec, "resolved", edited)
+    assert hash_of(tmp_path, BASE) != before
 
 
-def test_other_profiles_and_comments_leave_it(tmp_path, monkeypatch):
-    before = spec.spec_hash(EXP, "ussr-asran", ROBOT, 1)
-    profiles_with(tmp_path, monkeypatch, "  realistic-mtran:\n    from: realistic\n",
-                  "  # a note\n  realistic-mtran:\n    from: realistic\n    iterations: 40\n")
-    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 1) == before
-    assert spec.spec_hash(EXP, "ussr-asran", ROBOT, 2) != before
+def test_the_experiment_and_its_defaults_change_it(tmp_path):
+    before = hash_of(tmp_path, BASE)
+    assert hash_of(tmp_path, BASE.replace("alpha: 0.1", "alpha: 0.2")) != before
+    assert hash_of(tmp_path, BASE.replace("reward_distance: horizontal", "reward_distance: 3d")) != before
+    # a default written out is the default: sim_host fills it in either way
+    assert "stop_on_fall" not in BASE
+    assert hash_of(tmp_path, BASE.replace("reward_distance: horizontal\n", "")) == before
+    assert hash_of(tmp_path, BASE + "stop_on_fall: false\n") == before
+    assert hash_of(tmp_path, BASE + "stop_on_fall: true\n") != before
+    assert hash_of(tmp_path, BASE.replace("profile: ussr-asran", "profile: ussr-asran-hash")) != before
 
 
-def test_an_experiment_without_a_profile_hashes_the_defaults(tmp_path, monkeypatch):
-    bare = "name: e\nperiod: 7.0\n"
-    before = spec.spec_hash(bare, None, ROBOT, 1)
-    profiles_with(tmp_path, monkeypatch, "mtran: ussr-mtran-asran}", "mtran: ussr-mtran}")
-    assert spec.spec_hash(bare, None, ROBOT, 1) != before
+def test_comments_key_order_other_robots_and_seeds(tmp_path):
+    before = hash_of(tmp_path, BASE)
+    moved = "".join(x for x in BASE.splitlines(True) if not x.startswith("period:")) + "period: 7.0\n"
+    assert moved != BASE and hash_of(tmp_path, "# a note\n" + moved) == before
+    assert hash_of(tmp_path, BASE, seed=2) != before
+    assert hash_of(tmp_path, BASE, robot="robots/atron-quadruped.yaml") != before
+
+
+def test_the_bytes_of_the_robot_and_of_the_files_events_load_count(tmp_path):
+    exp = tmp_path / "exp.yaml"
+    exp.write_text(BASE.replace("../../", f"{ROOT}/"))
+    r = spec.resolved(exp, ROBOT)
+    same, edited = tmp_path / "same.yaml", tmp_path / "edited.yaml"
+    same.write_text((ROOT / ROBOT).read_text())
+    edited.write_text((ROOT / ROBOT).read_text() + "# edited\n")
+    assert spec.spec_hash(r, str(same), 1) == spec.spec_hash(r, ROBOT, 1)
+    assert spec.spec_hash(r, str(edited), 1) != spec.spec_hash(r, ROBOT, 1)
+    # fig3-rebuild's reconfiguration loads robots/atron-quadruped.yaml
+    sweep = spec.load("fig3-rebuild", quick=True)
+    cond = sweep.conditions[0]
+    got = spec.resolved(spec.experiment_file(sweep, cond, tmp_path / "results"), cond.robots[0])
+    assert [ev["robot"] for ev in got["experiment"]["events"] if "robot" in ev] == ["robots/atron-quadruped.yaml"]
+    events = [{**ev, "robot": str(edited)} if "robot" in ev else ev for ev in got["experiment"]["events"]]
+    moved = {**got, "experiment": {**got["experiment"], "events": events}}
+    assert spec.spec_hash(moved, cond.robots[0], 1) != spec.spec_hash(got, cond.robots[0], 1)
 
 
 def test_an_unknown_profile_names_the_experiment_and_the_fix(tmp_path):
@@ -63,9 +105,16 @@ def test_an_unknown_profile_names_the_experiment_and_the_fix(tmp_path):
     sweep.write_text(f"name: mine\nanalysis: fig3\nconditions:\n"
                      f"  - {{label: learning, experiment: {exp}, robots: [{ROBOT}], trials: 1}}\n")
     with pytest.raises(spec.SpecError) as err:
-        spec.load(str(sweep), quick=False)
-    assert str(err.value).startswith(f"{exp}: profile: no profile 'ussr-nonesuch' in ")
-    assert "profiles.yaml (fix: name one of " in str(err.value) and "ussr-asran, " in str(err.value) and "no-quirks" not in str(err.value)
+        runner.groups_of(spec.load(str(sweep), quick=False), tmp_path / "results", True)
+    text = str(err.value)
+    assert "mine/experiments/learning.yaml" in text and 'unknown physics profile "ussr-nonesuch"' in text
+    assert "fix:" in text and "ussr-asran" in text
+
+
+def test_no_sim_host_is_refused_with_the_fix(tmp_path, monkeypatch):
+    monkeypatch.setattr(spec, "SIM_HOST", tmp_path / "no-sim_host")
+    with pytest.raises(spec.SpecError, match=r"sim_host is not built.*fix: run `make -j2`"):
+        hash_of(tmp_path, BASE.replace("alpha: 0.1", "alpha: 0.11"))
 
 
 @pytest.mark.parametrize("name", ["fig3", "fig3-rebuild", "fig4", "fig5", "fig6", "cpg", "links"])
@@ -76,3 +125,11 @@ def test_every_committed_trial_counts_under_todays_spec(name):
     held = json.loads((root / name / "results.json").read_text())["trials_done"]
     counted = sum(len(g.records) for g in runner.groups_of(spec.load(name, quick=False), root, True))
     assert counted == held, f"{name}: {counted} of the {held} trials in results/ match today's spec"
+
+
+def test_a_dry_run_counts_the_committed_trials_and_runs_nothing():
+    p = subprocess.run([sys.executable, "-m", "sweep", "run", "fig5", "--dry-run"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    held = json.loads((ROOT / "results/fig5/results.json").read_text())["trials_done"]
+    assert p.returncode == 0 and p.stdout == f"fig5: {held} trials done, nothing to run (dry run: nothing ran)\n", \
+        p.stdout + p.stderr

@@ -117,7 +117,8 @@ def test_a_sweep_comparing_two_profiles_says_so(tmp_path):
     assert (f"sweep: note: {f}: on {CRAWLER} the conditions run under different physics profiles (asran: "
             "ussr-asran, plain: ussr), so their differences are partly the physics'") in p.stderr, p.stderr
     from sweep import spec
-    assert all(spec.mixed_profiles(spec.load(n, False)) == [] for n in ("fig3", "fig5", "fig6", "cpg", "links"))
+    assert all(spec.mixed_profiles(spec.load(n, False), tmp_path / "r") == []
+               for n in ("fig3", "fig5", "fig6", "cpg", "links"))
 
 
 @pytest.mark.parametrize("robot,profile,kg,each", [

@@ -103,8 +103,10 @@ def _stop_on(signum, _frame):
 def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
-    for line in (x for s in sweeps for x in sp.mixed_profiles(s)):
+    for line in (x for s in sweeps for x in sp.mixed_profiles(s, root)):
         print(f"sweep: note: {line}", file=sys.stderr)
+    if args.dry_run:
+        return dry_run(args, root, sweeps)
     for sig in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _stop_on)
     try:
@@ -116,6 +118,19 @@ def cmd_run(args) -> int:
             print(f"sweep: {stop.why} before any trial ran or after all had finished; nothing is lost",
                   flush=True)
         return stop.code
+
+
+def dry_run(args, root: Path, sweeps: list) -> int:
+    """What `run` would do, without running or locking anything: per sweep,
+    the trials whose records count (the current spec hash) and those it
+    would start first."""
+    for s in sweeps:
+        groups = runner.groups_of(s, root, True, args.rerun_failed)
+        done = sum(len(g.records) for g in groups)
+        start = sum(len(g.next_trials()) for g in groups)
+        state = "nothing to run" if not start else f"would start {start} trial(s)"
+        print(f"{s.tag}: {done} trials done, {state} (dry run: nothing ran)")
+    return 0
 
 
 def _run_locked(args, root: Path, sweeps: list) -> int:
@@ -194,6 +209,8 @@ def main(argv=None) -> int:
     r.add_argument("--no-logs", action="store_true", help="delete each run.lcmlog after its analysis")
     r.add_argument("--rerun-failed", action="store_true",
                    help="run the trials recorded as crashed or timed_out again")
+    r.add_argument("--dry-run", action="store_true",
+                   help="only say how many trials are done and how many would start; run nothing")
     r.add_argument("--trial-timeout", type=seconds, metavar="S",
                    help="wall-time limit of every trial (default: from its expected cost, runner.wall_limit)")
     p = sub.add_parser("report", help="results, figures and report from the trials on disk")

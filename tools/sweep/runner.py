@@ -46,7 +46,7 @@ class Group:
     cond: sp.Condition
     robot: str
     exp_file: Path
-    exp_text: str
+    spec: dict      # sp.resolved(exp_file, robot): what the spec hash covers
     records: dict = field(default_factory=dict)    # trial -> record
     running: set = field(default_factory=set)
     cost: float = 0.0
@@ -69,7 +69,7 @@ class Group:
             "trial": trial, "seed": seed, "quick": self.sweep.quick,
             # Relative to ROOT (sim_host's working directory): logs name it so.
             "experiment_file": os.path.relpath(self.exp_file, sp.ROOT), "folder": str(self.folder(root, trial)),
-            "spec_hash": sp.spec_hash(self.exp_text, self.cond.experiment_doc.get("profile"), self.robot, seed),
+            "spec_hash": sp.spec_hash(self.spec, self.robot, seed),
             "legs": self.sweep.analysis == "fig4", "keep_logs": keep_logs,
             "poses_every": sp.poses_every(self.cond),
             "period_s": self.cond.experiment_doc["period"],
@@ -125,20 +125,13 @@ def groups_of(sweep: sp.Sweep, root: Path, keep_logs: bool, rerun_failed: bool =
               trial_timeout: float | None = None) -> list[Group]:
     """The sweep's groups with the records on disk; with rerun_failed, a
     failed trial's record is left out, so the trial runs again."""
-    exp_dir = sp.inside(root, root / sweep.tag / "experiments")
-    exp_dir.mkdir(parents=True, exist_ok=True)
-    sp.mark_results(root)
     out = []
     for cond in sweep.conditions:
-        text = sp.derived_experiment_text(sweep, cond)
-        exp_file = sp.inside(root, exp_dir / f"{cond.label}.yaml")
-        file_text = sp.derived_experiment_file(sweep, cond, exp_dir)
-        if not exp_file.is_file() or exp_file.read_text() != file_text:
-            exp_file.write_text(file_text)
+        exp_file = sp.experiment_file(sweep, cond, root)
         steps = cond.iterations * cond.experiment_doc["period"] / cond.experiment_doc["comm_step"]
         for robot in cond.robots:
-            g = Group(sweep, cond, robot, exp_file, text, cost=steps * len(module_names(robot)),
-                      trial_timeout=trial_timeout)
+            g = Group(sweep, cond, robot, exp_file, sp.resolved(exp_file, robot),
+                      cost=steps * len(module_names(robot)), trial_timeout=trial_timeout)
             limit = cond.max_trials if g.dynamic else cond.trials
             for t in range(limit):
                 task = g.task(root, t, keep_logs)

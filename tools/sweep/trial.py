@@ -27,8 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .spec import SIM_HOST
+
 ROOT = Path(__file__).resolve().parents[2]
-SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
 ENDED = {0: "completed", 3: "ended early"}
 EXIT_FMU_HUNG, EXIT_FMU_EXITED, EXIT_FMU_SIGNAL = 4, 5, 6  # sim_host/cosim/cs_watchdog.h
 FAILED = ("crashed", "timed_out")              # outcomes of a failed trial

@@ -9,16 +9,24 @@ its analysis, its tables, its comparison rows and its figures:
                                            table (the paper's experiments only)
     FIGURES = {file stem: function of res returning a matplotlib figure}
 
-`spec.py` names a sweep's experiment in its `analysis:` key."""
+    MAKE_TARGET = "fig-..."                 beyond the paper only: its own section
+                                           in the report, run by this make target
+
+A sweep file names its experiment in its `analysis:` key, one of
+spec.ANALYSES (the one list of their names); each is the module here of
+that name."""
 from __future__ import annotations
 
-from . import cpg, fig3, fig4, fig5, fig6, links, sensitivity
+import importlib
 
-PAPER = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6}
-# Beyond the paper (issue 18): their own section, after the paper's; the make target of each.
-EXTRA = {"cpg": cpg, "links": links}
-EXTRA_TARGETS = {"cpg": "fig-cpg", "links": "fig-links"}
-ALL = {**PAPER, **EXTRA}
+from ..spec import ANALYSES
+from . import sensitivity
+
+ALL = {name: importlib.import_module(f"{__name__}.{name}") for name in ANALYSES}
+PAPER = {name: m for name, m in ALL.items() if not hasattr(m, "MAKE_TARGET")}
+# Beyond the paper (issue 18): their own section, after the paper's.
+EXTRA = {name: m for name, m in ALL.items() if hasattr(m, "MAKE_TARGET")}
+EXTRA_TARGETS = {name: m.MAKE_TARGET for name, m in EXTRA.items()}
 # Every sweep `sweep report` refreshes: the experiments', and the physics
 # variants of some of them (sensitivity.py; each analysed as its figure).
 SWEEPS = list(ALL) + sensitivity.SWEEPS

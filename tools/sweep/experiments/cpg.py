@@ -320,4 +320,5 @@ def cpg_falls(res: dict):
     return fig
 
 
+MAKE_TARGET = "fig-cpg"  # beyond the paper: its own section in the report (experiments/__init__.py)
 FIGURES = {"cpg": cpg, "cpg-falls": cpg_falls}

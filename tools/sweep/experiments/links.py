@@ -97,4 +97,5 @@ def links_time(res: dict):
     return _links(res, "t90_s", "time to 90 % (s)", "Learning when the links fail: time to 90 % of the final velocity")
 
 
+MAKE_TARGET = "fig-links"  # beyond the paper: its own section in the report (experiments/__init__.py)
 FIGURES = {"links-velocity": links_velocity, "links-time": links_time}
