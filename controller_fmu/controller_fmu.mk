@@ -141,14 +141,18 @@ $(BUILD)/tests/test_%: tests/unit/test_%.c $(LEARNER_SRC) $(LEARNER_HDR)
 	$(Q)$(CC) $(CORE_CFLAGS) -o $@ $< $(LEARNER_SRC) -lcriterion -lm
 
 # ---- a robot's controller network as an SSP 1.0 package ----
-# make ssp ROBOT=robots/atron-crawler.yaml [FMU=...] [SEED=7] [SSP_ARGS=...]
+# make ssp ROBOT=robots/atron-crawler.yaml [FMU=...] [SEED=7] [SSP_ARGS=...] [WITH_PHYSICS=1]
 # writes $(BUILD)/ssp/<robot>.ssp (tools/ssp/make_ssp.py).
 ROBOT ?= robots/atron-crawler.yaml
 SEED  ?= 7
 .PHONY: ssp
-ssp: fmus sim_host | $(PY)
+# WITH_PHYSICS=1: the whole robot, its physics FMU too (physics_fmu/), in
+# $(BUILD)/ssp/<robot>-physics.ssp; it runs with no top-level input.
+WITH_PHYSICS ?=
+ssp: fmus sim_host $(if $(WITH_PHYSICS),physics-fmu) | $(PY)
 	$(PY) tools/ssp/make_ssp.py --robot $(ROBOT) --seed $(SEED) $(if $(FMU),--fmu $(FMU)) \
-	  $(SSP_ARGS) --out $(BUILD)/ssp/$(basename $(notdir $(ROBOT))).ssp
+	  $(if $(WITH_PHYSICS),--physics $(PF_FMU)) $(SSP_ARGS) \
+	  --out $(BUILD)/ssp/$(basename $(notdir $(ROBOT)))$(if $(WITH_PHYSICS),-physics).ssp
 
 # ---- the core on a module-class microcontroller ----
 embedded-size:

@@ -16,7 +16,8 @@
 #include <stdint.h>
 #include <string.h>
 
-#define PH_STATE_MAGIC 0x50485354u /* "PHST" */
+#define PH_STATE_MAGIC 0x50485354u  /* "PHST" */
+#define PH_STATE_BROKEN 0x50484252u /* "PHBR": saved from a broken world */
 
 typedef struct {
     uint32_t magic;
@@ -111,6 +112,13 @@ void ph_world_state_save(ph_world *w, void *buf)
     h = (ph_state_head){PH_STATE_MAGIC, w->model->n_mod, w->n_part, w->n_body, w->n_geom, 0,
                         w->time, w->fast_since, w->exploded, w->glitches, w->n_pairs,
                         w->n_contacts, w->ode_seed};
+    if (w->ode_error[0]) {
+        /* Nothing of a broken world is touched (ph_guard_internal.h). */
+        memset(buf, 0, ph_world_state_size(w));
+        h.magic = PH_STATE_BROKEN;
+        memcpy(p, &h, sizeof h);
+        return;
+    }
     memcpy(p, &h, sizeof h);
     p += sizeof h;
     for (int i = 0; i < w->n_body; i++, p += sizeof(ph_state_body)) {
@@ -152,6 +160,8 @@ static const char *ph_state_bad(const ph_world *w, const unsigned char *p, size_
     if (n < sizeof h)
         return "too short for a physics state";
     memcpy(&h, p, sizeof h);
+    if (h.magic == PH_STATE_BROKEN)
+        return "saved from a world broken by an ODE error";
     if (h.magic != PH_STATE_MAGIC)
         return "not a physics state";
     if (h.n_mod != w->model->n_mod || h.n_part != w->n_part || h.n_geom != w->n_geom)

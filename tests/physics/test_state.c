@@ -2,9 +2,11 @@
  * of the same model and profile, and both go on step for step as the saved
  * world did; bytes that do not fit are refused and change nothing. */
 #include <criterion/criterion.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/ph_internal.h"
 #include "tp_util.h"
 
 /* Every joint turning at its own speed: the bodies roll, slide and touch. */
@@ -92,4 +94,28 @@ Test(state, refuses_bytes_that_do_not_fit)
     ph_world_destroy(other);
     rb_model_free(m);
     rb_model_free(s);
+}
+
+/* A world broken by an ODE error saves a state that nothing restores, and
+ * a broken world takes no state (its only safe use is destroy). */
+Test(state, broken_worlds_give_and_take_no_state)
+{
+    rb_model *m = tp_load("robots/atron-crawler.yaml");
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    ph_world *bad = tp_world(m, p), *good = tp_world(m, p);
+    size_t n = ph_world_state_size(good);
+    unsigned char *st = malloc(n);
+    ph_world_state_save(good, st);
+    dBodySetAngularVel(bad->body[0], NAN, 0, 0);
+    cr_assert_eq(ph_world_step(bad, 5), -1);
+    sh_err err = {0};
+    cr_expect_eq(ph_world_state_restore(bad, st, n, &err), -1);
+    cr_expect(strstr(err.msg, "broken"), "%s", err.msg);
+    ph_world_state_save(bad, st);
+    cr_expect_eq(ph_world_state_restore(good, st, n, &err), -1);
+    cr_expect(strstr(err.msg, "broken by an ODE error"), "%s", err.msg);
+    free(st);
+    ph_world_destroy(bad);
+    ph_world_destroy(good);
+    rb_model_free(m);
 }

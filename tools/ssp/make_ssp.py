@@ -23,6 +23,15 @@ robot's module type (its vendor annotation, controller_fmu/README.md).
 With --ring N the modules m1..mN are instead wired in a ring (connector 0
 of each to connector 1 of the next), for importer tests.
 
+With --physics F.fmu (`make ssp WITH_PHYSICS=1`: the robot's physics FMU,
+physics_fmu/) the package is the whole robot and needs no top-level input:
+a component `physics` (its period the controllers' T) gives each module its
+joint angle (`angle[m,1]` -> `angle`, AtronBasic) and every module the
+reward (`reward`, `reward_count`), and takes each module's actuator
+commands (`mode`/`command`, or `mode[k]`/`command[k]` ->
+`physics.mode[m,k]`/`command[m,k]`). docs/physics-fmu.md says how it runs
+and how it compares with sim_host.
+
 SSP 1.0 rules the schema does not check are kept too: the system and
 component names are identifiers (the robot's and modules' names with every
 other character mapped to `_`, so OMSimulator's importer accepts them); every
@@ -113,6 +122,16 @@ def read_fmu(path: Path) -> FmuInfo:
     return FmuInfo(path, md.find("CoSimulation").get("modelIdentifier"),
                    module.get("types").split(), int(module.get("actuators")), variables,
                    float(de.get("stepSize")) if de is not None else 0.05, units, enums)
+
+
+def read_physics(path: Path, net: Network) -> FmuInfo:
+    """A physics FMU, which must be of this robot (its variable table is)."""
+    phys = read_fmu(path)
+    n = sum(1 for v in phys.variables if v.startswith("angle["))
+    if "period" not in phys.variables or n != len(net.modules) * phys.actuators:
+        raise SspError(f"{path}: not the physics FMU of robot {net.name} ({len(net.modules)} "
+                       f"modules) (fix: make physics-fmu ROBOT=<its robot file>)")
+    return phys
 
 
 def identifier(name: str) -> str:
@@ -247,14 +266,64 @@ def check_types(net: Network, fmu: FmuInfo, where: str) -> None:
                            f"{DEFAULT_FMU.get(m.type, '?')}.fmu)")
 
 
+PHYSICS = "physics"
+
+
+def physics_wiring(net: Network, fmu: FmuInfo, phys: FmuInfo) -> list[tuple[str, str, str, str]]:
+    """(start element, start connector, end element, end connector) of every
+    connection between the physics component and the controllers."""
+    wires = []
+    for i, m in enumerate(net.modules):
+        ident = identifier(m.name)
+        wires += [(PHYSICS, n, ident, n) for n in REWARD_INPUTS]
+        if "angle" in fmu.variables:
+            wires.append((PHYSICS, f"angle[{i + 1},1]", ident, "angle"))
+            wires += [(ident, "mode", PHYSICS, f"mode[{i + 1},1]"),
+                      (ident, "command", PHYSICS, f"command[{i + 1},1]")]
+        else:
+            for k in range(fmu.actuators):
+                wires += [(ident, f"mode[{k + 1}]", PHYSICS, f"mode[{i + 1},{k + 1}]"),
+                          (ident, f"command[{k + 1}]", PHYSICS, f"command[{i + 1},{k + 1}]")]
+    for a, b, c, d in wires:
+        for fmu_of, name in ((phys if a == PHYSICS else fmu, b), (phys if c == PHYSICS else fmu, d)):
+            if name not in fmu_of.variables:
+                raise SspError(f"{fmu_of.path} has no variable {name} (fix: rebuild it, or use a "
+                               f"physics FMU of this robot: make physics-fmu ROBOT=...)")
+    return wires
+
+
+def physics_component(phys: FmuInfo, period: float, wires) -> list[str]:
+    used = {b for a, b, _, _ in wires if a == PHYSICS} | {d for _, _, c, d in wires if c == PHYSICS}
+    inputs = [n for n in phys.variables if n in used and phys.variables[n].get("causality") == "input"]
+    # Every output but the connector states (64 on the crawler: fmpy.ssp reads
+    # each connector every step); the FMU still has them.
+    outputs = [n for n in phys.variables if phys.variables[n].get("causality") == "output"
+               and not n.startswith("conn[")]
+    body = [f'      <ssd:Component name="{PHYSICS}" type="application/x-fmu-sharedlibrary" '
+            f'source="resources/{phys.identifier}.fmu">\n        <ssd:Connectors>\n']
+    conns = [_connector("period", "parameter", phys.variables["period"])]
+    conns += [_connector(n, "input", phys.variables[n]) for n in inputs]
+    conns += [_connector(n, "output", phys.variables[n]) for n in outputs]
+    body.extend("  " + c for c in conns)
+    body.append('        </ssd:Connectors>\n')
+    body.extend(_parameter_set(PARAMETER_SET, {"period": period}, phys, "        "))
+    body.append('      </ssd:Component>\n')
+    return body
+
+
 def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
-             stop_time: float, top_level: bool = True) -> str:
+             stop_time: float, top_level: bool = True, physics: FmuInfo | None = None,
+             period: float = 7.0) -> str:
     source = f"resources/{fmu.identifier}.fmu"
     name = identifier(net.name)
     outputs = [n for n, v in fmu.variables.items()
                if v.get("causality") == "output" and not n.startswith("msg_out")]
-    body = [f'  <ssd:System name={quoteattr(name)} description="the controller network: one '
-            f'{fmu.identifier} per module, messages wired along the connections">\n']
+    wires = physics_wiring(net, fmu, physics) if physics else []
+    top_level = top_level and physics is None
+    what = (f"the robot: its physics ({physics.identifier}) and one {fmu.identifier} per module"
+            if physics else f"the controller network: one {fmu.identifier} per module")
+    body = [f'  <ssd:System name={quoteattr(name)} description="{what}, messages wired along the '
+            f'connections">\n']
     if top_level:
         body.append('    <ssd:Connectors>\n')
         body.extend(_connector(n, "input", fmu.variables[n])[2:] for n in REWARD_INPUTS)
@@ -269,6 +338,8 @@ def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
                     '        <ssd:Connectors>\n')
         conns = [_connector(n, "parameter", fmu.variables[n]) for n in params]
         conns += [_connector(n, "input", fmu.variables[n]) for n in starts]
+        if physics and "angle" in fmu.variables:
+            conns.append(_connector("angle", "input", fmu.variables["angle"]))
         conns += [_connector(f"msg_out[{c + 1}]", "output", fmu.variables[f"msg_out[{c + 1}]"])
                   for c in range(m.connectors)]
         conns += [_connector(n, "output", fmu.variables[n]) for n in outputs]
@@ -276,7 +347,12 @@ def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
         body.append('        </ssd:Connectors>\n')
         body.extend(_parameter_set(PARAMETER_SET, {**params, **starts}, fmu, "        "))
         body.append('      </ssd:Component>\n')
+    if physics:
+        body.extend(physics_component(physics, period, wires))
     body.append('    </ssd:Elements>\n    <ssd:Connections>\n')
+    for a, b, c, d in wires:
+        body.append(f'      <ssd:Connection startElement={quoteattr(a)} startConnector={quoteattr(b)} '
+                    f'endElement={quoteattr(c)} endConnector={quoteattr(d)}/>\n')
     for m in net.modules if top_level else []:
         for n in REWARD_INPUTS:
             body.append(f'      <ssd:Connection startConnector="{n}" '
@@ -298,17 +374,19 @@ def ssd_text(net: Network, fmu: FmuInfo, seed: int, extra: dict[str, float],
     if enums:
         out.append('  <ssd:Enumerations>\n')
         for e in enums:
+            items = fmu.enums.get(e) or physics.enums[e]
             out.append(f'    <ssc:Enumeration name={quoteattr(e)}>\n')
-            out.extend(f'      <ssc:Item name={quoteattr(n)} value="{v}"/>\n' for n, v in fmu.enums[e])
+            out.extend(f'      <ssc:Item name={quoteattr(n)} value="{v}"/>\n' for n, v in items)
             out.append('    </ssc:Enumeration>\n')
         out.append('  </ssd:Enumerations>\n')
     units = _units_used(text)
     if units:
         out.append('  <ssd:Units>\n')
         for u in units:
-            if u not in fmu.units:
+            defs = {**(physics.units if physics else {}), **fmu.units}
+            if u not in defs:
                 raise SspError(f"{fmu.path}: unit {u} is used but not defined in its UnitDefinitions")
-            attrs = "".join(f" {k}={quoteattr(v)}" for k, v in fmu.units[u].items())
+            attrs = "".join(f" {k}={quoteattr(v)}" for k, v in defs[u].items())
             out.append(f'    <ssc:Unit name={quoteattr(u)}><ssc:BaseUnit{attrs}/></ssc:Unit>\n')
         out.append('  </ssd:Units>\n')
     out.append(f'  <ssd:DefaultExperiment startTime="0" stopTime="{stop_time!r}"/>\n')
@@ -335,13 +413,16 @@ def check_links(net: Network, where: str) -> None:
                 raise SspError(f"{where}: connection {a}.{i}-{b}.{j} names no connector of this robot")
 
 
-def write_ssp(out: Path, ssd: str, fmu: FmuInfo) -> None:
+def write_ssp(out: Path, ssd: str, fmu: FmuInfo, physics: FmuInfo | None = None) -> None:
     """Fixed timestamps and order, so the same inputs give the same bytes."""
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
+    files = [("SystemStructure.ssd", ssd.encode()),
+             (f"resources/{fmu.identifier}.fmu", fmu.path.read_bytes())]
+    if physics:
+        files.append((f"resources/{physics.identifier}.fmu", physics.path.read_bytes()))
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        for name, data in (("SystemStructure.ssd", ssd.encode()),
-                           (f"resources/{fmu.identifier}.fmu", fmu.path.read_bytes())):
+        for name, data in files:
             info = zipfile.ZipInfo(name, date_time=(2000, 1, 1, 0, 0, 0))
             info.compress_type = zipfile.ZIP_DEFLATED
             info.external_attr = 0o644 << 16
@@ -377,6 +458,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-top-level-inputs", action="store_true",
                     help="no system connectors: the importer sets each component's reward itself "
                          "(ecos 0.7.2 refuses connections from system connectors)")
+    ap.add_argument("--physics", type=Path, metavar="F.fmu",
+                    help="the robot's physics FMU (make physics-fmu): the whole robot, no top-level "
+                         "input")
     ap.add_argument("--sim-host", type=Path, default=ROOT / "build" / "bin" / "sim_host")
     ap.add_argument("--out", type=Path, required=True)
     args = ap.parse_args(argv)
@@ -400,9 +484,10 @@ def main(argv: list[str] | None = None) -> int:
         check_links(net, where)
         check_names(net, where)
         period = extra.get("period", float(fmu.variables["period"].find("Real").get("start")))
+        physics = read_physics(args.physics, net) if args.physics else None
         ssd = ssd_text(net, fmu, args.seed, extra, args.iterations * period,
-                       top_level=not args.no_top_level_inputs)
-        write_ssp(args.out, ssd, fmu)
+                       top_level=not args.no_top_level_inputs, physics=physics, period=period)
+        write_ssp(args.out, ssd, fmu, physics)
     except SspError as e:
         print(f"make_ssp: error: {e}", file=sys.stderr)
         return 2

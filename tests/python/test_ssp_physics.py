@@ -1,0 +1,58 @@
+"""The whole robot as an SSP (`make ssp WITH_PHYSICS=1`): the physics FMU
+and one controller per module, every input wired, no top-level input.  In
+sim_host's stepping order it is sim_host to the bit; in fmpy.ssp's own
+(Jacobi) order it differs (tools/physics_fmu/agreement.py measures how)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+from lxml import etree
+
+from conftest import ROOT, fmu_path
+from physics_fmu import fmu_path as physics_path
+from physics_fmu.agreement import sim_host
+from physics_fmu.master import run as run_master
+
+sys.path.insert(0, str(ROOT / "tools" / "ssp"))
+import make_ssp  # noqa: E402
+from test_ssp_package import _schema, _ssd  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def ssp(tmp_path_factory) -> Path:
+    physics = physics_path("atron-crawler")
+    if not physics.is_file():
+        pytest.fail(f"{physics} is missing: run `make physics-fmu` (make test does it)")
+    out = tmp_path_factory.mktemp("ssp") / "atron-crawler-physics.ssp"
+    assert make_ssp.main(["--robot", str(ROOT / "robots" / "atron-crawler.yaml"), "--fmu",
+                          str(fmu_path("atron_basic")), "--physics", str(physics), "--seed", "1",
+                          "--out", str(out)]) == 0
+    return out
+
+
+def test_every_input_is_wired_and_there_is_no_top_level_input(ssp):
+    doc = etree.fromstring(_ssd(ssp))
+    assert _schema().validate(doc), _schema().error_log
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    system = doc.find("ssd:System", ns)
+    assert system.find("ssd:Connectors", ns) is None
+    ends = {(c.get("endElement"), c.get("endConnector")) for c in system.iterfind(".//ssd:Connection", ns)}
+    starts = {(c.get("startElement"), c.get("startConnector"))
+              for c in system.iterfind(".//ssd:Connection", ns)}
+    assert None not in {e for e, _ in ends | starts}
+    for comp in system.iterfind("ssd:Elements/ssd:Component", ns):
+        name = comp.get("name")
+        inputs = [c.get("name") for c in comp.iterfind("ssd:Connectors/ssd:Connector", ns)
+                  if c.get("kind") == "input"]
+        # msg_in of a connector no neighbour is latched to stays 0.
+        wired = [i for i in inputs if not i.startswith("msg_in")]
+        assert wired and all((name, i) in ends for i in wired), name
+    assert ("physics", "mode[8,1]") in ends and ("y4", "angle") in ends
+    assert ("physics", "reward_count") in starts
+
+
+def test_in_sim_hosts_order_it_is_sim_host_to_the_bit(ssp):
+    for seed in (1, 5):
+        assert run_master(ssp, 20, seed, "sim_host") == sim_host(seed, 20)
