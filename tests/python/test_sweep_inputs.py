@@ -93,7 +93,7 @@ def test_every_written_path_is_checked_inside_the_results_folder(tmp_path):
 
 def test_the_papers_sweeps_pass():
     from sweep import spec
-    for name in ("fig3", "fig3-rebuild", "fig4", "fig5", "fig6", "cpg", "links", "bench"):
+    for name in ("fig3", "fig3-rebuild", "fig4", "fig5", "fig6", "cpg", "links", "bench", "fig6-falls", "fig4-more"):
         for quick in (False, True):
             assert spec.load(name, quick).conditions
 

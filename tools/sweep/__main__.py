@@ -4,6 +4,7 @@
     report [--quick]                results, figures and report from the trials on disk
     bench                           sweep throughput with 1 and 2 workers
     snapshot SOURCE                 keep today's numbers as results/previous.json
+    gait fig5 fig6 --logs DIR       the gaits learned in trial 0, from logs of their reruns
 """
 from __future__ import annotations
 
@@ -173,6 +174,14 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_gait(args) -> int:
+    from . import gait
+    for name in args.sweeps:
+        for path in gait.rerun(name, sp.results_root(), args.logs, args.robot):
+            print(f"gait: {path}")
+    return 0
+
+
 def cmd_snapshot(args) -> int:
     from .compare import snapshot
     print(f"snapshot: {snapshot(sp.results_root(), args.source)}")
@@ -217,6 +226,11 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true")
     b = sub.add_parser("bench", help="sweep throughput with 1 and 2 workers")
     b.add_argument("--trials", type=whole_number, default=8)
+    g = sub.add_parser("gait", help="rerun trial 0 of each robot's learning condition with its log and keep "
+                       "the gait it learned (gait.py)")
+    g.add_argument("sweeps", nargs="+", help="fig5, fig6")
+    g.add_argument("--logs", type=Path, required=True, help="folder for the reruns' logs (outside the results)")
+    g.add_argument("--robot", action="append", help="only this robot (file stem); repeatable")
     n = sub.add_parser("snapshot", help="keep today's numbers as results/previous.json, for the "
                        "report after a rerun")
     n.add_argument("source", help="what they are, e.g. 'results at commit 721fb90'")
@@ -225,7 +239,7 @@ def main(argv=None) -> int:
         if args.cmd == "bench":
             from .bench import main as bench_main
             return bench_main(args.trials)
-        return {"run": cmd_run, "report": cmd_report, "snapshot": cmd_snapshot}[args.cmd](args)
+        return {"run": cmd_run, "report": cmd_report, "snapshot": cmd_snapshot, "gait": cmd_gait}[args.cmd](args)
     except (sp.SpecError, TrialError) as exc:
         print(f"sweep: {exc}", file=sys.stderr)
         return 1

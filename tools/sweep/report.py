@@ -11,7 +11,7 @@ import subprocess
 from pathlib import Path
 
 from . import compare, experiments, spec as sp, stats
-from .experiments import fig3, fig5, sensitivity
+from .experiments import fig3, fig5, more, sensitivity
 from .text import ms as _ms
 
 NAMES = list(experiments.PAPER)
@@ -107,9 +107,13 @@ def _num(x, unit=""):
 
 
 def comparisons_table(exp, res: dict) -> list[str]:
-    """The experiment's comparisons with the paper, each with our 95 %
+    """The experiment's comparisons with the paper (rows_table)."""
+    return rows_table(exp.comparisons(res) if hasattr(exp, "comparisons") else [])
+
+
+def rows_table(rows: list[dict]) -> list[str]:
+    """Comparisons with the paper (stats.comparison), each with our 95 %
     interval and its verdict by the one rule (stats.RULE)."""
-    rows = exp.comparisons(res) if hasattr(exp, "comparisons") else []
     if not rows:
         return []
     out = ["Comparisons with the paper (95 % intervals; verdict by the rule in \"How a comparison is judged\"):", "",
@@ -344,14 +348,17 @@ def write(root: Path, quick: bool, workers: int = 2) -> Path:
                 f"(a session that ran several sweeps together counts for each){_killed(t['sessions'])}. "
                 f"Code of the trials "
                 f"(`sim_host --version`): {_versions(t['versions'])}.", ""]
-        out += experiments.ALL[name].table(res) + [""] + comparisons_table(experiments.ALL[name], res) \
-            + _groups_table(res) + _failed(res)
+        exp = experiments.ALL[name]
+        out += exp.table(res) + [""] + comparisons_table(exp, res) + _groups_table(res) + _failed(res)
+        if hasattr(exp, "gaits") and not quick:
+            out += [""] + exp.gaits(root / tag)
         figs = sorted(p.name for p in (root / tag).glob("*.png"))
         out += ["", "Figures: " + ", ".join(f"[{f}]({tag}/{f})" for f in figs), ""]
     out += fig5.units(root, quick) + [fig5.blind_note(), ""] + compare.table(root, quick)
     out += fig3.rebuild_section(root, quick)
     if not quick:
         out += sensitivity.section(root)
+        out += more.section(root) + rows_table(more.fall_rows(root)) + more.convergence_table(root)
     out += extra_sections(root, quick)
     if not quick:
         out += (["## Estimated wall time of the full reproduction", ""] + estimate(root, workers, reference_here(workers))

@@ -62,7 +62,7 @@ class Group:
 
     def task(self, root: Path, trial: int, keep_logs: bool) -> dict:
         name = self.cond.experiment_doc.get("name", Path(self.cond.experiment).stem)
-        seed = sp.seed_of(name, self.robot, trial)
+        seed = sp.seed_of(name, self.robot, self.cond.first_seed_trial + trial)
         return {
             "id": f"{self.sweep.tag}/{self.cond.label}/{Path(self.robot).stem}/{trial:02d}",
             "sweep": self.sweep.tag, "condition": self.cond.label, "robot": self.robot,

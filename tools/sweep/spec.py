@@ -6,7 +6,9 @@ trials until that many ended as "completed", bounded by `max_trials`).
 QUICK shrinks trials, iterations (events scale with them) and robots.
 A condition may also override the experiment's `controller` parameters and
 `links` settings (keys merged into the experiment's own), so one experiment
-file serves several strategies or link-fault levels.
+file serves several strategies or link-fault levels, and start its seeds at
+another trial number (`first_seed_trial`), so it adds trials to another
+sweep's condition without repeating any.
 """
 from __future__ import annotations
 
@@ -26,7 +28,7 @@ SWEEPS = ROOT / "tools" / "experiments" / "sweeps"
 SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
 SWEEP_KEYS = {"name", "title", "analysis", "conditions", "quick"}
 CONDITION_KEYS = {"label", "experiment", "robots", "trials", "until_completed", "max_trials",
-                  "controller", "links"}
+                  "controller", "links", "first_seed_trial"}
 LINK_KEYS = {"loss", "delay_steps", "baud", "reward_loss"}
 QUICK_KEYS = {"trials", "iterations", "robots", "until_completed", "max_trials"}
 # The experiments a sweep's `analysis:` may name, in the report's order: the
@@ -64,6 +66,8 @@ class Condition:
     max_trials: int = 0
     iterations: int = 0      # after QUICK scaling
     experiment_doc: dict = field(default_factory=dict)  # the derived experiment
+    first_seed_trial: int = 0  # trial t runs with the seed of trial first_seed_trial + t (more trials
+                               # of another sweep's condition, none of them a repeat of its own)
 
 
 @dataclass
@@ -224,7 +228,8 @@ def _condition(path: Path, i: int, c, quick: dict) -> Condition:
     if iters != full:
         for ev in doc.get("events", []):
             ev["iteration"] = max(1, round(ev["iteration"] * iters / full))
-    return Condition(label, c["experiment"], list(robots), trials, until, max_trials, iters, doc)
+    first = _int(path, f"{where}.first_seed_trial", c.get("first_seed_trial", 0), 0, MAX_TRIALS)
+    return Condition(label, c["experiment"], list(robots), trials, until, max_trials, iters, doc, first)
 
 
 def _experiment(exp: Path) -> dict:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .. import plots, stats
+from .. import gait, plots, stats
 from ..records import rnd, time_to_90
 from ..text import diff, fmt, ms as ms_text
 
@@ -223,6 +223,70 @@ def blind_note() -> str:
             "iteration, i.e. random movement; `SkillPSO` is a particle swarm, `SkillSystematic` a "
             "scripted test. Our blind random search (best whole table replayed, a fresh random "
             "table with probability 0.2) is therefore ours, labelled so.")
+
+
+# Paper V-C, "Some typical gaits found".
+PAPER_GAITS = {
+    "atron-snake7": "side-winding, a travelling wave down the chain; lifts parts of its body off the ground",
+    "atron-millipede2": "trot: diagonally opposite legs move together",
+    "atron-millipede3": "like millipede-2, each leg oscillating back and forward, no recognisable synchrony",
+    "atron-quadrupedal-gt": "a back foot partly wheel, partly foot; side legs move back and forward; the front "
+                            "leg only supports",
+}
+# Two legs on opposite sides (an xleg and a yleg) move together when their
+# set-points mirror each other (the best-known gait turns xlegs and ylegs the
+# opposite ways, trial.FORWARD): correlation over the table's rows <= -STEP.
+STEP = 0.8
+
+
+def _moving_text(g: dict) -> str:
+    amp = gait.amplitude(g)
+    still = [n for n, a in amp.items() if a == 0]
+    return (f"{len(amp) - len(still)} of {len(amp)} modules move (swing {min(amp.values()):.0f}-"
+            f"{max(amp.values()):.0f} deg){'; still: ' + ', '.join(still) if still else ''}")
+
+
+def judge_gait(robot: str, g: dict) -> tuple[str, str]:
+    """What trial 0's table shows, and whether it reads as the paper's words."""
+    amp = gait.amplitude(g)
+    what = _moving_text(g)
+    if robot == "atron-snake7":
+        k, n = gait.wave(g, g["modules"])
+        lift = max(g.get("height_m", {}).values() or [0])
+        what += (f"; neighbour pairs whose sequences are one same cyclic shift of each other (r >= {STEP}): {n} of "
+                 f"{len(g['modules']) - 1}")
+        if g.get("height_m"):
+            what += f"; highest module {100 * lift:.1f} cm above the centre"
+        return what, (f"travelling wave: yes (shift {k} row(s))" if n >= 4 else
+                      f"no travelling wave (rule: >= 4 of 6 neighbour pairs shifted by one same number of rows, "
+                      f"r >= {STEP}; {n})")
+    if robot in ("atron-millipede2", "atron-millipede3"):
+        legs = [n for n in g["modules"] if n.startswith(("xleg", "yleg"))]
+        if robot == "atron-millipede3":
+            moving = [n for n in legs if amp[n] > 0]
+            return what, (f"every leg oscillates: {'yes' if len(moving) == len(legs) else 'no'} "
+                          f"({len(moving)} of {len(legs)} legs)")
+        pairs = {"diagonal": [("xleg0", "yleg1"), ("yleg0", "xleg1")], "same pair": [("xleg0", "yleg0"),
+                 ("xleg1", "yleg1")], "same side": [("xleg0", "xleg1"), ("yleg0", "yleg1")]}
+        r = {k: [gait.in_step(g, a, b) for a, b in v] for k, v in pairs.items()}
+        what += "; leg correlations " + ", ".join(f"{k} {', '.join('still' if x is None else f'{x:+.2f}' for x in v)}"
+                                                  for k, v in r.items())
+        trot = all(x is not None and x <= -STEP for x in r["diagonal"])
+        return what, (f"trot: {'yes' if trot else 'no'} (rule: both diagonal pairs move together, their set-points "
+                      f"mirrored: r <= -{STEP})")
+    if robot == "atron-quadrupedal-gt":
+        along = g.get("along_m") or {}
+        front, back = sorted(("y1", "y4"), key=lambda n: along.get(n, 0), reverse=True)
+        what += f"; front leg {front} swings {amp[front]:.0f} deg, back {back} {amp[back]:.0f}, side y2 " \
+                f"{amp['y2']:.0f}, y3 {amp['y3']:.0f}"
+        ok = amp["y2"] > 0 and amp["y3"] > 0 and amp[front] < amp[back]
+        return what, (f"{'yes' if ok else 'no'} (rule: both side legs move and the front leg, along the travel, "
+                      "swings less than the back one)")
+    return what, "-"
+
+
+def gaits(folder: Path) -> list[str]:
+    return gait.section(folder, PAPER_GAITS, judge_gait, "paper V-C, \"Some typical gaits found\"")
 
 
 def fig5(res: dict):

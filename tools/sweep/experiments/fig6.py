@@ -2,7 +2,9 @@
 walker); final velocity and how often the walkers fall over."""
 from __future__ import annotations
 
-from .. import plots, stats
+from pathlib import Path
+
+from .. import gait, plots, stats
 from ..records import rate
 from ..text import ms as ms_text, pct
 
@@ -115,6 +117,54 @@ def _falls_note(res: dict, robot: str) -> str:
     if lr.get("paper_fall_rate") is not None:
         text += f"; paper {pct(lr['paper_fall_rate'])}"
     return f"  [learning: {text}]"
+
+
+# Paper V-D, "Some typical learned gaits".
+PAPER_GAITS = {
+    "mtran-mini-walker": "hopping; two modules produce the movement, two create stability",
+    "mtran-caterpillar": "a horizontal travelling wave down the chain, or head and tail pushing on the ground",
+    "mtran-walker": "relatively short steps; in one example trial three legs produce movement, the fourth is "
+                    "kept lifted in front",
+}
+WALKER_LEGS = ["x2", "y2", "z2", "o2"]   # robots/README.md: the ring x1, y1, z1, o1 and one leg on each
+
+
+def judge_gait(robot: str, g: dict) -> tuple[str, str]:
+    """What trial 0's table shows (both joints of every module), and
+    whether it reads as the paper's words."""
+    amp = gait.amplitude(g)
+    moving = gait.moving(g)
+    what = f"{len(moving)} of {len(amp)} modules move ({', '.join(moving) or 'none'})"
+    if robot == "mtran-mini-walker":
+        return what, f"two move, two hold: {'yes' if len(moving) == 2 else 'no'} (rule: exactly 2 modules move)"
+    if robot == "mtran-caterpillar":
+        chain = g["modules"]
+        waves = [gait.wave(g, chain, j) for j in range(len(g["table_deg"][0][0]))]
+        best = max(waves, key=lambda w: w[1])
+        ends = sorted(amp, key=amp.get, reverse=True)[:2]
+        what += (f"; neighbour pairs shifted by one same number of rows (r >= 0.8): "
+                 f"{', '.join(f'joint {j + 1} {n} of {len(chain) - 1}' for j, (_, n) in enumerate(waves))}"
+                 f"; widest swings {', '.join(ends)}")
+        wave_ok, ends_ok = best[1] >= 3, set(ends) == {chain[0], chain[-1]}
+        return what, (f"{'travelling wave' if wave_ok else 'head and tail push' if ends_ok else 'neither'} "
+                      "(rule: wave = >= 3 of 5 neighbour pairs shifted by one same number of rows, r >= 0.8, on a joint; "
+                      "push = head and tail swing widest)")
+    if robot == "mtran-walker":
+        legs = [n for n in WALKER_LEGS if n in amp]
+        mv = [n for n in legs if amp[n] > 0]
+        h = g.get("height_m") or {}
+        still = [n for n in legs if amp[n] == 0]
+        what += f"; legs moving {len(mv)} of {len(legs)}; mean leg swing {sum(amp[n] for n in legs) / len(legs):.0f} deg"
+        if h:
+            what += "; leg heights above the centre " + ", ".join(f"{n} {100 * h[n]:+.1f} cm" for n in legs)
+        lifted = bool(still) and h and max(legs, key=lambda n: h[n]) in still
+        return what, (f"three legs move, the fourth lifted: {'yes' if len(mv) == 3 and lifted else 'no'} "
+                      "(rule: 3 legs move and the still one is the highest; the paper's \"one example trial\")")
+    return what, "-"
+
+
+def gaits(folder: Path) -> list[str]:
+    return gait.section(folder, PAPER_GAITS, judge_gait, "paper V-D, \"Some typical learned gaits\"")
 
 
 def fig6(res: dict):
