@@ -104,11 +104,13 @@ synthetic: deps fmus
 
 # Timings: microseconds per step before (the -legacy profiles) and after,
 # physics alone per robot and per module count, then the cost of the
-# co-simulation against the physics in the same runs.
+# co-simulation against the physics in the same runs, then the physics FMU's
+# cost per physics step against sim_host's (tools/physics_fmu/bench.py).
 bench: deps
-	@$(MAKE) --no-print-directory fmus sim_host
+	@$(MAKE) --no-print-directory fmus sim_host physics-fmu
 	@$(MAKE) --no-print-directory bench-physics
 	@tools/bench_cosim.sh $(SH_BIN)
+	@$(PY) tools/physics_fmu/bench.py
 
 clean:
 	rm -rf $(BUILD)

@@ -1,23 +1,26 @@
 """The whole robot as an SSP (`make ssp WITH_PHYSICS=1`): the physics FMU
 and one controller per module, every input wired, no top-level input.  In
 sim_host's stepping order it is sim_host to the bit; in fmpy.ssp's own
-(Jacobi) order it differs (tools/physics_fmu/agreement.py measures how)."""
+(Jacobi) order it learns as sim_host does (docs/physics-fmu.md)."""
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from lxml import etree
 
 from conftest import ROOT, fmu_path
 from physics_fmu import fmu_path as physics_path
-from physics_fmu.agreement import sim_host
+from physics_fmu.agreement import fmpy_ssp, sim_host, tenths
 from physics_fmu.master import run as run_master
 
 sys.path.insert(0, str(ROOT / "tools" / "ssp"))
 import make_ssp  # noqa: E402
 from test_ssp_package import _schema, _ssd  # noqa: E402
+
+SEEDS = (1, 2, 3)
 
 
 @pytest.fixture(scope="module")
@@ -56,3 +59,21 @@ def test_every_input_is_wired_and_there_is_no_top_level_input(ssp):
 def test_in_sim_hosts_order_it_is_sim_host_to_the_bit(ssp):
     for seed in (1, 5):
         assert run_master(ssp, 20, seed, "sim_host") == sim_host(seed, 20)
+
+
+def test_in_fmpy_ssp_the_crawler_learns_as_in_sim_host(ssp, capsys):
+    """250 iterations in plain fmpy.ssp per seed: the last tenth's mean
+    velocity above the first tenth's, over the seeds (their mean) and for
+    sim_host the same, printed side by side."""
+    rows = []
+    for seed in SEEDS:
+        v_ssp, v_host = fmpy_ssp(ssp, seed, 250), sim_host(seed, 250)
+        assert len(v_ssp) == len(v_host) == 250
+        rows.append((seed, *tenths(v_ssp), *tenths(v_host)))
+    with capsys.disabled():
+        for seed, f, l, hf, hl in rows:
+            print(f"\nseed {seed}: fmpy.ssp first/last tenth {100 * f:.2f}/{100 * l:.2f} cm/s, "
+                  f"sim_host {100 * hf:.2f}/{100 * hl:.2f} cm/s")
+    a = np.array(rows)
+    assert a[:, 2].mean() > a[:, 1].mean(), "fmpy.ssp: no learning over the seeds"
+    assert a[:, 4].mean() > a[:, 3].mean(), "sim_host: no learning over the seeds"
