@@ -77,3 +77,21 @@ def test_in_fmpy_ssp_the_crawler_learns_as_in_sim_host(ssp, capsys):
     a = np.array(rows)
     assert a[:, 2].mean() > a[:, 1].mean(), "fmpy.ssp: no learning over the seeds"
     assert a[:, 4].mean() > a[:, 3].mean(), "sim_host: no learning over the seeds"
+
+
+def test_the_docs_example_prints_what_the_docs_say(tmp_path):
+    """docs/physics-fmu.md's fmpy example, run as written on the package
+    `make ssp WITH_PHYSICS=1` writes (seed 7)."""
+    import re
+    import subprocess
+    text = (ROOT / "docs" / "physics-fmu.md").read_text()
+    examples = re.findall(r"```python\n(.*?)```\s*```text\n(.*?)```", text, re.S)
+    assert len(examples) == 1
+    code, expected = examples[0]
+    out = ROOT / "build" / "ssp" / "atron-crawler-physics.ssp"
+    assert make_ssp.main(["--robot", str(ROOT / "robots" / "atron-crawler.yaml"), "--physics",
+                          str(physics_path("atron-crawler")), "--out", str(out)]) == 0
+    run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         timeout=600, env={"PATH": "/usr/bin:/bin", "TMPDIR": str(tmp_path)})
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip().splitlines()[-1] == expected.strip()
