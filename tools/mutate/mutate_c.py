@@ -166,6 +166,8 @@ def main():
     ap.add_argument("--folder", action="append", help="only this folder (repeatable)")
     ap.add_argument("--match", action="append", help="only mutants whose key contains this text (repeatable: any)")
     ap.add_argument("--list", action="store_true", help="print the sampled keys and stop")
+    ap.add_argument("--stop-at", metavar="HH:MM", help="UTC time to start no mutant after: each folder "
+                    "gets an equal share of the time left, the unused share passing on")
     ap.add_argument("--jobs", type=int, default=2, help="make -j for each mutant's build")
     ap.add_argument("--build", default="build", help="the build folder whose mutate/ holds the scratch tree")
     ap.add_argument("--json", help="write the results here (default BUILD/mutate/c-report.json)")
@@ -234,12 +236,19 @@ def main():
                 limits[b] = cfg["timeout_factor"] * secs + cfg["timeout_extra_s"]
                 print(f"mutate: baseline {short(b)} {secs:.1f} s (limit {limits[b]:.0f} s)", flush=True)
 
+    deadline = None
+    if a.stop_at:
+        h, m = map(int, a.stop_at.split(":"))
+        now = time.gmtime()
+        deadline = time.time() + ((h * 60 + m) - (now.tm_hour * 60 + now.tm_min)) * 60 - now.tm_sec
+    short_of_time = []
     results = []
     total = sum(len(o) if per is None else min(per, len(o)) for _, o in plan.values())  # counted ones
     k = 0
     stopped = None
     try:   # a stopped campaign (SIGTERM, Ctrl-C) still reports what it ran
-        for folder, (n_sites, order) in plan.items():
+        for i_folder, (folder, (n_sites, order)) in enumerate(plan.items()):
+            slot_end = None if deadline is None else time.time() + (deadline - time.time()) / (len(plan) - i_folder)
             spec = folders[folder]
             goals = expand(spec["make"], tree, build)
             if spec.get("build_runs", True):
@@ -248,6 +257,9 @@ def main():
             counted = 0
             for s in order:
                 if per is not None and counted == per:
+                    break
+                if slot_end is not None and time.time() > slot_end:
+                    short_of_time.append(f"{folder} ({counted} counted)")
                     break
                 k += 1
                 res = {"folder": folder, "key": s.key, "file": s.file, "line": s.line, "op": s.op}
@@ -267,11 +279,14 @@ def main():
         stopped = f"stopped ({type(e).__name__}) after {k - 1} mutants"
         print(f"mutate: {stopped}; the table counts the finished ones", flush=True)
     elapsed = time.monotonic() - t_start
+    if short_of_time:
+        print(f"mutate: out of time (--stop-at {a.stop_at}) in {', '.join(short_of_time)}", flush=True)
 
     rows = table(plan, results)
     print_table(rows, elapsed)
     out = Path(a.json) if a.json else work / "c-report.json"
     out.write_text(json.dumps({"seed": seed, "per_folder": per, "elapsed_s": round(elapsed, 1), "stopped": stopped,
+                               "short_of_time": short_of_time,
                                "folders": rows, "mutants": results}, indent=1) + "\n")
     survivors = [r for r in results if r["status"] == "survived"]
     if survivors:
