@@ -18,9 +18,11 @@ folders:
     make: ["{build}/stage/atron_basic/binaries/linux64/atron_basic.so",
            "{build}/tests/test_state_corpus_atron_basic",
            "{build}/stage/atron_gait_table/binaries/linux64/atron_gait_table.so",
-           "{build}/stage/atron_gait_table/modelDescription.xml", "{build}/fmus/atron_basic.fmu"]
+           "{build}/stage/atron_gait_table/modelDescription.xml", "{build}/fmus/atron_basic.fmu",
+           "{build}/fmus/atron_gait_table.fmu"]
     run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic",
-          "pytest tests/python/test_fmu_interface.py tests/python/test_fmu_archives.py -k '(atron_basic or metadata or enumerations) and not shipped_sources'"]
+          "pytest tests/python/test_fmu_interface.py tests/python/test_fmu_archives.py -k '(atron_basic or metadata or enumerations or (initial_unknowns and atron_gait_table)) and not shipped_sources'",
+          "pytest tests/python/test_fmu_stop_time.py"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]

@@ -16,3 +16,7 @@
   reason: ph_group_init runs once, from ph_world_create, on a world calloc'd there, so w is already zero
 - key: "tools/sweep/stats.py::versus::core/ReplaceComparisonOperator_Gt_GtE::return \"better\" if (d > 0) == higher_better else \"worse\""
   reason: d == 0 has returned "no clear difference" just above (|d| <= 2 se with se >= 0 for finite inputs), so d > 0 and d >= 0 agree wherever this line runs
+- key: "controller_fmu/learner/gl_cpg.c::gl_cpg_normalise::ror::o.offset = o.offset < olo ? olo : (o.offset > ohi ? ohi : o.offset);::> -> >="
+  reason: at offset == ohi both branches give ohi
+- key: "controller_fmu/fmi/fmu_deps.c::base_point::const::if (b == 0)::0 -> 1"
+  reason: base 0 is then drawn and base 1 the start values; base 1 draws nothing, so the LCG gives the same 8 drawn points in the same order and the same 9 base points are visited, in another order, and the dependencies found are OR-ed over them (all 7 modelDescription.xml identical, checked)
