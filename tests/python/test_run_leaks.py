@@ -20,3 +20,16 @@ def test_a_run_loses_no_memory(tmp_path):
                         str(SIM_HOST), "--experiment", str(exp), "--seed", "1", "--out", str(tmp_path / "run"),
                         "--quiet"], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-4000:]
+
+
+def test_the_model_description_generator_loses_no_memory(tmp_path):
+    """fmu_xml (controller_fmu/fmi) measures the initial dependencies by
+    running the model's check and setup at every candidate point
+    (fmu_deps.h) and frees what that allocates."""
+    tool = ROOT / "build" / "tools" / "fmu_xml_atron_basic"
+    assert tool.is_file(), f"{tool} is missing: run `make fmus`"
+    for args in ([], ["--html"]):
+        r = subprocess.run(["valgrind", "-q", "--leak-check=full", "--errors-for-leak-kinds=definite,possible",
+                            "--error-exitcode=9", str(tool), *args], capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr[-4000:]
+        assert r.stdout.startswith("<?xml" if not args else "<!DOCTYPE html"), r.stdout[:200]

@@ -22,7 +22,7 @@ folders:
            "{build}/fmus/atron_gait_table.fmu"]
     run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic",
           "pytest tests/python/test_fmu_interface.py tests/python/test_fmu_archives.py -k '(atron_basic or metadata or enumerations or (initial_unknowns and atron_gait_table)) and not shipped_sources'",
-          "pytest tests/python/test_fmu_stop_time.py"]
+          "pytest tests/python/test_fmu_stop_time.py", "pytest tests/python/test_run_leaks.py -k generator"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]

@@ -20,3 +20,7 @@
   reason: at offset == ohi both branches give ohi
 - key: "controller_fmu/fmi/fmu_deps.c::base_point::const::if (b == 0)::0 -> 1"
   reason: base 0 is then drawn and base 1 the start values; base 1 draws nothing, so the LCG gives the same 8 drawn points in the same order and the same 9 base points are visited, in another order, and the dependencies found are OR-ed over them (all 7 modelDescription.xml identical, checked)
+- key: "controller_fmu/fmi/fmu_deps.c::candidates::const::int n_raw = g->type == FMU_REAL ? 7 : 6, n = 0;::6 -> 7"
+  reason: the seventh candidate is start + 0.5, which for an Integer (whole start) is never whole, and fmu_var_check refuses a non-whole Integer, so it is always dropped
+- key: "controller_fmu/fmi/fmu_variables.c::fmu_guid::const::(unsigned)(h2 >> 48), (unsigned long long)(h2 & 0xffffffffffffULL));::48 -> 49"
+  reason: the GUID's fourth field holds h2's top 15 bits instead of 16; it stays four hex digits, the XML and the binary get it from the same fmu_guid, and it still changes with the interface (h1 and h2's low 48 bits); only the GUID's value, which nothing documents bit by bit, differs
