@@ -80,3 +80,18 @@ def test_a_channel_name_with_a_non_printable_byte_is_refused_at_its_event(run, t
     assert r.stderr == (f"sim_host: error: {bad}: event {k} at byte {recipes.offset(src, k)}: the channel "
                         "name has a non-printable byte: the log is corrupt (fix: use an intact copy of the "
                         "log, or run the experiment again)\n")
+
+
+def test_an_event_after_the_closing_checksum_is_refused_at_its_event(run, tmp_path):
+    """A finished log ends with the CHECKSUM that closes it (cs_log.h);
+    anything after it is refused, named by event and byte, with no line."""
+    import bad_input_recipes as recipes
+    src = recipes.events(run / "run.lcmlog")
+    assert src[-1][2] == "CHECKSUM"
+    bad = tmp_path / "bad.lcmlog"
+    bad.write_bytes(recipes.pack(src + [src[-2]]))  # the last event again, in time
+    r = sim_host("--replay", bad, check=False)
+    assert r.returncode == 1 and r.stdout == "", r.stdout
+    assert r.stderr == (f"sim_host: error: {bad}: event {len(src)} at byte {len(recipes.pack(src))} comes after "
+                        "the CHECKSUM that closed the log: the log is corrupt (fix: use an intact copy of the "
+                        "log, or run the experiment again)\n")

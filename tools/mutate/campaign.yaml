@@ -27,7 +27,7 @@ folders:
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
     # quick ones first: a mutant stops at its first failing suite
-    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py tests/python/test_run_log.py tests/python/test_replay_commands.py",
+    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py tests/python/test_run_log.py tests/python/test_replay_commands.py tests/python/test_run_guards.py",
           "pytest tests/python/test_bad_inputs.py", "tests/cosim/test_falls.c", "pytest tests/python/test_run_leaks.py"]
   # The FMU importer (part of sim_host/cosim when issue 34 named five folders).
   sim_host/fmu:
