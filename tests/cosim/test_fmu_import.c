@@ -286,3 +286,21 @@ Test(fmu_import, resources_are_unpacked_as_in_the_archive_and_removed_at_close)
     fi_fmu_close(f);
     cr_expect_neq(stat(found, &st), 0, "%s is left after fi_fmu_close", found);
 }
+
+/* fi_fmu.h: an archive inspected in memory can be read but makes no
+ * instances; asking for one says so, naming the label. */
+Test(fmu_import, an_inspected_fmu_makes_no_instance_and_says_why)
+{
+    FILE *f = fopen(FMU("atron_basic"), "rb");
+    cr_assert_not_null(f);
+    static char bytes[8 << 20];
+    size_t n = fread(bytes, 1, sizeof bytes, f);
+    fclose(f);
+    sh_err err = {0};
+    fi_fmu *fmu = fi_fmu_inspect_buffer(bytes, n, "in-memory.fmu", &err);
+    cr_assert(fmu, "%s", err.msg);
+    cr_expect_str_eq(fi_fmu_identifier(fmu), "atron_basic");
+    cr_expect_null(fi_inst_new(fmu, "m0", &err));
+    cr_expect_str_eq(err.msg, "in-memory.fmu: the FMU was only inspected, not loaded (fix: use fi_fmu_open)");
+    fi_fmu_close(fmu);
+}

@@ -93,6 +93,8 @@ def test_divergence_counts_falls_below_half_after_convergence_once_per_fall():
     # re-armed at the second 0.85, fell again at 0.1
     assert fig4.divergences(c) == 2
     assert fig4.divergences(np.array([0.4, 0.1, 0.9])) == 0
+    # staying converged, or dropping but not below half, is no divergence
+    assert fig4.divergences(np.array([0.85, 0.9, 0.7, 0.6, 0.95, 0.5])) == 0
 
 
 def test_time_to_90_is_the_end_of_the_first_window_reaching_it():

@@ -26,6 +26,8 @@ def test_no_falls_test_means_no_authors_verdict(run):
     assert s["authors_fall_test"] == {"kind": "none"}
     assert s["authors_fall_count"] is None and s["authors_fell"] is None and s["authors_fell_at_s"] is None
     assert s["upside_down_episodes"] == 0 and s["upside_down_s"] == 0
+    # our tilt test is always on (sim_host/cosim/README.md): first time, or null
+    assert "tilt_fell_at_s" in s and s["tilt_fell_at_s"] is None
 
 
 def test_the_log_replays_without_divergence_and_finds_a_change(run):
