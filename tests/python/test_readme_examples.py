@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT, fmu_path
+from helpers import ROOT, fmu_path
 
 README = ROOT / "controller_fmu" / "README.md"
 BLOCK = re.compile(r"```python\n(.*?)```\s*```text\n(.*?)```", re.S)

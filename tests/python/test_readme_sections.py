@@ -12,7 +12,8 @@ import re
 import subprocess
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from helpers import ROOT
+
 # path, then commas, spaces, brackets or a comment's leader, then "Title"
 # (a path may break after a slash: "controller_fmu/\n * README.md")
 CITE = re.compile(r'(?P<path>(?:[\w.-]+/(?:\n[ \t]*(?:\*|#|//)?[ \t]*)?)*README(?:\.md)?)`?[ \t\n,(*#/]{1,12}(?:section\s+)?"(?P<title>[^"\n]+(?:\n[^"\n]+)?)"')

@@ -5,17 +5,13 @@ exact error sim_host must give; nothing binary is committed."""
 from __future__ import annotations
 
 import struct
-import sys
 import warnings
 import zipfile
 from pathlib import Path
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "build" / "lcm_gen" / "python"))
-sys.path.insert(0, str(ROOT / "tools"))
-import gaitlearn  # noqa: E402
-import lcm_log  # noqa: E402
+from helpers import ROOT
+from lcm_log import gaitlearn
+import lcm_log
 
 SOURCE_FMU = ROOT / "build" / "fmus" / "atron_basic.fmu"
 BINARY = "binaries/linux64/atron_basic.so"

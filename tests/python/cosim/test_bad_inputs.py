@@ -7,7 +7,6 @@ from __future__ import annotations
 import hashlib
 import random
 import re
-import sys
 import signal
 import subprocess
 import time
@@ -17,12 +16,9 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
-from test_cosim import SIM_HOST
+from helpers import ROOT, SIM_HOST
 import bad_input_recipes as recipes
-
-sys.path.insert(0, str(ROOT / "viewer"))
-import run_data  # noqa: E402
+import run_data
 
 CORPUS = ROOT / "tests" / "bad_inputs"
 MANIFEST = tomllib.loads((CORPUS / "manifest.toml").read_text())

@@ -3,47 +3,11 @@ LCM logs, through the sim_host command line."""
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, fmu_path
-
-# SIM_HOST=path runs the tests against another build (a sanitiser build, say).
-SIM_HOST = Path(os.environ.get("SIM_HOST", ROOT / "build" / "bin" / "sim_host"))
-sys.path.insert(0, str(ROOT / "tools"))
-import lcm_log  # noqa: E402
-
-
-def experiment(tmp_path: Path, name: str = "exp", fmu: Path | None = None, **extra) -> Path:
-    """An experiment file for the crawler; `extra` adds or replaces keys."""
-    body = {
-        "robot": str(ROOT / "robots" / "atron-crawler.yaml"),
-        "fmu": str(fmu or fmu_path("atron_basic")),
-        "profile": "ussr",
-        "period": 7.0,
-        "comm_step": 0.05,
-        "iterations": 20,
-        "poses_every": 0.5,
-        "controller": "{alpha: 0.1, epsilon: 0.2}",
-    }
-    body.update(extra)
-    path = tmp_path / f"{name}.yaml"
-    path.write_text("".join(f"{k}: {v}\n" for k, v in body.items()))
-    return path
-
-
-def sim_host(*args, check=True) -> subprocess.CompletedProcess:
-    if not SIM_HOST.is_file():
-        pytest.fail(f"{SIM_HOST} is missing: run `make sim_host`")
-    r = subprocess.run([str(SIM_HOST), *map(str, args)], capture_output=True, text=True, timeout=600)
-    if check and r.returncode != 0:
-        pytest.fail(f"sim_host {' '.join(map(str, args))} exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
-    return r
-
+import lcm_log
+from helpers import ROOT, experiment, fmu_path, sim_host
 
 @pytest.fixture(scope="module")
 def crawler_run(tmp_path_factory):

@@ -5,10 +5,8 @@ from __future__ import annotations
 import json
 import re
 
-from conftest import ROOT
-from test_cosim import experiment, lcm_log, sim_host
-
-
+from helpers import ROOT, experiment, sim_host
+import lcm_log
 def summary(run):
     return json.loads((run / "summary.json").read_text())
 

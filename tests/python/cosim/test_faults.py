@@ -13,9 +13,8 @@ import time
 
 import pytest
 
-from conftest import ROOT
-from test_cosim import SIM_HOST, experiment, lcm_log, sim_host
-
+from helpers import ROOT, SIM_HOST, experiment, sim_host
+import lcm_log
 FAULT_FMU = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
 
 

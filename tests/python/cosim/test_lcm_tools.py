@@ -12,11 +12,8 @@ from pathlib import Path
 import lcm
 import pytest
 
-from conftest import ROOT
-from test_cosim import experiment, sim_host
-
-sys.path.insert(0, str(ROOT / "tools"))
-import lcm_log  # noqa: E402
+from helpers import ROOT, experiment, sim_host
+import lcm_log
 
 CHANNELS = {"RUN_INFO", "GEOMETRY", "EVENT", "REWARD", "NEIGHBOUR", "INPUT", "JOINTS", "COMMANDS", "LEARNER", "POSES",
             "CHECKSUM"}

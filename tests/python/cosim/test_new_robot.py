@@ -12,11 +12,8 @@ from pathlib import Path
 
 import yaml
 
-from conftest import ROOT
-from test_cosim import sim_host
-
-sys.path.insert(0, str(ROOT / "robots"))
-import gen_robots  # noqa: E402
+from helpers import ROOT, sim_host
+import gen_robots
 
 README = (ROOT / "robots" / "README.md").read_text()
 TEE = ROOT / "robots" / "examples" / "atron-tee.yaml"

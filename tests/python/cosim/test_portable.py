@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from helpers import ROOT
 
 VENV = (ROOT / ".venv").resolve()
 EXPERIMENT = "tools/experiments/crawler-learning.yaml"

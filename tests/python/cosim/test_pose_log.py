@@ -14,9 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from test_cosim import ROOT, experiment, lcm_log, sim_host
+import lcm_log
 
-
+from helpers import experiment, sim_host
 def first_poses(tmp_path, name, rot):
     robot = tmp_path / f"{name}.yaml"
     turn = f", rot: [[{rot}, 180]]" if rot else ""

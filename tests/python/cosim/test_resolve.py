@@ -10,7 +10,7 @@ import subprocess
 import pytest
 import yaml
 
-from conftest import ROOT
+from helpers import ROOT
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 EXPERIMENTS = sorted((ROOT / "tools" / "experiments").glob("*.yaml"))

@@ -12,8 +12,9 @@ import math
 
 import pytest
 
-from test_cosim import experiment, lcm_log, sim_host
+import lcm_log
 
+from helpers import experiment, sim_host
 T = 2.0
 
 

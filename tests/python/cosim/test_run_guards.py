@@ -10,9 +10,7 @@ import time
 import tomllib
 from pathlib import Path
 
-from conftest import ROOT
-from test_cosim import SIM_HOST
-
+from helpers import ROOT, SIM_HOST
 CASES = {c["name"]: c for c in tomllib.loads((ROOT / "tests/bad_inputs/manifest.toml").read_text())["run_guard"]}
 
 

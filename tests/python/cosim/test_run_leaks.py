@@ -7,9 +7,7 @@ from __future__ import annotations
 import shutil
 import subprocess
 
-from test_cosim import ROOT, SIM_HOST, experiment
-
-
+from helpers import ROOT, SIM_HOST, experiment
 def test_a_run_loses_no_memory(tmp_path):
     assert shutil.which("valgrind"), "valgrind is missing: run make deps (tools/install_deps.sh installs it)"
     robot = tmp_path / "one.yaml"

@@ -10,9 +10,9 @@ import json
 
 import pytest
 
-from test_cosim import experiment, lcm_log, sim_host
+import lcm_log
 
-
+from helpers import experiment, sim_host
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("runlog")
@@ -53,7 +53,7 @@ def test_a_diverging_message_is_named_by_its_fmi_variable(tmp_path):
     another coupling, the first message that differs is named by the FMI
     variable that sent it, msg_out[c + 1] for connector c (1-based, as the
     modelDescription names them), the first the log holds at that time."""
-    from conftest import fmu_path
+    from helpers import fmu_path
     exp = experiment(tmp_path, fmu=fmu_path("atron_cpg_continuous"), period=2.0, iterations=3,
                      controller="{}")
     sim_host("--experiment", exp, "--seed", 3, "--out", tmp_path / "run", "--quiet")

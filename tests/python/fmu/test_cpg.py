@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT, fmu_path
-from test_cosim import sim_host
+from helpers import fmu_path, sim_host
 import lcm_log
 
 CPG_IDS = ["atron_cpg_limited", "atron_cpg_continuous", "mtran_cpg"]

@@ -9,10 +9,8 @@ installs both (tools/install_deps.sh).
 """
 from __future__ import annotations
 
-import functools
 import json
 import math
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
@@ -20,54 +18,13 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-HARNESS_SRC = ROOT / "tests" / "importers" / "fmi4j"
-HARNESS_OUT = ROOT / "build" / "importers" / "fmi4j"
-JAR = HARNESS_OUT / "fmi4j-harness.jar"
-# Inside build/ so that CI fetches the Maven dependencies fresh and
-# `make clean` removes them.
-MAVEN_REPO = ROOT / "build" / "m2"
-FMU_DIR = ROOT / "build" / "fmus"
+from helpers import FMU_DIR, fmi4j_harness
 
 STEPS = 200          # fixed in StepTwoInstances.java
 REWARD_EVERY = 20    # idem
 # Rewards go in before steps 20, 40, ..., 180: the one that would follow
 # step 200 would never be stepped on.
 REWARDS = STEPS // REWARD_EVERY - 1
-
-
-def _require(tool: str) -> str:
-    path = shutil.which(tool)
-    if path is None:
-        pytest.fail(f"`{tool}` is not on PATH: the FMI4j importer test needs Java 17 and Maven "
-                    f"(Debian: apt-get install openjdk-17-jdk-headless maven, or `make deps`)",
-                    pytrace=False)
-    return path
-
-
-def _stale() -> bool:
-    if not JAR.is_file() or not (HARNESS_OUT / "lib").is_dir():
-        return True
-    sources = [HARNESS_SRC / "pom.xml", *HARNESS_SRC.rglob("*.java")]
-    return max(p.stat().st_mtime for p in sources) > JAR.stat().st_mtime
-
-
-@functools.cache
-def _built_harness() -> tuple[str, ...]:
-    """The command that runs the harness, built first if needed.  Not a
-    fixture: pytest.fail in a fixture reports an error, and a missing tool
-    must show as a failed test."""
-    java = _require("java")
-    if _stale():
-        mvn = _require("mvn")
-        build = subprocess.run(
-            [mvn, "-q", "-B", "-f", str(HARNESS_SRC / "pom.xml"),
-             f"-Dmaven.repo.local={MAVEN_REPO}", "package"],
-            capture_output=True, text=True, timeout=900)
-        if build.returncode != 0:
-            pytest.fail(f"building the FMI4j harness failed (mvn exit {build.returncode}):\n"
-                        f"{build.stdout[-4000:]}\n{build.stderr[-4000:]}", pytrace=False)
-    return (java, "-jar", str(JAR))
 
 
 def _model_description(fmu: Path) -> ET.Element:
@@ -84,7 +41,7 @@ def _start(md: ET.Element, name: str) -> float:
 
 @pytest.mark.parametrize("fmu_id", ["atron_basic", "atron_gait_table", "mtran_gait_table"])
 def test_two_instances_step_under_fmi4j(fmu_id, tmp_path):
-    harness = _built_harness()
+    harness = fmi4j_harness()
     fmu = FMU_DIR / f"{fmu_id}.fmu"
     if not fmu.is_file():
         pytest.fail(f"{fmu} is missing: run `make fmus` first", pytrace=False)

@@ -12,7 +12,7 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import fmu_path
+from helpers import fmu_path
 
 
 def test_archive_layout(any_fmu):

@@ -13,7 +13,7 @@ from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import ROOT, fmu_path
+from helpers import fmu_path
 from fmu_instances import ControllerFmu
 
 T = 7.0
@@ -196,7 +196,6 @@ def test_total_reward_loss_means_no_learning(basic):
 
 STATE_SCRIPT = textwrap.dedent("""
     import sys, json
-    sys.path.insert(0, {tools!r})
     from fmu_instances import ControllerFmu
     mode, path = sys.argv[1], sys.argv[2]
     with ControllerFmu({fmu!r}) as fmu:
@@ -221,7 +220,7 @@ STATE_SCRIPT = textwrap.dedent("""
 
 def test_state_restores_in_a_fresh_process(tmp_path):
     script = tmp_path / "state.py"
-    script.write_text(STATE_SCRIPT.format(tools=str(ROOT / "tools"), fmu=str(fmu_path("atron_basic"))))
+    script.write_text(STATE_SCRIPT.format(fmu=str(fmu_path("atron_basic"))))
     blob = tmp_path / "state.bin"
     run = lambda mode: subprocess.run([sys.executable, str(script), mode, str(blob)],
                                       capture_output=True, text=True, check=True).stdout

@@ -27,7 +27,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import FMU_IDS, ROOT, fmu_path
+from helpers import FMU_IDS, ROOT, fmu_path
 
 INT32_MIN, INT32_MAX = -2**31, 2**31 - 1
 DBL_MAX = sys.float_info.max

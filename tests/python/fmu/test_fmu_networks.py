@@ -14,19 +14,15 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 import yaml
 
-from conftest import ROOT, fmu_path
+from helpers import ROOT, fmi4j_harness, fmpy_parameter_set, fmu_path
+import make_ssp
 
-sys.path.insert(0, str(ROOT / "tools" / "ssp"))
-import make_ssp  # noqa: E402
-
-from test_fmi4j_importer import _built_harness  # noqa: E402
 
 ITERATIONS = 100
 PERIOD = 0.5           # s: 10 ATRON or 50 M-TRAN steps per iteration
@@ -45,17 +41,6 @@ def _ssp(tmp_path: Path, fmu_id: str, n: int, top_level: bool = True) -> Path:
 
 def _step_size(fmu_id: str) -> float:
     return make_ssp.read_fmu(fmu_path(fmu_id)).default_step
-
-
-def fmpy_parameter_set(ssp: Path):
-    """fmpy's simulate_ssp applies only the parameter set it is given, with
-    names prefixed by the component: collect the components' own sets."""
-    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
-    ps = ParameterSet(name=make_ssp.PARAMETER_SET)
-    for c in read_ssd(str(ssp)).system.elements:
-        for p in c.parameterBindings[0].parameterValues[0].parameters:
-            ps.parameters.append(Parameter(name=f"{c.name}.{p.name}", type=p.type, value=p.value))
-    return ps
 
 
 def _scripted_reward(t: float) -> float:
@@ -144,7 +129,7 @@ def test_ring_in_ecos_follows_sync_words(tmp_path, fmu_id, n):
 @pytest.mark.parametrize("fmu_id", ["atron_basic", "mtran_gait_table"])
 @pytest.mark.parametrize("n", [2, 8])
 def test_ring_in_fmi4j_follows_sync_words(tmp_path, fmu_id, n):
-    java, _, jar = _built_harness()
+    java, _, jar = fmi4j_harness()
     run = subprocess.run([java, f"-Djava.io.tmpdir={tmp_path}", "-cp", jar, "gaitlearning.fmi4j.Ring",
                           str(fmu_path(fmu_id)), str(n), str(PERIOD), str(ITERATIONS)],
                          capture_output=True, text=True, timeout=600)

@@ -16,7 +16,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import FMU_IDS, fmu_path
+from helpers import FMU_IDS, fmu_path
 
 ITERATIONS = 8
 FINE = 0.01

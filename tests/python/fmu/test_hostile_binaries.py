@@ -14,9 +14,8 @@ from pathlib import Path
 import fmpy
 import pytest
 
-from conftest import ROOT
-from test_cosim import SIM_HOST, experiment, lcm_log, sim_host
-
+from helpers import ROOT, SIM_HOST, experiment, sim_host
+import lcm_log
 FAULT_FMU = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
 HOSTILE_C = ROOT / "tests" / "fmus" / "hostile" / "hostile.c"
 FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"

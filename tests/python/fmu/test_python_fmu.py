@@ -22,9 +22,9 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import ROOT, fmu_path
+from helpers import ROOT, fmu_path
 
-import lcm_log  # noqa: E402  (tools/, put on sys.path by conftest)
+import lcm_log
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 PY_FMU = ROOT / "build" / "python-fmus" / "atron_basic_py.fmu"

@@ -10,18 +10,15 @@ from __future__ import annotations
 import math
 import re
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 from lxml import etree
 
-from conftest import ROOT, fmu_path
-
-sys.path.insert(0, str(ROOT / "tools" / "ssp"))
-import lcm_log  # noqa: E402
-import make_ssp  # noqa: E402
+from helpers import ROOT, fmpy_parameter_set, fmu_path
+import lcm_log
+import make_ssp
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 
@@ -157,7 +154,6 @@ def _sim_host_trial(tmp_path: Path, iterations: int, seed: int) -> tuple[list[fl
 
 def test_the_crawler_package_learns_in_fmpy_as_in_sim_host(tmp_path):
     from fmpy.ssp.simulation import simulate_ssp
-    from test_fmu_networks import fmpy_parameter_set
     n, seed, T, h = 40, 11, 7.0, 0.05
     rewards, expected = _sim_host_trial(tmp_path, n, seed)
     ssp = _package(tmp_path, "robot", "atron-crawler", None, "--seed", str(seed))

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import synthetic_millipede as sm
-from conftest import fmu_path
+from helpers import fmu_path
 
 LEGS = list(range(4, 37, 4))
 

@@ -5,15 +5,12 @@ turn, and a quadruped that locks modules in a loop is no target."""
 from __future__ import annotations
 
 import itertools
-import sys
 
 import yaml
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools" / "reconf"))
-import lattice as L  # noqa: E402
-import plan  # noqa: E402
+from helpers import ROOT
+import lattice as L
+import plan
 
 CRAWLER = ROOT / "robots" / "atron-crawler.yaml"
 SEQUENCE = ROOT / "robots" / "sequences" / "crawler-to-quadruped.yaml"

@@ -6,9 +6,8 @@ import json
 
 import yaml
 
-from conftest import ROOT
-from test_cosim import experiment, lcm_log, sim_host
-
+from helpers import ROOT, experiment, sim_host
+import lcm_log
 SEQUENCE = ROOT / "robots" / "sequences" / "crawler-to-quadruped.yaml"
 
 

@@ -4,14 +4,11 @@ report shows each of them with the rule."""
 from __future__ import annotations
 
 import json
-import sys
 
 import pytest
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import experiments, report, stats  # noqa: E402
+from helpers import ROOT
+from sweep import experiments, report, stats
 
 WITH_ROWS = [n for n, e in experiments.PAPER.items() if hasattr(e, "comparisons")]
 

@@ -18,7 +18,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from helpers import ROOT, sim_hosts_under, sweep_file
+
 MARK = "<!-- dask-cluster:"
 
 
@@ -119,7 +120,6 @@ def test_a_stopped_sweep_leaves_no_trial_running_on_the_cluster(cluster, tmp_pat
     still wanted and kills its sim_host when the stopped sweep cancelled it,
     even one whose FMU hangs ignoring SIGINT and SIGTERM (fault kind 13)."""
     import signal
-    from test_sweep_faults import sim_hosts_under, sweep_file
     address, _ = cluster
     spec = sweep_file(tmp_path, [{"name": "deaf", "fail_kind": 13}])
     results = tmp_path / "results"

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 import json
 import shutil
-import sys
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import compare, records, report  # noqa: E402
-from sweep.experiments import fig6  # noqa: E402
+from helpers import ROOT
+from sweep import compare, records, report
+from sweep.experiments import fig6
 
 
 def _root(tmp_path):

@@ -8,14 +8,13 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import runner, spec  # noqa: E402
+from sweep import runner, spec
+
+from helpers import ROOT
 
 ROBOT = "robots/atron-crawler.yaml"
 BASE = (ROOT / "tools/experiments/crawler-learning.yaml").read_text()

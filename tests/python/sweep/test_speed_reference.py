@@ -7,13 +7,10 @@ and the last full run is found in the sweeps' sessions.json: one
 from __future__ import annotations
 
 import json
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import report, runner, spec, trial  # noqa: E402
+from sweep import report, runner, spec, trial
+
 
 
 def test_the_reference_is_a_real_bench_step_of_the_fixed_robot():

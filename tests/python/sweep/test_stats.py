@@ -2,15 +2,11 @@
 on data with known answers: fixed seeds, stated tolerances."""
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import stats  # noqa: E402
+from sweep import stats
 
 
 def test_poisson_interval_covers_a_known_rate_about_95_percent_of_the_time():

@@ -17,11 +17,10 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from helpers import FAULT_ROBOT, ROOT, sim_hosts_under, sweep_file
+
 MANIFEST = tomllib.loads((ROOT / "tests" / "bad_inputs" / "manifest.toml").read_text())
 FAULTS = [c for c in MANIFEST["fmu_fault"] if "sweep" in c]
-FAULT_FMU = ROOT / "build" / "test-fmus" / "fault_injector.fmu"
-ROBOT = "robots/atron-crawler.yaml"
 TIMEOUT = 10  # --trial-timeout: the hanging trial's wall-time limit, s
 
 
@@ -34,36 +33,9 @@ def sweep(args, results: Path) -> str:
     return p.stdout
 
 
-def sweep_file(tmp: Path, faults: list[dict]) -> Path:
-    """Two learning trials of the crawler, and one trial per fault."""
-    conds = [f"  - {{label: learning, experiment: tools/experiments/crawler-learning.yaml, robots: [{ROBOT}], trials: 2}}"]
-    for c in faults:
-        exp = tmp / f"{c['name']}.yaml"
-        exp.write_text(f"name: {c['name']}\nrobot: {ROOT / ROBOT}\nfmu: {FAULT_FMU}\nperiod: 7.0\ncomm_step: 0.05\n"
-                       f"iterations: 3\nposes_every: 0\n"
-                       f"controller: {{fail_module: 3, fail_at: 10, fail_kind: {c['fail_kind']}}}\n")
-        conds.append(f"  - {{label: {c['name']}, experiment: {exp}, robots: [{ROBOT}], trials: 1}}")
-    path = tmp / "faults.yaml"
-    path.write_text("name: faults\nanalysis: fig5\nconditions:\n" + "\n".join(conds) + "\nquick: {iterations: 3}\n")
-    return path
-
-
 def learning_files(results: Path) -> dict:
     folder = results / "faults-quick" / "trials" / "learning"
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.glob("*/*/trial.json"))}
-
-
-def sim_hosts_under(folder: Path) -> list[str]:
-    """Command lines of running sim_host processes that write under folder."""
-    found = []
-    for d in Path("/proc").iterdir():
-        try:
-            cmd = (d / "cmdline").read_bytes().split(b"\0")
-        except (OSError, ValueError):
-            continue
-        if cmd and cmd[0].endswith(b"sim_host") and str(folder).encode() in b" ".join(cmd):
-            found.append(b" ".join(cmd).decode())
-    return found
 
 
 @pytest.fixture(scope="module")
@@ -240,7 +212,7 @@ def test_ctrl_c_counts_the_trials_on_disk_and_leaves_no_dask_files(tmp_path):
     workers are gone; Dask's scratch and lock files go with the cluster."""
     spec = tmp_path / "many.yaml"
     spec.write_text("name: many\nanalysis: fig5\nconditions:\n  - {label: learning, experiment: "
-                    f"tools/experiments/crawler-learning.yaml, robots: [{ROBOT}], trials: 12}}\n"
+                    f"tools/experiments/crawler-learning.yaml, robots: [{FAULT_ROBOT}], trials: 12}}\n"
                     "quick: {iterations: 3}\n")
     results, scratch = tmp_path / "results", tmp_path / "tmpdir"
     scratch.mkdir()

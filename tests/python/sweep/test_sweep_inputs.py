@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from helpers import ROOT
+
 CRAWLER = "robots/atron-crawler.yaml"
 LEARNING = "tools/experiments/fig3-learning.yaml"
 
@@ -140,7 +141,6 @@ def test_logs_name_the_sequence_and_a_sweeps_experiment_without_the_machines_pat
     """The experiment given by its absolute path: the sequence is logged as
     the checkout names it; a sweep's trial with its results outside the
     checkout logs its experiment from the results folder."""
-    sys.path.insert(0, str(ROOT / "build" / "lcm_gen" / "python"))
     import lcm_log
     exp = ROOT / "tools/experiments" / f"test-seq-{os.getpid()}.yaml"
     text = (ROOT / "tools/experiments/fig3-learning.yaml").read_text()

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import runner, spec  # noqa: E402
-from sweep.experiments import fig3, fig4, fig5, fig6  # noqa: E402
+from sweep import runner, spec
+from sweep.experiments import fig3, fig4, fig5, fig6
+
+from helpers import ROOT
 
 TAGS = ["fig3-quick", "fig4-quick", "fig5-quick", "fig6-quick"]
 

@@ -4,16 +4,14 @@ and report sections from scripted trial records."""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import analysis, plots, records, report, runner, spec, stats  # noqa: E402
-from sweep.experiments import cpg, links  # noqa: E402
+from sweep import analysis, plots, records, report, runner, spec, stats
+from sweep.experiments import cpg, links
+
 
 
 def test_conditions_override_controller_and_links():

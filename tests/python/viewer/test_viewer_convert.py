@@ -13,11 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT, fmu_path
-
-sys.path.insert(0, str(ROOT / "viewer"))
-import convert_log  # noqa: E402
-import lcm_log  # noqa: E402
+from helpers import ROOT, fmu_path
+import convert_log
+import lcm_log
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 CONVERT = [sys.executable, str(ROOT / "viewer" / "convert_log.py")]

@@ -13,12 +13,10 @@ import sys
 import pytest
 from PIL import Image
 
-from conftest import ROOT, fmu_path
-
-sys.path.insert(0, str(ROOT / "viewer"))
-import browser  # noqa: E402
-import convert_log  # noqa: E402
-import serve  # noqa: E402
+from helpers import ROOT, fmu_path
+import browser
+import convert_log
+import serve
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
 PAGE = ROOT / "build" / "viewer"
