@@ -87,8 +87,8 @@ test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java | $
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 test-asan: deps fmus $(TEST_FMUS) lcm-types
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan OPT=-O1 SAN="$(ASAN_FLAGS)" test-c sim_host leak-check
-	SIM_HOST=$(BUILD)/asan/bin/sim_host $(PY) -m pytest -q tests/python/test_cosim.py \
-	  tests/python/test_faults.py tests/python/test_bad_inputs.py
+	SIM_HOST=$(BUILD)/asan/bin/sim_host $(PY) -m pytest -q tests/python/cosim/test_cosim.py \
+	  tests/python/cosim/test_faults.py tests/python/cosim/test_bad_inputs.py
 
 # Main job: a real learning trial of the ATRON crawler (FMUs, ODE, LCM),
 # printing its velocity as it learns; log and summary in runs/crawler/,

@@ -28,7 +28,7 @@ $(VIEWER_PAGE)/index.html: viewer/src/index.html
 
 viewer-page: $(VIEWER_PAGE)/viewer.js $(VIEWER_PAGE)/index.html
 
-# The end-to-end test (tests/python/test_viewer_e2e.py) loads the built page.
+# The end-to-end test (tests/python/viewer/test_viewer_e2e.py) loads the built page.
 test-py: viewer-page
 
 viewer-log-given:

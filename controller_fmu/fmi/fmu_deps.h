@@ -1,7 +1,7 @@
 /* Which knowns each initial unknown depends on, found by running the
  * model's own check and setup with one known perturbed at a time.
  *
- * The rule (tests/python/test_fmu_dependencies.py repeats it against the
+ * The rule (tests/python/fmu/test_fmu_interface.py repeats it against the
  * binary): base points are the start values and FMU_DEPS_BASES more, each
  * known drawn from its candidates by a fixed LCG; at each base point every
  * known (parameter or input) takes each of its candidates (its min, max,

@@ -6,7 +6,7 @@ clock: reward count, SYNC words, timeouts) and gl_atron_actions.c (the
 phase-locked ATRON rotations).  Every operation is the C one on doubles in
 the same order, so with the same seed the Python learner draws the same
 numbers and plays the same actions as atron_basic (tests/python/
-test_python_fmu.py).  It knows nothing of FMI, like the C core.
+fmu/test_python_fmu.py).  It knows nothing of FMI, like the C core.
 """
 from __future__ import annotations
 

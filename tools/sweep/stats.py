@@ -154,7 +154,7 @@ def km_median_point(durations, observed) -> float | None:
     """The Kaplan-Meier median alone (the first time the product-limit
     estimate reaches 0.5, as lifelines' median_survival_time_), computed
     directly: the bootstrap needs thousands, lifelines takes ~40 ms a fit.
-    tests/python/test_stats.py checks it equal to lifelines'."""
+    tests/python/sweep/test_stats.py checks it equal to lifelines'."""
     d = np.asarray(durations, float)
     e = np.asarray(observed, bool)
     log_s = 0.0  # lifelines' sum of log(n - deaths) - log(n), so ties at 0.5 fall alike

@@ -1,4 +1,4 @@
-/* Hostile binaries for the host's tests (tests/python/test_hostile_binaries.py):
+/* Hostile binaries for the host's tests (tests/python/fmu/test_hostile_binaries.py):
  * linked with the fault injector's own sources (from its FMU's sources/),
  * whose fmi2DoStep is renamed real_fmi2DoStep (objcopy), this file makes one of
  * two things a strict FMI layer never does.
