@@ -56,6 +56,11 @@ deps:
 $(PY):
 	@tools/install_deps.sh
 
+# The tests import the tools as the venv's package (pyproject.toml): a
+# changed pyproject.toml reinstalls it before they run.
+$(VENV)/.pyproject.stamp: pyproject.toml | $(PY)
+	@tools/install_deps.sh
+
 include controller_fmu/controller_fmu.mk
 # cosim.mk first: sim_host.mk links its library into the sim_host binary.
 include sim_host/cosim/cosim.mk
@@ -79,7 +84,7 @@ test-c: $(C_TESTS)
 # file per worker (--dist loadfile: a file's module fixtures run once); the
 # ten slowest tests are listed at the end.
 PYTEST_WORKERS ?= 2
-test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java | $(PY)
+test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java $(VENV)/.pyproject.stamp | $(PY)
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadfile --durations=10 tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and
