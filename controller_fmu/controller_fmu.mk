@@ -112,24 +112,27 @@ $(foreach f,$(TEST_FMU_IDS),$(eval $(call FMU_RULES,$(f),$(BUILD)/test-fmus)))
 UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/test_*.c))
 C_TESTS += $(UNIT_TESTS)
 
-# The suites that dlopen the built FMUs (test_fmi*.c).
+# The suites that dlopen the built FMUs (test_fmi*.c), through one loader
+# (tests/unit/fmu_harness.c).
+FMU_HARNESS := tests/unit/fmu_harness.c tests/unit/fmu_harness.h
 FMI_UNIT_TESTS := $(filter $(BUILD)/tests/test_fmi%,$(UNIT_TESTS))
-$(FMI_UNIT_TESTS): $(BUILD)/tests/%: tests/unit/%.c $(FMUS) $(LEARNER_HDR)
+$(FMI_UNIT_TESTS): $(BUILD)/tests/%: tests/unit/%.c $(FMU_HARNESS) $(FMUS) $(LEARNER_HDR)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
-	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< -ldl -lcriterion
+	$(Q)$(CC) $(CORE_CFLAGS) -I$(FMI_HEADERS) -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< \
+	  tests/unit/fmu_harness.c -ldl -lcriterion
 
 # The tampered-state corpus, once per shipped FMU: linked with the FMU's
 # variable table (to know where each variable sits in a state), it loads
 # the FMU's own binary.
 define STATE_CORPUS_RULE
 C_TESTS += $(BUILD)/tests/test_state_corpus_$(1)
-$(BUILD)/tests/test_state_corpus_$(1): tests/unit/fmu_state_corpus.c $$($(1)_STAGE)/sources.stamp \
-	  $$($(1)_STAGE)/binaries/linux64/$(1).so
+$(BUILD)/tests/test_state_corpus_$(1): tests/unit/fmu_state_corpus.c $(FMU_HARNESS) \
+	  $$($(1)_STAGE)/sources.stamp $$($(1)_STAGE)/binaries/linux64/$(1).so $$($(1)_STAGE)/modelDescription.xml
 	@mkdir -p $$(@D)
 	@echo "CC   $$@"
 	$(Q)$(CC) $(CORE_CFLAGS) -I$$($(1)_STAGE)/sources -I$$(FMI_HEADERS) -DFMU_ID='"$(1)"' \
-	  -DBUILD_DIR='"$(abspath $(BUILD))"' -o $$@ $$< \
+	  -DBUILD_DIR='"$(abspath $(BUILD))"' -o $$@ $$< tests/unit/fmu_harness.c \
 	  $$(addprefix $$($(1)_STAGE)/sources/,$$(filter-out fmi2_functions.c,$$(notdir $$($(1)_SRCS)))) \
 	  -ldl -lcriterion -lm
 endef

@@ -11,117 +11,45 @@
  * runs it under AddressSanitizer and UBSan, which turn any bad read or
  * undefined arithmetic into a failure. */
 #include <criterion/criterion.h>
-#include <dlfcn.h>
 #include <float.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2Functions.h"
+#include "fmu_harness.h"
 #include "fmu_model.h"
 
 #define M (&fmu_the_model)
 
+/* The FMU's functions (fmu_harness.h) and what the corpus keeps with them. */
 typedef struct {
-    void *so;
-    char guid[40];
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter_init;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2DoStepTYPE *do_step;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_int;
-    fmi2GetIntegerTYPE *get_int;
-    fmi2GetFMUstateTYPE *get_state;
-    fmi2SetFMUstateTYPE *set_state;
-    fmi2FreeFMUstateTYPE *free_state;
-    fmi2SerializedFMUstateSizeTYPE *state_size;
-    fmi2SerializeFMUstateTYPE *serialize;
-    fmi2DeSerializeFMUstateTYPE *deserialize;
-    fmi2ResetTYPE *reset;
+    fh_fmu api;
     fmi2Component reused; /* one instance for the many cases, reset each time */
     fmi2ValueReference vr_reward, vr_reward_count, vr_msg_in1, vr_iteration;
 } fmu;
 
-static char last_log[1024];
-
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...)
-{
-    (void)env, (void)name, (void)status, (void)category;
-    va_list ap;
-    va_start(ap, message);
-    vsnprintf(last_log, sizeof last_log, message, ap);
-    va_end(ap);
-}
-
-static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-
-static uint32_t vr_of(const char *name);
-
 static fmu load(void)
 {
     fmu f = {0};
-    char path[512];
-    snprintf(path, sizeof path, BUILD_DIR "/stage/%s/binaries/linux64/%s.so", FMU_ID, FMU_ID);
-    f.so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    cr_assert(f.so, "dlopen %s: %s", path, dlerror());
-    fmu_guid(M, f.guid);
-#define SYM(field, name)                            \
-    do {                                             \
-        *(void **)(&f.field) = dlsym(f.so, name);   \
-        cr_assert(f.field, name);                    \
-    } while (0)
-    SYM(instantiate, "fmi2Instantiate");
-    SYM(free_instance, "fmi2FreeInstance");
-    SYM(setup, "fmi2SetupExperiment");
-    SYM(enter_init, "fmi2EnterInitializationMode");
-    SYM(exit_init, "fmi2ExitInitializationMode");
-    SYM(do_step, "fmi2DoStep");
-    SYM(set_real, "fmi2SetReal");
-    SYM(set_int, "fmi2SetInteger");
-    SYM(get_int, "fmi2GetInteger");
-    SYM(get_state, "fmi2GetFMUstate");
-    SYM(set_state, "fmi2SetFMUstate");
-    SYM(free_state, "fmi2FreeFMUstate");
-    SYM(state_size, "fmi2SerializedFMUstateSize");
-    SYM(serialize, "fmi2SerializeFMUstate");
-    SYM(deserialize, "fmi2DeSerializeFMUstate");
-    SYM(reset, "fmi2Reset");
-#undef SYM
-    f.vr_reward = vr_of("reward");
-    f.vr_reward_count = vr_of("reward_count");
-    f.vr_msg_in1 = vr_of("msg_in[1]");
-    f.vr_iteration = vr_of("iteration");
+    fh_load(&f.api, FMU_ID);
+    char guid[40];
+    fmu_guid(M, guid);
+    cr_assert_str_eq(f.api.guid, guid, "%s: the staged binary is not of these sources (make fmus)", FMU_ID);
+    f.vr_reward = fh_vr(&f.api, "reward");
+    f.vr_reward_count = fh_vr(&f.api, "reward_count");
+    f.vr_msg_in1 = fh_vr(&f.api, "msg_in[1]");
+    f.vr_iteration = fh_vr(&f.api, "iteration");
     return f;
-}
-
-static uint32_t vr_of(const char *name)
-{
-    size_t n = fmu_var_count(M);
-    for (uint32_t vr = 0; vr < n; vr++) {
-        fmu_var v;
-        char buf[96];
-        fmu_var_lookup(M, vr, &v);
-        fmu_var_name(&v, buf, sizeof buf);
-        if (strcmp(buf, name) == 0)
-            return vr;
-    }
-    cr_assert_fail("%s has no variable %s", FMU_ID, name);
-    return 0;
 }
 
 static fmi2Component started(const fmu *f)
 {
-    fmi2Component c = f->instantiate("m", fmi2CoSimulation, f->guid, "", &callbacks, fmi2False, fmi2False);
+    fmi2Component c = f->api.fmi2Instantiate("m", fmi2CoSimulation, f->api.guid, "", &fh_callbacks, fmi2False, fmi2False);
     cr_assert(c);
-    cr_assert_eq(f->setup(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-    cr_assert_eq(f->enter_init(c), fmi2OK);
-    cr_assert_eq(f->exit_init(c), fmi2OK);
+    cr_assert_eq(f->api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+    cr_assert_eq(f->api.fmi2EnterInitializationMode(c), fmi2OK);
+    cr_assert_eq(f->api.fmi2ExitInitializationMode(c), fmi2OK);
     return c;
 }
 
@@ -137,20 +65,20 @@ static fmi2Status run(const fmu *f, fmi2Component c, double *t, int steps)
                        it = f->vr_iteration;
     for (int k = 0; k < steps; k++) {
         fmi2Integer iteration;
-        if (f->get_int(c, &it, 1, &iteration) != fmi2OK)
+        if (f->api.fmi2GetInteger(c, &it, 1, &iteration) != fmi2OK)
             return fmi2Error;
         /* A damaged but accepted state may count near INT32_MAX; the
          * reward count (iteration + 1) must stay an int32. */
         if (k % 20 == 19 && iteration < INT32_MAX - 1) {
             fmi2Real reward = 0.01 * (k % 7);
             fmi2Integer n = iteration + 1;
-            if (f->set_real(c, &r, 1, &reward) != fmi2OK || f->set_int(c, &ri, 1, &n) != fmi2OK)
+            if (f->api.fmi2SetReal(c, &r, 1, &reward) != fmi2OK || f->api.fmi2SetInteger(c, &ri, 1, &n) != fmi2OK)
                 return fmi2Error;
         }
         fmi2Integer word = k % 37 == 5 ? (fmi2Integer)((1u << 24) | (((uint32_t)iteration + 1u) & 0xffffffu)) : 0;
-        if (f->set_int(c, &m1, 1, &word) != fmi2OK)
+        if (f->api.fmi2SetInteger(c, &m1, 1, &word) != fmi2OK)
             return fmi2Error;
-        fmi2Status s = f->do_step(c, *t, step_size(), fmi2True);
+        fmi2Status s = f->api.fmi2DoStep(c, *t, step_size(), fmi2True);
         if (s != fmi2OK)
             return s;
         *t += step_size();
@@ -170,15 +98,15 @@ static blob good_state(const fmu *f)
 {
     fmi2Component c = started(f);
     blob b = {0};
-    cr_assert_eq(run(f, c, &b.time, 300), fmi2OK, "%s", last_log);
+    cr_assert_eq(run(f, c, &b.time, 300), fmi2OK, "%s", fh_last_log);
     fmi2FMUstate s = NULL;
-    cr_assert_eq(f->get_state(c, &s), fmi2OK);
-    cr_assert_eq(f->state_size(c, s, &b.size), fmi2OK);
+    cr_assert_eq(f->api.fmi2GetFMUstate(c, &s), fmi2OK);
+    cr_assert_eq(f->api.fmi2SerializedFMUstateSize(c, s, &b.size), fmi2OK);
     b.bytes = malloc(b.size);
     cr_assert(b.bytes);
-    cr_assert_eq(f->serialize(c, s, (fmi2Byte *)b.bytes, b.size), fmi2OK);
-    cr_assert_eq(f->free_state(c, &s), fmi2OK);
-    f->free_instance(c);
+    cr_assert_eq(f->api.fmi2SerializeFMUstate(c, s, (fmi2Byte *)b.bytes, b.size), fmi2OK);
+    cr_assert_eq(f->api.fmi2FreeFMUstate(c, &s), fmi2OK);
+    f->api.fmi2FreeInstance(c);
     cr_assert_geq(b.size, M->data_size);
     b.header = b.size - M->data_size;
     return b;
@@ -190,34 +118,34 @@ static blob good_state(const fmu *f)
 static int try_state(fmu *f, const blob *good, const unsigned char *bytes, size_t size)
 {
     if (!f->reused)
-        f->reused = f->instantiate("m", fmi2CoSimulation, f->guid, "", &callbacks, fmi2False, fmi2False);
+        f->reused = f->api.fmi2Instantiate("m", fmi2CoSimulation, f->api.guid, "", &fh_callbacks, fmi2False, fmi2False);
     fmi2Component c = f->reused;
     cr_assert(c);
-    cr_assert_eq(f->reset(c), fmi2OK);
-    cr_assert_eq(f->setup(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
-    cr_assert_eq(f->enter_init(c), fmi2OK);
-    cr_assert_eq(f->exit_init(c), fmi2OK);
+    cr_assert_eq(f->api.fmi2Reset(c), fmi2OK);
+    cr_assert_eq(f->api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK);
+    cr_assert_eq(f->api.fmi2EnterInitializationMode(c), fmi2OK);
+    cr_assert_eq(f->api.fmi2ExitInitializationMode(c), fmi2OK);
     fmi2FMUstate s = NULL;
-    last_log[0] = 0;
-    fmi2Status st = f->deserialize(c, (const fmi2Byte *)bytes, size, &s);
+    fh_last_log[0] = 0;
+    fmi2Status st = f->api.fmi2DeSerializeFMUstate(c, (const fmi2Byte *)bytes, size, &s);
     if (st != fmi2OK) {
         cr_assert_eq(st, fmi2Error);
-        cr_assert(strstr(last_log, "fmi2DeSerializeFMUstate: "), "no message: %s", last_log);
+        cr_assert(strstr(fh_last_log, "fmi2DeSerializeFMUstate: "), "no message: %s", fh_last_log);
         cr_assert_null(s, "a refused state must not be handed out");
         return 1;
     }
-    cr_assert_eq(f->set_state(c, s), fmi2OK, "deserialised but not restorable: %s", last_log);
+    cr_assert_eq(f->api.fmi2SetFMUstate(c, s), fmi2OK, "deserialised but not restorable: %s", fh_last_log);
     double t = good->time;
     fmi2Status r = run(f, c, &t, 25);
-    cr_assert(r == fmi2OK || r == fmi2Discard, "an accepted state failed to step: %s", last_log);
-    f->free_state(c, &s);
+    cr_assert(r == fmi2OK || r == fmi2Discard, "an accepted state failed to step: %s", fh_last_log);
+    f->api.fmi2FreeFMUstate(c, &s);
     return 0;
 }
 
 static void release(fmu *f, blob *b)
 {
     if (f->reused)
-        f->free_instance(f->reused);
+        f->api.fmi2FreeInstance(f->reused);
     f->reused = NULL;
     free(b->bytes);
     b->bytes = NULL;
@@ -235,7 +163,7 @@ Test(state_corpus, the_real_state_restores)
 {
     fmu f = load();
     blob b = good_state(&f);
-    cr_assert_eq(try_state(&f, &b, b.bytes, b.size), 0, "%s", last_log);
+    cr_assert_eq(try_state(&f, &b, b.bytes, b.size), 0, "%s", fh_last_log);
     release(&f, &b);
 }
 
@@ -248,7 +176,7 @@ Test(state_corpus, truncated_or_lengthened_states_are_refused)
                       b.size + 16};
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
         cr_assert_eq(try_state(&f, &b, p, sizes[i]), 1, "size %zu accepted", sizes[i]);
-        cr_assert(strstr(last_log, "bytes"), "%s", last_log);
+        cr_assert(strstr(fh_last_log, "bytes"), "%s", fh_last_log);
     }
     free(p);
     release(&f, &b);
@@ -271,13 +199,13 @@ Test(state_corpus, every_header_field_is_checked)
         memcpy(p + ints[i].at, &ints[i].value, sizeof ints[i].value);
         cr_assert_eq(try_state(&f, &b, p, b.size), 1, "header int at %zu = %d accepted", ints[i].at,
                      ints[i].value);
-        cr_assert(strstr(last_log, ints[i].why), "at %zu: %s", ints[i].at, last_log);
+        cr_assert(strstr(fh_last_log, ints[i].why), "at %zu: %s", ints[i].at, fh_last_log);
         free(p);
     }
     unsigned char *p = copy(&b);
     p[8 + 3] ^= 1; /* one GUID character */
     cr_assert_eq(try_state(&f, &b, p, b.size), 1);
-    cr_assert(strstr(last_log, "GUID"), "%s", last_log);
+    cr_assert(strstr(fh_last_log, "GUID"), "%s", fh_last_log);
     memset(p + 8, 'x', 40); /* no terminator */
     cr_assert_eq(try_state(&f, &b, p, b.size), 1);
     free(p);
@@ -288,7 +216,7 @@ Test(state_corpus, every_header_field_is_checked)
         memcpy(p + 64, &times[i][1], sizeof(double));
         cr_assert_eq(try_state(&f, &b, p, b.size), 1, "time %g start %g accepted", times[i][0],
                      times[i][1]);
-        cr_assert(strstr(last_log, "time"), "%s", last_log);
+        cr_assert(strstr(fh_last_log, "time"), "%s", fh_last_log);
         free(p);
     }
     release(&f, &b);
@@ -336,7 +264,7 @@ Test(state_corpus, every_variable_out_of_its_range_is_refused_naming_it)
             cr_assert_eq(try_state(&f, &b, p, b.size), 1, "%s = %g accepted", name, bad[i]);
             char expect[128];
             snprintf(expect, sizeof expect, "state holds %s = ", name);
-            cr_assert(strstr(last_log, expect), "%s = %g: %s", name, bad[i], last_log);
+            cr_assert(strstr(fh_last_log, expect), "%s = %g: %s", name, bad[i], fh_last_log);
             tried++;
             free(p);
         }
@@ -352,11 +280,11 @@ Test(state_corpus, negative_connector_count_and_all_ff_data_are_refused)
     fmu f = load();
     blob b = good_state(&f);
     fmu_var v;
-    cr_assert_eq(fmu_var_lookup(M, vr_of("connectors"), &v), 0);
+    cr_assert_eq(fmu_var_lookup(M, fh_vr(&f.api, "connectors"), &v), 0);
     unsigned char *p = copy(&b);
     fmu_var_put(&v, p + b.header, -1);
     cr_assert_eq(try_state(&f, &b, p, b.size), 1);
-    cr_assert(strstr(last_log, "connectors = -1"), "%s", last_log);
+    cr_assert(strstr(fh_last_log, "connectors = -1"), "%s", fh_last_log);
     fmu_var_put(&v, p + b.header, v.group->max + 1);
     cr_assert_eq(try_state(&f, &b, p, b.size), 1);
     memset(p + b.header, 0xff, M->data_size);

@@ -13,13 +13,11 @@
  * controller FMU.  StepInProgress, StepCanceled and Fatal are never entered
  * by these synchronous controllers. */
 #include <criterion/criterion.h>
-#include <dlfcn.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2Functions.h"
+#include "fmu_harness.h"
 
 #define ID "atron_gait_table"
 
@@ -29,9 +27,7 @@ static const char *const st_name[N_ST] = {"Instantiated", "InitializationMode", 
 enum { I = 1 << ST_INSTANTIATED, N = 1 << ST_INIT, C = 1 << ST_STEP_COMPLETE, F = 1 << ST_STEP_FAILED,
        T = 1 << ST_TERMINATED, E = 1 << ST_ERROR };
 
-static void *so;
-static char guid[64];
-static char last_log[1024];
+static fh_fmu fmu;
 static fmi2ValueReference vr_reward, vr_reward_iteration, vr_alpha, vr_iteration;
 static unsigned n_variables; /* ScalarVariables in modelDescription.xml */
 /* A state of another instance, in StepComplete, and its serialised bytes. */
@@ -40,47 +36,10 @@ static fmi2FMUstate helper_state;
 static fmi2Byte helper_bytes[1 << 16];
 static size_t helper_n;
 
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...)
-{
-    (void)env, (void)name, (void)status, (void)category;
-    va_list ap;
-    va_start(ap, message);
-    vsnprintf(last_log, sizeof last_log, message, ap);
-    va_end(ap);
-}
-
-static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-
-/* dlsym's object pointer to a function pointer through memcpy (ISO C). */
-typedef void (*any_fn)(void);
-#define FN(name) ((name##TYPE *)sym(#name))
-static any_fn sym(const char *name)
-{
-    void *p = dlsym(so, name);
-    cr_assert(p, "%s is not exported", name);
-    any_fn f;
-    memcpy(&f, &p, sizeof f);
-    return f;
-}
-
-/* The value reference of a variable, from the FMU's modelDescription.xml
- * (the first of the names given that it has). */
-static fmi2ValueReference vr_of(const char *xml, const char *name, const char *or_name)
-{
-    char pat[96];
-    snprintf(pat, sizeof pat, "<ScalarVariable name=\"%s\" valueReference=\"", name);
-    const char *p = strstr(xml, pat);
-    if (!p && or_name)
-        return vr_of(xml, or_name, NULL);
-    cr_assert(p, "modelDescription.xml has no variable %s", name);
-    return (fmi2ValueReference)strtoul(p + strlen(pat), NULL, 10);
-}
-
 static fmi2Component instantiate(void)
 {
-    fmi2Component c = FN(fmi2Instantiate)("m", fmi2CoSimulation, guid, "", &callbacks, fmi2False, fmi2False);
-    cr_assert(c, "instantiate: %s", last_log);
+    fmi2Component c = fmu.fmi2Instantiate("m", fmi2CoSimulation, fmu.guid, "", &fh_callbacks, fmi2False, fmi2False);
+    cr_assert(c, "instantiate: %s", fh_last_log);
     return c;
 }
 
@@ -90,60 +49,45 @@ static fmi2Component in_state(st s)
     fmi2Component c = instantiate();
     if (s == ST_INSTANTIATED)
         return c;
-    cr_assert_eq(FN(fmi2SetupExperiment)(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK, "%s", last_log);
-    cr_assert_eq(FN(fmi2EnterInitializationMode)(c), fmi2OK, "%s", last_log);
+    cr_assert_eq(fmu.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), fmi2OK, "%s", fh_last_log);
+    cr_assert_eq(fmu.fmi2EnterInitializationMode(c), fmi2OK, "%s", fh_last_log);
     if (s == ST_INIT)
         return c;
-    cr_assert_eq(FN(fmi2ExitInitializationMode)(c), fmi2OK, "%s", last_log);
+    cr_assert_eq(fmu.fmi2ExitInitializationMode(c), fmi2OK, "%s", fh_last_log);
     if (s == ST_STEP_FAILED)
-        cr_assert_eq(FN(fmi2DoStep)(c, 0, 1000, fmi2True), fmi2Discard, "a step of 1000 s: %s", last_log);
+        cr_assert_eq(fmu.fmi2DoStep(c, 0, 1000, fmi2True), fmi2Discard, "a step of 1000 s: %s", fh_last_log);
     else if (s == ST_TERMINATED)
-        cr_assert_eq(FN(fmi2Terminate)(c), fmi2OK, "%s", last_log);
+        cr_assert_eq(fmu.fmi2Terminate(c), fmi2OK, "%s", fh_last_log);
     else if (s == ST_ERROR) {
         fmi2ValueReference bad = 99999;
         fmi2Real x = 0;
-        cr_assert_eq(FN(fmi2SetReal)(c, &bad, 1, &x), fmi2Error, "an unknown value reference");
+        cr_assert_eq(fmu.fmi2SetReal(c, &bad, 1, &x), fmi2Error, "an unknown value reference");
     }
     return c;
 }
 
 static void setup(void)
 {
-    char path[512];
-    static char xml[1 << 20];
-    snprintf(path, sizeof path, BUILD_DIR "/stage/%s/binaries/linux64/%s.so", ID, ID);
-    so = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    cr_assert(so, "dlopen %s: %s", path, dlerror());
-    snprintf(path, sizeof path, BUILD_DIR "/stage/%s/modelDescription.xml", ID);
-    FILE *f = fopen(path, "r");
-    cr_assert(f, "cannot open %s (run make fmus)", path);
-    size_t n = fread(xml, 1, sizeof xml - 1, f);
-    fclose(f);
-    cr_assert_lt(n, sizeof xml - 1, "modelDescription.xml is longer than %zu bytes", sizeof xml);
-    xml[n] = 0;
-    const char *g = strstr(xml, "guid=\"");
-    cr_assert(g);
-    g += 6;
-    memcpy(guid, g, (size_t)(strchr(g, '"') - g));
-    vr_reward = vr_of(xml, "reward", NULL);
+    fh_load(&fmu, ID);
+    vr_reward = fh_vr(&fmu, "reward");
     /* the reward's number: reward_count (0 = none yet), before it reward_iteration */
-    vr_reward_iteration = vr_of(xml, "reward_count", "reward_iteration");
-    vr_alpha = vr_of(xml, "alpha", NULL);
-    vr_iteration = vr_of(xml, "iteration", NULL);
-    n_variables = 0;
-    for (const char *p = xml; (p = strstr(p, "<ScalarVariable ")); p++)
-        n_variables++;
+    if (!fh_find_vr(&fmu, "reward_count", &vr_reward_iteration))
+        vr_reward_iteration = fh_vr(&fmu, "reward_iteration");
+    vr_alpha = fh_vr(&fmu, "alpha");
+    vr_iteration = fh_vr(&fmu, "iteration");
+    n_variables = fh_variable_count(&fmu);
     helper = in_state(ST_STEP_COMPLETE);
-    cr_assert_eq(FN(fmi2GetFMUstate)(helper, &helper_state), fmi2OK, "%s", last_log);
-    cr_assert_eq(FN(fmi2SerializedFMUstateSize)(helper, helper_state, &helper_n), fmi2OK);
+    cr_assert_eq(fmu.fmi2GetFMUstate(helper, &helper_state), fmi2OK, "%s", fh_last_log);
+    cr_assert_eq(fmu.fmi2SerializedFMUstateSize(helper, helper_state, &helper_n), fmi2OK);
     cr_assert(helper_n <= sizeof helper_bytes);
-    cr_assert_eq(FN(fmi2SerializeFMUstate)(helper, helper_state, helper_bytes, helper_n), fmi2OK);
+    cr_assert_eq(fmu.fmi2SerializeFMUstate(helper, helper_state, helper_bytes, helper_n), fmi2OK);
 }
 
 static void teardown(void)
 {
-    FN(fmi2FreeFMUstate)(helper, &helper_state);
-    FN(fmi2FreeInstance)(helper);
+    fmu.fmi2FreeFMUstate(helper, &helper_state);
+    fmu.fmi2FreeInstance(helper);
+    fh_unload(&fmu);
 }
 
 TestSuite(fmi_states, .init = setup, .fini = teardown);
@@ -152,106 +96,106 @@ TestSuite(fmi_states, .init = setup, .fini = teardown);
  * is allowed. */
 typedef fmi2Status (*call_fn)(fmi2Component c);
 
-static fmi2Status c_set_debug_logging(fmi2Component c) { return FN(fmi2SetDebugLogging)(c, fmi2True, 0, NULL); }
-static fmi2Status c_setup(fmi2Component c) { return FN(fmi2SetupExperiment)(c, fmi2False, 0, 0, fmi2False, 0); }
-static fmi2Status c_enter(fmi2Component c) { return FN(fmi2EnterInitializationMode)(c); }
-static fmi2Status c_exit(fmi2Component c) { return FN(fmi2ExitInitializationMode)(c); }
-static fmi2Status c_terminate(fmi2Component c) { return FN(fmi2Terminate)(c); }
-static fmi2Status c_reset(fmi2Component c) { return FN(fmi2Reset)(c); }
+static fmi2Status c_set_debug_logging(fmi2Component c) { return fmu.fmi2SetDebugLogging(c, fmi2True, 0, NULL); }
+static fmi2Status c_setup(fmi2Component c) { return fmu.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0); }
+static fmi2Status c_enter(fmi2Component c) { return fmu.fmi2EnterInitializationMode(c); }
+static fmi2Status c_exit(fmi2Component c) { return fmu.fmi2ExitInitializationMode(c); }
+static fmi2Status c_terminate(fmi2Component c) { return fmu.fmi2Terminate(c); }
+static fmi2Status c_reset(fmi2Component c) { return fmu.fmi2Reset(c); }
 static fmi2Status c_get_real(fmi2Component c)
 {
     fmi2Real x;
-    return FN(fmi2GetReal)(c, &vr_alpha, 1, &x);
+    return fmu.fmi2GetReal(c, &vr_alpha, 1, &x);
 }
 static fmi2Status c_get_integer(fmi2Component c)
 {
     fmi2Integer x;
-    return FN(fmi2GetInteger)(c, &vr_iteration, 1, &x);
+    return fmu.fmi2GetInteger(c, &vr_iteration, 1, &x);
 }
-static fmi2Status c_get_boolean(fmi2Component c) { return FN(fmi2GetBoolean)(c, NULL, 0, NULL); }
-static fmi2Status c_get_string(fmi2Component c) { return FN(fmi2GetString)(c, NULL, 0, NULL); }
+static fmi2Status c_get_boolean(fmi2Component c) { return fmu.fmi2GetBoolean(c, NULL, 0, NULL); }
+static fmi2Status c_get_string(fmi2Component c) { return fmu.fmi2GetString(c, NULL, 0, NULL); }
 static fmi2Status c_set_real(fmi2Component c)
 {
     fmi2Real x = 0.25;
-    return FN(fmi2SetReal)(c, &vr_reward, 1, &x);
+    return fmu.fmi2SetReal(c, &vr_reward, 1, &x);
 }
 static fmi2Status c_set_integer(fmi2Component c)
 {
     fmi2Integer x = 0;
-    return FN(fmi2SetInteger)(c, &vr_reward_iteration, 1, &x);
+    return fmu.fmi2SetInteger(c, &vr_reward_iteration, 1, &x);
 }
-static fmi2Status c_set_boolean(fmi2Component c) { return FN(fmi2SetBoolean)(c, NULL, 0, NULL); }
-static fmi2Status c_set_string(fmi2Component c) { return FN(fmi2SetString)(c, NULL, 0, NULL); }
+static fmi2Status c_set_boolean(fmi2Component c) { return fmu.fmi2SetBoolean(c, NULL, 0, NULL); }
+static fmi2Status c_set_string(fmi2Component c) { return fmu.fmi2SetString(c, NULL, 0, NULL); }
 static fmi2Status c_get_state(fmi2Component c)
 {
     fmi2FMUstate s = NULL;
-    fmi2Status st = FN(fmi2GetFMUstate)(c, &s);
+    fmi2Status st = fmu.fmi2GetFMUstate(c, &s);
     if (s)
-        FN(fmi2FreeFMUstate)(helper, &s);
+        fmu.fmi2FreeFMUstate(helper, &s);
     return st;
 }
-static fmi2Status c_set_state(fmi2Component c) { return FN(fmi2SetFMUstate)(c, helper_state); }
+static fmi2Status c_set_state(fmi2Component c) { return fmu.fmi2SetFMUstate(c, helper_state); }
 static fmi2Status c_free_state(fmi2Component c)
 {
     fmi2FMUstate s = NULL; /* freeing NULL does nothing (FMI 2.0, 2.1.8) */
-    return FN(fmi2FreeFMUstate)(c, &s);
+    return fmu.fmi2FreeFMUstate(c, &s);
 }
 static fmi2Status c_state_size(fmi2Component c)
 {
     size_t n;
-    return FN(fmi2SerializedFMUstateSize)(c, helper_state, &n);
+    return fmu.fmi2SerializedFMUstateSize(c, helper_state, &n);
 }
 static fmi2Status c_serialize(fmi2Component c)
 {
     static fmi2Byte buf[1 << 16];
-    return FN(fmi2SerializeFMUstate)(c, helper_state, buf, helper_n);
+    return fmu.fmi2SerializeFMUstate(c, helper_state, buf, helper_n);
 }
 static fmi2Status c_deserialize(fmi2Component c)
 {
     fmi2FMUstate s = NULL;
-    fmi2Status st = FN(fmi2DeSerializeFMUstate)(c, helper_bytes, helper_n, &s);
+    fmi2Status st = fmu.fmi2DeSerializeFMUstate(c, helper_bytes, helper_n, &s);
     if (s)
-        FN(fmi2FreeFMUstate)(helper, &s);
+        fmu.fmi2FreeFMUstate(helper, &s);
     return st;
 }
 static fmi2Status c_directional(fmi2Component c)
 {
-    return FN(fmi2GetDirectionalDerivative)(c, NULL, 0, NULL, 0, NULL, NULL);
+    return fmu.fmi2GetDirectionalDerivative(c, NULL, 0, NULL, 0, NULL, NULL);
 }
 static fmi2Status c_set_input_derivatives(fmi2Component c)
 {
-    return FN(fmi2SetRealInputDerivatives)(c, NULL, 0, NULL, NULL);
+    return fmu.fmi2SetRealInputDerivatives(c, NULL, 0, NULL, NULL);
 }
 static fmi2Status c_get_output_derivatives(fmi2Component c)
 {
-    return FN(fmi2GetRealOutputDerivatives)(c, NULL, 0, NULL, NULL);
+    return fmu.fmi2GetRealOutputDerivatives(c, NULL, 0, NULL, NULL);
 }
-static fmi2Status c_do_step(fmi2Component c) { return FN(fmi2DoStep)(c, 0, 0.01, fmi2True); }
-static fmi2Status c_cancel(fmi2Component c) { return FN(fmi2CancelStep)(c); }
+static fmi2Status c_do_step(fmi2Component c) { return fmu.fmi2DoStep(c, 0, 0.01, fmi2True); }
+static fmi2Status c_cancel(fmi2Component c) { return fmu.fmi2CancelStep(c); }
 static fmi2Status c_status(fmi2Component c)
 {
     fmi2Status s;
-    return FN(fmi2GetStatus)(c, fmi2DoStepStatus, &s);
+    return fmu.fmi2GetStatus(c, fmi2DoStepStatus, &s);
 }
 static fmi2Status c_real_status(fmi2Component c)
 {
     fmi2Real t;
-    return FN(fmi2GetRealStatus)(c, fmi2LastSuccessfulTime, &t);
+    return fmu.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t);
 }
 static fmi2Status c_integer_status(fmi2Component c)
 {
     fmi2Integer x;
-    return FN(fmi2GetIntegerStatus)(c, fmi2DoStepStatus, &x);
+    return fmu.fmi2GetIntegerStatus(c, fmi2DoStepStatus, &x);
 }
 static fmi2Status c_boolean_status(fmi2Component c)
 {
     fmi2Boolean b;
-    return FN(fmi2GetBooleanStatus)(c, fmi2Terminated, &b);
+    return fmu.fmi2GetBooleanStatus(c, fmi2Terminated, &b);
 }
 static fmi2Status c_string_status(fmi2Component c)
 {
     fmi2String s;
-    return FN(fmi2GetStringStatus)(c, fmi2PendingStatus, &s);
+    return fmu.fmi2GetStringStatus(c, fmi2PendingStatus, &s);
 }
 
 /* The spec's table (states where the call is allowed) and whether the FMU
@@ -301,24 +245,24 @@ Test(fmi_states, every_function_in_every_state_follows_the_spec_table)
     for (size_t k = 0; k < sizeof table / sizeof table[0]; k++)
         for (int s = 0; s < N_ST; s++) {
             fmi2Component c = in_state((st)s);
-            last_log[0] = 0;
+            fh_last_log[0] = 0;
             fmi2Status got = table[k].call(c);
             int legal = (table[k].allowed >> s) & 1;
             if (legal) {
-                cr_expect(!strstr(last_log, "illegal call sequence"), "%s in %s is allowed: %s",
-                          table[k].name, st_name[s], last_log);
+                cr_expect(!strstr(fh_last_log, "illegal call sequence"), "%s in %s is allowed: %s",
+                          table[k].name, st_name[s], fh_last_log);
                 if (table[k].provided)
                     cr_expect_eq(got, fmi2OK, "%s in %s returned %d: %s", table[k].name, st_name[s], got,
-                                 last_log);
+                                 fh_last_log);
                 else
                     cr_expect_eq(got, fmi2Error, "%s in %s: not provided", table[k].name, st_name[s]);
             } else {
                 cr_expect_eq(got, fmi2Error, "%s in %s must be refused, returned %d", table[k].name,
                              st_name[s], got);
-                cr_expect(strstr(last_log, table[k].name), "%s in %s: the message names it: %s",
-                          table[k].name, st_name[s], last_log);
+                cr_expect(strstr(fh_last_log, table[k].name), "%s in %s: the message names it: %s",
+                          table[k].name, st_name[s], fh_last_log);
             }
-            FN(fmi2FreeInstance)(c);
+            fmu.fmi2FreeInstance(c);
             checked++;
         }
     cr_expect_eq(checked, 30 * N_ST);
@@ -334,24 +278,24 @@ Test(fmi_states, transitions_lead_to_the_spec_states)
     cr_expect_eq(c_setup(c), fmi2OK, "fmi2Reset goes back to Instantiated");
     cr_expect_eq(c_enter(c), fmi2OK);
     cr_expect_eq(c_do_step(c), fmi2Error, "no step in Initialization Mode");
-    FN(fmi2FreeInstance)(c);
+    fmu.fmi2FreeInstance(c);
 
     c = in_state(ST_INIT);
     cr_expect_eq(c_exit(c), fmi2OK);
     cr_expect_eq(c_do_step(c), fmi2OK, "fmi2ExitInitializationMode goes to StepComplete");
     fmi2Real t = -1;
-    cr_expect_eq(FN(fmi2GetRealStatus)(c, fmi2LastSuccessfulTime, &t), fmi2OK);
+    cr_expect_eq(fmu.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t), fmi2OK);
     cr_expect_float_eq(t, 0.01, 1e-12, "the last successful time is the step's end: %g", t);
-    cr_expect_eq(FN(fmi2DoStep)(c, 0.01, 1000, fmi2True), fmi2Discard);
+    cr_expect_eq(fmu.fmi2DoStep(c, 0.01, 1000, fmi2True), fmi2Discard);
     cr_expect_eq(c_do_step(c), fmi2Error, "no step after a discarded one (StepFailed)");
-    FN(fmi2FreeInstance)(c);
+    fmu.fmi2FreeInstance(c);
 
     c = in_state(ST_ERROR);
     cr_expect_eq(c_do_step(c), fmi2Error, "an instance in Error does not step");
     cr_expect_eq(c_set_state(c), fmi2OK, "fmi2SetFMUstate recovers from Error");
-    cr_expect_eq(c_do_step(c), fmi2OK, "the restored state (StepComplete at t = 0) steps: %s", last_log);
-    FN(fmi2FreeInstance)(c);
-    FN(fmi2FreeInstance)(NULL); /* does nothing (FMI 2.0, 2.1.5) */
+    cr_expect_eq(c_do_step(c), fmi2OK, "the restored state (StepComplete at t = 0) steps: %s", fh_last_log);
+    fmu.fmi2FreeInstance(c);
+    fmu.fmi2FreeInstance(NULL); /* does nothing (FMI 2.0, 2.1.5) */
 }
 
 /* fmi2DoStep's communication point must be the FMU's time (FMI 2.0,
@@ -360,17 +304,17 @@ Test(fmi_states, transitions_lead_to_the_spec_states)
 Test(fmi_states, the_communication_point_is_the_fmus_time_up_to_rounding)
 {
     fmi2Component c = instantiate();
-    cr_assert_eq(FN(fmi2SetupExperiment)(c, fmi2False, 0, 1000, fmi2False, 0), fmi2OK, "%s", last_log);
-    cr_assert_eq(FN(fmi2EnterInitializationMode)(c), fmi2OK);
-    cr_assert_eq(FN(fmi2ExitInitializationMode)(c), fmi2OK, "%s", last_log);
-    cr_expect_eq(FN(fmi2DoStep)(c, 1000 + 1e-9, 0.01, fmi2True), fmi2OK, "1e-12 relative: %s", last_log);
+    cr_assert_eq(fmu.fmi2SetupExperiment(c, fmi2False, 0, 1000, fmi2False, 0), fmi2OK, "%s", fh_last_log);
+    cr_assert_eq(fmu.fmi2EnterInitializationMode(c), fmi2OK);
+    cr_assert_eq(fmu.fmi2ExitInitializationMode(c), fmi2OK, "%s", fh_last_log);
+    cr_expect_eq(fmu.fmi2DoStep(c, 1000 + 1e-9, 0.01, fmi2True), fmi2OK, "1e-12 relative: %s", fh_last_log);
     fmi2Real t = 0;
-    cr_expect_eq(FN(fmi2GetRealStatus)(c, fmi2LastSuccessfulTime, &t), fmi2OK);
+    cr_expect_eq(fmu.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t), fmi2OK);
     cr_expect_float_eq(t, 1000.01, 1e-9, "the FMU is at tc + h: %.17g", t);
-    last_log[0] = 0;
-    cr_expect_eq(FN(fmi2DoStep)(c, 1000.01 + 1e-3, 0.01, fmi2True), fmi2Error, "1e-6 relative is another time");
-    cr_expect(strstr(last_log, "currentCommunicationPoint"), "%s", last_log);
-    FN(fmi2FreeInstance)(c);
+    fh_last_log[0] = 0;
+    cr_expect_eq(fmu.fmi2DoStep(c, 1000.01 + 1e-3, 0.01, fmi2True), fmi2Error, "1e-6 relative is another time");
+    cr_expect(strstr(fh_last_log, "currentCommunicationPoint"), "%s", fh_last_log);
+    fmu.fmi2FreeInstance(c);
 }
 
 /* Value references are 0 .. n - 1 for the n variables the model
@@ -384,18 +328,18 @@ Test(fmi_states, an_unknown_value_reference_is_refused_naming_the_range)
     fmi2Component c = in_state(ST_STEP_COMPLETE);
     fmi2ValueReference vr = n_variables;
     fmi2Real x;
-    last_log[0] = 0;
-    cr_expect_eq(FN(fmi2GetReal)(c, &vr, 1, &x), fmi2Error);
-    cr_expect(strstr(last_log, want), "want \"%s\", logged \"%s\"", want, last_log);
-    FN(fmi2FreeInstance)(c);
+    fh_last_log[0] = 0;
+    cr_expect_eq(fmu.fmi2GetReal(c, &vr, 1, &x), fmi2Error);
+    cr_expect(strstr(fh_last_log, want), "want \"%s\", logged \"%s\"", want, fh_last_log);
+    fmu.fmi2FreeInstance(c);
     c = in_state(ST_STEP_COMPLETE);
     vr = n_variables - 1;
     fmi2Integer k;
-    last_log[0] = 0;
-    fmi2Status st = FN(fmi2GetInteger)(c, &vr, 1, &k);
+    fh_last_log[0] = 0;
+    fmi2Status st = fmu.fmi2GetInteger(c, &vr, 1, &k);
     fmi2Real r;
     if (st != fmi2OK) /* the last variable is a Real */
-        cr_expect_eq(FN(fmi2GetReal)(c, &vr, 1, &r), fmi2OK, "%s", last_log);
-    cr_expect(!strstr(last_log, "unknown value reference"), "%s", last_log);
-    FN(fmi2FreeInstance)(c);
+        cr_expect_eq(fmu.fmi2GetReal(c, &vr, 1, &r), fmi2OK, "%s", fh_last_log);
+    cr_expect(!strstr(fh_last_log, "unknown value reference"), "%s", fh_last_log);
+    fmu.fmi2FreeInstance(c);
 }
