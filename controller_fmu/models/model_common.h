@@ -67,6 +67,29 @@ static const char *const mode_item_descriptions[] = {
     "command is a joint speed in rad/s", "command is a joint angle in rad"};
 static const fmu_enum mode_enum = {"ActuatorMode", mode_items, mode_item_descriptions, 2};
 
+/* The model descriptor of a model whose FMUs differ only by their config.h
+ * (MODEL_IDENTIFIER, MODEL_NAME, MODEL_DESCRIPTION, MODULE_TYPES and the
+ * DEFAULT_* values): the file defines its data type, its variable table
+ * `groups` and check, setup, step and validate, then writes
+ * CONFIGURED_MODEL(its data type); at file level. */
+#define CONFIGURED_MODEL(data_type)                                                \
+    const fmu_model fmu_the_model = {                                                \
+        .identifier = MODEL_IDENTIFIER,                                              \
+        .name = MODEL_NAME,                                                          \
+        .description = MODEL_DESCRIPTION,                                            \
+        .groups = groups,                                                            \
+        .n_groups = sizeof groups / sizeof groups[0],                                \
+        .data_size = sizeof(data_type),                                              \
+        .default_step = DEFAULT_STEP,                                                \
+        .default_stop = 20 * DEFAULT_PERIOD, /* 20 iterations of the default T */    \
+        .module_types = MODULE_TYPES,                                                \
+        .actuators = DEFAULT_ACTUATORS,                                              \
+        .check = check,                                                              \
+        .setup = setup,                                                              \
+        .step = step,                                                                \
+        .validate = validate,                                                        \
+    }
+
 #include "gl_learner.h"
 
 #include <stdio.h>

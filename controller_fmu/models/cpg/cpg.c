@@ -258,19 +258,4 @@ static int step(void *p, double time, double h, char *msg, size_t len)
     return 0;
 }
 
-const fmu_model fmu_the_model = {
-    .identifier = MODEL_IDENTIFIER,
-    .name = MODEL_NAME,
-    .description = MODEL_DESCRIPTION,
-    .groups = groups,
-    .n_groups = sizeof groups / sizeof groups[0],
-    .data_size = sizeof(cpg_data),
-    .default_step = DEFAULT_STEP,
-    .default_stop = 20 * DEFAULT_PERIOD, /* 20 iterations of the default T */
-    .module_types = MODULE_TYPES,
-    .actuators = DEFAULT_ACTUATORS,
-    .check = check,
-    .setup = setup,
-    .step = step,
-    .validate = validate,
-};
+CONFIGURED_MODEL(cpg_data);
