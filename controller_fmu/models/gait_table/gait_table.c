@@ -106,10 +106,19 @@ static gl_table_config table_config(const table_data *d)
     return c;
 }
 
+/* The core's own check of the whole table configuration: the learners'
+ * settings (with model_check_learner's message) and the table's shape. */
 static int check(const void *p, char *msg, size_t len)
 {
     gl_table_config c = table_config(p);
-    return model_check_learner(&c.learner, msg, len);
+    const char *field;
+    if (gl_table_config_check(&c, &field) == 0)
+        return 0;
+    if (model_check_learner(&c.learner, msg, len) != 0)
+        return -1;
+    snprintf(msg, len, "parameter %s is out of range (a table of 1..%d rows by 1..%d actuators)", field,
+             GL_MAX_ROWS, GL_MAX_ACTUATORS);
+    return -1;
 }
 
 static void publish(table_data *d, double now)
