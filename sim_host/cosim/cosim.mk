@@ -89,18 +89,25 @@ $(LCM_TYPES_JAR): $(LCM_TYPES) | $(PY)
 $(LCM_JAVA)/classes/DecodeLog.class: tests/lcm/DecodeLog.java $(LCM_TYPES_JAR)
 	$(Q)javac -nowarn -cp $(LCM_JAR_LIB):$(LCM_TYPES_JAR) -d $(LCM_JAVA)/classes $<
 
-# The fall watch on real worlds (test_fall*.c); shares the physics tests' helpers.
-CO_WORLD_TESTS := $(filter $(BUILD)/tests/test_fall%,$(CO_TESTS))
-$(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(CO_LIBA) \
+# The cosim suites share tests/cosim/tc_util.c (a bus and its log's events).
+TC_UTIL := tests/cosim/tc_util.c tests/cosim/tc_util.h
+
+# The suites on real worlds (test_fall*.c, test_events.c) share the physics
+# tests' helpers too.
+CO_WORLD_TESTS := $(filter $(BUILD)/tests/test_fall% $(BUILD)/tests/test_events,$(CO_TESTS))
+$(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(TC_UTIL) $(CO_LIBA) \
                            $(BUILD)/lib/libsimhost.a $(LCM_C_OBJ)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
-	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -o $@ $< tests/physics/tp_util.c $(CO_LIBA) \
+	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< \
+	  tests/physics/tp_util.c tests/cosim/tc_util.c $(CO_LIBA) \
 	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion
 
-# The other cosim suites test one part on its own (test_folder.c, ...).
+# The other cosim suites test one part on its own (test_folder.c, test_bus.c,
+# test_watchdog.c, ...).
 CO_UNIT_TESTS := $(filter-out $(CO_WORLD_TESTS) $(BUILD)/tests/test_fmu_import,$(CO_TESTS))
-$(CO_UNIT_TESTS): $(BUILD)/tests/%: tests/cosim/%.c $(CO_LIBA) $(BUILD)/lib/libsimhost.a
+$(CO_UNIT_TESTS): $(BUILD)/tests/%: tests/cosim/%.c $(TC_UTIL) $(CO_LIBA) $(BUILD)/lib/libsimhost.a
 	@mkdir -p $(@D)
 	@echo "CC   $@"
-	$(Q)$(CC) $(CO_CFLAGS) -o $@ $< $(CO_LIBA) $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion
+	$(Q)$(CC) $(CO_CFLAGS) -o $@ $< tests/cosim/tc_util.c $(CO_LIBA) $(BUILD)/lib/libsimhost.a \
+	  $(CO_LIBS) $(SH_LIBS) -lcriterion

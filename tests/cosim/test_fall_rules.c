@@ -8,31 +8,14 @@
 #include <criterion/criterion.h>
 #include <ode/ode.h>
 #include <stdio.h>
-#include <unistd.h>
 
 #include "common/sh_math.h"
 #include "cosim/cs_falls.h"
 #include "physics/ph_internal.h"
+#include "tc_util.h"
 #include "tp_util.h"
 
-static cs_bus *bus;
-static char log_path[64];
-
-static void open_bus(void)
-{
-    snprintf(log_path, sizeof log_path, "/tmp/cs-fall-rules-%d.lcmlog", (int)getpid());
-    cs_links links = {0};
-    sh_err err;
-    bus = cs_bus_create(RB_MAX_MODULES, &links, 1, log_path, &err);
-    cr_assert_not_null(bus, "%s", err.msg);
-}
-
-static void close_bus(void)
-{
-    cs_bus_finish(bus, CS_LOG_DISCARD, NULL);
-}
-
-TestSuite(fall_rules, .init = open_bus, .fini = close_bus);
+TestSuite(fall_rules, .init = tc_bus_open, .fini = tc_bus_close);
 
 /* One module whose first block is always below the test's height (10 m):
  * every sample counts. */
@@ -55,7 +38,7 @@ static int64_t watch_until(cs_falls *f, ph_world *w, int64_t *now, int64_t until
     int64_t verdict = -1;
     while (*now < until_us) {
         *now += 10000;
-        if (cs_falls_watch(f, w, ph_world_health(w), bus, *now, 0)) {
+        if (cs_falls_watch(f, w, ph_world_health(w), tc_bus, *now, 0)) {
             cr_expect_eq(verdict, -1, "a second verdict at %lld us", (long long)*now);
             verdict = *now;
         }

@@ -4,32 +4,14 @@
  * onto its back is upside down, a standing one is not. */
 #include <criterion/criterion.h>
 #include <ode/ode.h>
-#include <stdio.h>
-#include <unistd.h>
 
 #include "common/sh_math.h"
 #include "cosim/cs_falls.h"
 #include "physics/ph_internal.h"
+#include "tc_util.h"
 #include "tp_util.h"
 
-static cs_bus *bus;
-static char log_path[64];
-
-static void open_bus(void)
-{
-    snprintf(log_path, sizeof log_path, "/tmp/cs-falls-%d.lcmlog", (int)getpid());
-    cs_links links = {0};
-    sh_err err;
-    bus = cs_bus_create(RB_MAX_MODULES, &links, 1, log_path, &err);
-    cr_assert_not_null(bus, "%s", err.msg);
-}
-
-static void close_bus(void)
-{
-    cs_bus_finish(bus, CS_LOG_DISCARD, NULL);
-}
-
-TestSuite(falls, .init = open_bus, .fini = close_bus);
+TestSuite(falls, .init = tc_bus_open, .fini = tc_bus_close);
 
 /* Steps the world `seconds` in communication steps of 0.01 s, watching;
  * returns how many steps the authors' verdict became "fell" in. */
@@ -40,7 +22,7 @@ static int watch(cs_falls *f, ph_world *w, double seconds, int64_t *now_us)
     for (int s = 0; s < steps; s++) {
         ph_world_step(w, n);
         *now_us += 10000;
-        verdicts += cs_falls_watch(f, w, ph_world_health(w), bus, *now_us, 1);
+        verdicts += cs_falls_watch(f, w, ph_world_health(w), tc_bus, *now_us, 1);
     }
     return verdicts;
 }
