@@ -230,6 +230,15 @@ void cs_events_mark_reward(cs_trial *r, int64_t now, int iteration)
     cs_bus_event(r->bus, now, GAITLEARN_EVENT_T_RECONF_REWARD, -1, detail);
 }
 
+/* Why the world refused a connector command, without the robot file's path
+ * that sh_err puts first ("FILE: what"): a log holds no path of the machine. */
+static const char *refusal(const sh_err *why, const rb_model *m)
+{
+    size_t n = strlen(m->file);
+    return strncmp(why->msg, m->file, n) == 0 && strncmp(why->msg + n, ": ", 2) == 0 ? why->msg + n + 2
+                                                                                      : why->msg;
+}
+
 int cs_events_apply(cs_trial *r, int iteration, int64_t now, sh_err *err)
 {
     for (int k = 0; k < r->exp->n_events; k++) {
@@ -267,7 +276,7 @@ int cs_events_apply(cs_trial *r, int iteration, int64_t now, sh_err *err)
             int rc = on ? ph_world_connect(r->world, m, ev->connector, &why)
                         : ph_world_disconnect(r->world, m, ev->connector, &why);
             snprintf(detail, sizeof detail, "connector %d%s%s", ev->connector, rc ? ": refused: " : "",
-                     rc ? why.msg : "");
+                     rc ? refusal(&why, ph_world_model(r->world)) : "");
             cs_bus_event(r->bus, now, on ? GAITLEARN_EVENT_T_CONNECT : GAITLEARN_EVENT_T_DISCONNECT,
                          m, detail);
         }
