@@ -1,6 +1,6 @@
 """What more than one test file uses: the checkout's paths, the built FMUs,
 sim_host's command line and a crawler experiment, the FMI4j harness, the
-SSP parameter set fmpy needs, and the sweep-fault helpers.  The tools are
+SSP parameter set fmpy needs and the SSP schema, and the sweep-fault helpers.  The tools are
 imported as the installed package (pyproject.toml, `make deps`); pytest puts
 this folder on the path because conftest.py lives here."""
 from __future__ import annotations
@@ -9,6 +9,7 @@ import functools
 import os
 import shutil
 import subprocess
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -109,6 +110,21 @@ def fmpy_parameter_set(ssp: Path):
         for p in c.parameterBindings[0].parameterValues[0].parameters:
             ps.parameters.append(Parameter(name=f"{c.name}.{p.name}", type=p.type, value=p.value))
     return ps
+
+
+def ssd_schema():
+    """The SSP 1.0 SystemStructureDescription schema that fmpy ships (the
+    one fmpy.ssp.ssd.read_ssd validates against)."""
+    import fmpy.ssp
+    from lxml import etree
+    path = Path(fmpy.ssp.__file__).parent / "schema" / "SystemStructureDescription.xsd"
+    return etree.XMLSchema(etree.parse(str(path)))
+
+
+def ssd_of(ssp: Path) -> bytes:
+    """An SSP package's SystemStructure.ssd."""
+    with zipfile.ZipFile(ssp) as z:
+        return z.read("SystemStructure.ssd")
 
 
 # ---- Sweeps with the fault-injection FMU (tests/fmus/fault_injector).

@@ -13,8 +13,8 @@ import subprocess
 import pytest
 
 import bad_input_recipes as recipes
-from test_cosim import experiment, lcm_log, sim_host
-
+import lcm_log
+from helpers import experiment, sim_host
 gaitlearn = recipes.gaitlearn
 STEP_US = 50_000  # the experiment's comm_step
 

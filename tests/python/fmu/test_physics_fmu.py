@@ -10,7 +10,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT
+from helpers import ROOT
 from physics_fmu import PhysicsFmu, fmu_path
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"

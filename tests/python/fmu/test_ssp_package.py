@@ -10,30 +10,16 @@ from __future__ import annotations
 import math
 import re
 import subprocess
-import zipfile
 from pathlib import Path
 
 import pytest
 from lxml import etree
 
-from helpers import ROOT, fmpy_parameter_set, fmu_path
+from helpers import ROOT, fmpy_parameter_set, fmu_path, ssd_of, ssd_schema
 import lcm_log
 import make_ssp
 
 SIM_HOST = ROOT / "build" / "bin" / "sim_host"
-
-
-def _schema() -> etree.XMLSchema:
-    """The SSP 1.0 SystemStructureDescription schema that fmpy ships (the
-    one fmpy.ssp.ssd.read_ssd validates against)."""
-    import fmpy.ssp
-    path = Path(fmpy.ssp.__file__).parent / "schema" / "SystemStructureDescription.xsd"
-    return etree.XMLSchema(etree.parse(str(path)))
-
-
-def _ssd(ssp: Path) -> bytes:
-    with zipfile.ZipFile(ssp) as z:
-        return z.read("SystemStructure.ssd")
 
 
 # One package per shipped FMU (on a robot of its module type) and the rings.
@@ -56,8 +42,8 @@ def _package(tmp_path: Path, kind: str, what: str, fmu: str | None, *extra: str)
 @pytest.mark.parametrize("kind,what,fmu", PACKAGES)
 def test_every_package_is_valid_ssp_1_0_with_its_units_and_enumerations(tmp_path, kind, what, fmu):
     ssp = _package(tmp_path, kind, what, fmu)
-    doc = etree.fromstring(_ssd(ssp))
-    schema = _schema()
+    doc = etree.fromstring(ssd_of(ssp))
+    schema = ssd_schema()
     assert schema.validate(doc), schema.error_log
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -115,7 +101,7 @@ def test_names_are_mapped_to_identifiers_and_clashes_refused():
 
 def test_an_enumeration_parameter_is_written_by_item_name(tmp_path):
     ssp = _package(tmp_path, "ring", "2", "atron_basic", "--set", "strategy=2")
-    assert b'<ssv:Parameter name="strategy"><ssv:Enumeration value="random"/>' in _ssd(ssp)
+    assert b'<ssv:Parameter name="strategy"><ssv:Enumeration value="random"/>' in ssd_of(ssp)
     out = tmp_path / "bad.ssp"
     assert make_ssp.main(["--ring", "2", "--fmu", str(fmu_path("atron_basic")), "--set", "strategy=7",
                           "--out", str(out)]) == 2

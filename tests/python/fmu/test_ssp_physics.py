@@ -4,21 +4,17 @@ sim_host's stepping order it is sim_host to the bit; in fmpy.ssp's own
 (Jacobi) order it learns as sim_host does (docs/physics-fmu.md)."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from lxml import etree
 
-from conftest import ROOT, fmu_path
+from helpers import ROOT, fmu_path, ssd_of, ssd_schema
 from physics_fmu import fmu_path as physics_path
 from physics_fmu.agreement import fmpy_ssp, sim_host, tenths
 from physics_fmu.master import run as run_master
-
-sys.path.insert(0, str(ROOT / "tools" / "ssp"))
-import make_ssp  # noqa: E402
-from test_ssp_package import _schema, _ssd  # noqa: E402
+import make_ssp
 
 SEEDS = (1, 2, 3)
 
@@ -36,8 +32,8 @@ def ssp(tmp_path_factory) -> Path:
 
 
 def test_every_input_is_wired_and_there_is_no_top_level_input(ssp):
-    doc = etree.fromstring(_ssd(ssp))
-    assert _schema().validate(doc), _schema().error_log
+    doc = etree.fromstring(ssd_of(ssp))
+    assert ssd_schema().validate(doc), ssd_schema().error_log
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
     system = doc.find("ssd:System", ns)
     assert system.find("ssd:Connectors", ns) is None

@@ -7,16 +7,15 @@ seeds of later trial numbers (more trials, none a repeat)."""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import gait, runner, spec, trial  # noqa: E402
-from sweep.experiments import fig5, fig6  # noqa: E402
+from sweep import gait, runner, spec, trial
+from sweep.experiments import fig5, fig6
+
+from helpers import ROOT
 
 ITER = 4
 

@@ -4,13 +4,9 @@ each sweep file states its plan, which the report quotes."""
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
-from sweep import spec  # noqa: E402
-from sweep.experiments import more  # noqa: E402
+from sweep import spec
+from sweep.experiments import more
 
 
 def falls(tmp_path, tag, fell, run):
