@@ -21,24 +21,24 @@ folders:
            "{build}/stage/atron_gait_table/modelDescription.xml", "{build}/fmus/atron_basic.fmu",
            "{build}/fmus/atron_gait_table.fmu"]
     run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic",
-          "pytest tests/python/test_fmu_interface.py tests/python/test_fmu_archives.py -k '(atron_basic or metadata or enumerations or (initial_unknowns and atron_gait_table)) and not shipped_sources'",
-          "pytest tests/python/test_fmu_stop_time.py", "pytest tests/python/test_run_leaks.py -k generator"]
+          "pytest tests/python/fmu/test_fmu_interface.py tests/python/fmu/test_fmu_archives.py -k '(atron_basic or metadata or enumerations or (initial_unknowns and atron_gait_table)) and not shipped_sources'",
+          "pytest tests/python/fmu/test_fmu_stop_time.py", "pytest tests/python/cosim/test_run_leaks.py -k generator"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
     # quick ones first: a mutant stops at its first failing suite
-    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/test_reward.py tests/python/test_pose_log.py tests/python/test_run_log.py tests/python/test_replay_commands.py tests/python/test_run_guards.py",
-          "pytest tests/python/test_bad_inputs.py", "tests/cosim/test_falls.c", "pytest tests/python/test_run_leaks.py"]
+    run: ["tests/cosim/test_*.c", "!tests/cosim/test_falls.c", "pytest tests/python/cosim/test_reward.py tests/python/cosim/test_pose_log.py tests/python/cosim/test_run_log.py tests/python/cosim/test_replay_commands.py tests/python/cosim/test_run_guards.py",
+          "pytest tests/python/cosim/test_bad_inputs.py", "tests/cosim/test_falls.c", "pytest tests/python/cosim/test_run_leaks.py"]
   # The FMU importer (part of sim_host/cosim when issue 34 named five folders).
   sim_host/fmu:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu"]
-    run: ["tests/cosim/test_fmu_import.c", "pytest tests/python/test_run_log.py",
-          "pytest tests/python/test_bad_inputs.py -k 'tampered_fmu or fmu_fault'"]
+    run: ["tests/cosim/test_fmu_import.c", "pytest tests/python/cosim/test_run_log.py",
+          "pytest tests/python/cosim/test_bad_inputs.py -k 'tampered_fmu or fmu_fault'"]
   # test_physics without its long suites (robots: 85 s, gaits; cli is sim_host/'s).
   sim_host/robot:
     make: ["{build}/bin/sim_host"]
     run: ["{build}/tests/test_physics --filter @(model|robot_ranges|overlap_depth|fit|actuators|connectors|profiles|reconf|ussr_quirks)/*", "{build}/tests/test_fall_rules",
-          "pytest tests/python/test_bad_inputs.py -k bad_robot_file"]
+          "pytest tests/python/cosim/test_bad_inputs.py -k bad_robot_file"]
   sim_host/physics:
     make: []
     run: ["{build}/tests/test_fall_rules", "{build}/tests/test_physics --filter !(robots|gaits|cli)/*"]
@@ -52,5 +52,5 @@ python:
         tools/sweep/stats.py: [verdict, sign_verdict, comparison, versus, fall_share]
         tools/sweep/records.py: [window_of, final_velocity, time_to_90]
         tools/sweep/experiments/fig4.py: [converged_at, divergences]
-      tests: [tests/python/test_analysis_rules.py]
+      tests: [tests/python/sweep/test_analysis_rules.py]
       timeout_s: 60

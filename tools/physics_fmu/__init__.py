@@ -1,6 +1,6 @@
 """Drive the physics FMU (physics_fmu/) from Python with fmpy: load one
 instance, set the actuator commands, step, read the outputs.  Used by the
-tests (tests/python/test_physics_fmu.py), the agreement report
+tests (tests/python/fmu/test_physics_fmu.py), the agreement report
 (tools/physics_fmu/agreement.py) and `make bench` (tools/physics_fmu/bench.py)."""
 from __future__ import annotations
 

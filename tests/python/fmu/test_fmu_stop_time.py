@@ -13,7 +13,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import fmu_path
+from helpers import fmu_path
 
 STOP = 1.0
 

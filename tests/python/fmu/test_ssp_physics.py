@@ -4,6 +4,7 @@ sim_host's stepping order it is sim_host to the bit; in fmpy.ssp's own
 (Jacobi) order it learns as sim_host does (docs/physics-fmu.md)."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
