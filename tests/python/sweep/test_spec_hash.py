@@ -132,3 +132,13 @@ def test_a_dry_run_counts_the_committed_trials_and_runs_nothing():
     held = json.loads((ROOT / "results/fig5/results.json").read_text())["trials_done"]
     assert p.returncode == 0 and p.stdout == f"fig5: {held} trials done, nothing to run (dry run: nothing ran)\n", \
         p.stdout + p.stderr
+
+
+def test_the_hash_does_not_depend_on_where_the_results_are(tmp_path):
+    # outside the checkout the derived experiment reaches the robot and FMU
+    # through the results folder's link .checkout: the same spec
+    sweep = spec.load("fig3-rebuild", quick=False)
+    inside = [g.task(ROOT / "results", 0, True)["spec_hash"] for g in runner.groups_of(sweep, ROOT / "results", True)]
+    outside = [g.task(tmp_path, 0, True)["spec_hash"] for g in runner.groups_of(sweep, tmp_path, True)]
+    assert inside == outside and len(set(inside)) == 2
+    assert "../.checkout/robots/" in (tmp_path / "fig3-rebuild/experiments/learning.yaml").read_text()
