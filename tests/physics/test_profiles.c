@@ -113,3 +113,12 @@ Test(profiles, unknown_keys_names_and_defaults_are_refused)
     msg = refused(BASE "profiles:\n  p: {from: b}\n" MTRAN "defaults: {atron: p, mtran: m}\n");
     cr_expect(strstr(msg, "defaults: atron-limited is missing"), "%s", msg);
 }
+
+/* `from` names a base: a list or a mapping there is refused at its line,
+ * as not a name, before anything is looked up. */
+Test(profiles, a_from_that_is_no_name_is_refused_at_its_line)
+{
+    const char *msg = refused(BASE "profiles:\n  p: {from: [b]}\n" MTRAN DEFAULTS);
+    cr_expect_str_eq(msg, "t.yaml:26: profile p must be a single value, not a list (fix: write it as one "
+                          "value, e.g. 1.5 or x1)");
+}

@@ -1,6 +1,7 @@
-/* The explosion test's speed limit (ph_world.h: "a body faster than the
- * profile's explode_speed, or 10x that in rad/s"): a speed exactly at the
- * limit is not over it, one just above is.  One free module without
+/* The world's health (ph_world.h).  The explosion test's limit ("a body
+ * faster than the profile's explode_speed, or 10x that in rad/s"): a speed
+ * exactly at the limit is not over it, one just above is; and a NaN in any
+ * body is seen.  One free module without
  * gravity or damping keeps the velocity the test gives it, bit for bit
  * (checked), so the speed sits on the limit for as long as the test says. */
 #include <criterion/criterion.h>
@@ -105,4 +106,20 @@ Test(speed_limit, spinning_at_ten_times_the_limit_is_not_over_it)
         }
     }
     cr_assert_neq(lim, 0, "no spin from 200 to 201 rad/s gave an exact tie");
+}
+
+/* ph_world.h: PH_HEALTH_NAN for a NaN in any body, the first one included. */
+Test(speed_limit, a_nan_in_any_body_is_seen)
+{
+    rb_model *m;
+    ph_profile p;
+    ph_world *w = floating(&m, &p);
+    cr_assert_eq(ph_world_health(w) & PH_HEALTH_NAN, 0);
+    for (int i = 0; i < w->n_body; i++) {
+        dBodySetLinearVel(w->body[i], NAN, 0, 0);
+        cr_expect_neq(ph_world_health(w) & PH_HEALTH_NAN, 0, "body %d of %d", i, w->n_body);
+        dBodySetLinearVel(w->body[i], 0, 0, 0);
+    }
+    ph_world_destroy(w);
+    rb_model_free(m);
 }

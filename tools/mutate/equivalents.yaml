@@ -24,3 +24,5 @@
   reason: the seventh candidate is start + 0.5, which for an Integer (whole start) is never whole, and fmu_var_check refuses a non-whole Integer, so it is always dropped
 - key: "controller_fmu/fmi/fmu_variables.c::fmu_guid::const::(unsigned)(h2 >> 48), (unsigned long long)(h2 & 0xffffffffffffULL));::48 -> 49"
   reason: the GUID's fourth field holds h2's top 15 bits instead of 16; it stays four hex digits, the XML and the binary get it from the same fmu_guid, and it still changes with the interface (h1 and h2's low 48 bits); only the GUID's value, which nothing documents bit by bit, differs
+- key: "sim_host/physics/ph_broad.c::ph_broad_radius::aor::s->size[2] * s->size[2]);::* -> /"
+  reason: a box's bounding sphere grows (z^2 becomes 1, every box is under 1 m), so the broad phase only passes more pairs that cannot touch; dCollide finds none for them (n_pairs counts touching pairs only), the sort is by centre z alone, and the contacts and their order are unchanged
