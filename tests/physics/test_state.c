@@ -51,6 +51,11 @@ static void check_profile(const char *robot, const char *profile)
     trace(b, m, steps, got);
     cr_expect_eq(memcmp(ref, got, sizeof(double) * steps * per), 0, "%s: fresh world differs", profile);
     cr_expect_eq(ph_world_time(b), ph_world_time(a));
+    /* the contact counts are part of the state (ph_world_contact_count) */
+    long pa, ca, pb, cb;
+    ph_world_contact_count(a, &pa, &ca);
+    ph_world_contact_count(b, &pb, &cb);
+    cr_expect(pa == pb && ca == cb && ca > 0, "contacts: %ld pairs %ld joints, fresh %ld %ld", pa, ca, pb, cb);
     free(ref);
     free(got);
     free(st);
