@@ -58,7 +58,7 @@ const char *fi_fmu_identifier(const fi_fmu *f);
 const char *fi_fmu_module_types(const fi_fmu *f);
 int fi_fmu_actuators(const fi_fmu *f);
 size_t fi_fmu_var_count(const fi_fmu *f);
-const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i);
+const fi_var *fi_fmu_var_at(const fi_fmu *f, size_t i); /* NULL for i >= fi_fmu_var_count */
 /* The variable `name` of the given type and causality; NULL with a message
  * naming the FMU, the variable and what was expected. */
 const fi_var *fi_fmu_require(const fi_fmu *f, const char *name, fi_type type,

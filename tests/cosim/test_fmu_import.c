@@ -300,6 +300,9 @@ Test(fmu_import, an_inspected_fmu_makes_no_instance_and_says_why)
     fi_fmu *fmu = fi_fmu_inspect_buffer(bytes, n, "in-memory.fmu", &err);
     cr_assert(fmu, "%s", err.msg);
     cr_expect_str_eq(fi_fmu_identifier(fmu), "atron_basic");
+    size_t n_vars = fi_fmu_var_count(fmu);
+    cr_expect(n_vars > 0 && fi_fmu_var_at(fmu, n_vars - 1) && !fi_fmu_var_at(fmu, n_vars),
+              "the last variable, then NULL past the end");
     cr_expect_null(fi_inst_new(fmu, "m0", &err));
     cr_expect_str_eq(err.msg, "in-memory.fmu: the FMU was only inspected, not loaded (fix: use fi_fmu_open)");
     fi_fmu_close(fmu);

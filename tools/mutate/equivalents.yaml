@@ -26,3 +26,5 @@
   reason: the GUID's fourth field holds h2's top 15 bits instead of 16; it stays four hex digits, the XML and the binary get it from the same fmu_guid, and it still changes with the interface (h1 and h2's low 48 bits); only the GUID's value, which nothing documents bit by bit, differs
 - key: "sim_host/physics/ph_broad.c::ph_broad_radius::aor::s->size[2] * s->size[2]);::* -> /"
   reason: a box's bounding sphere grows (z^2 becomes 1, every box is under 1 m), so the broad phase only passes more pairs that cannot touch; dCollide finds none for them (n_pairs counts touching pairs only), the sort is by centre z alone, and the contacts and their order are unchanged
+- key: "sim_host/robot/rb_check.c::rb_check_gender::const::char a[48], b[48];::48 -> 49"
+  reason: a buffer one byte larger; rb_cname writes "name.connector", a name under RB_NAME_MAX (32), a dot and one digit, which fits either
