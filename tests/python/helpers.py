@@ -8,7 +8,10 @@ from __future__ import annotations
 import functools
 import os
 import shutil
+import signal
 import subprocess
+import sys
+import time
 import zipfile
 from pathlib import Path
 
@@ -157,3 +160,28 @@ def sim_hosts_under(folder: Path) -> list[str]:
         if cmd and cmd[0].endswith(b"sim_host") and str(folder).encode() in b" ".join(cmd):
             found.append(b" ".join(cmd).decode())
     return found
+
+
+def interrupt_a_hanging_sweep(args: list[str], results: Path, part: Path, env: dict, start_s: float,
+                              leave_s: float) -> str:
+    """Runs `python -m sweep ARGS` in a session of its own until the hanging
+    trial's log `part` has bytes and its fmi2DoStep hangs (from t = 10 s of
+    21), then sends the session SIGINT: the sweep ends with 130, saying it was
+    interrupted, and within leave_s no sim_host is left writing under
+    results.  Returns the sweep's output."""
+    p = subprocess.Popen([sys.executable, "-m", "sweep", *args], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    deadline = time.monotonic() + start_s
+    while not (part.is_file() and part.stat().st_size > 0):
+        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
+        time.sleep(0.1)
+    time.sleep(2)  # inside the hanging call by now
+    assert sim_hosts_under(results)
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 130 and "interrupted;" in out and "Traceback" not in out, out
+    deadline = time.monotonic() + leave_s
+    while sim_hosts_under(results) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert sim_hosts_under(results) == []
+    return out

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import ROOT, sim_hosts_under, sweep_file
+from helpers import ROOT, interrupt_a_hanging_sweep, sweep_file
 
 MARK = "<!-- dask-cluster:"
 
@@ -119,24 +119,9 @@ def test_a_stopped_sweep_leaves_no_trial_running_on_the_cluster(cluster, tmp_pat
     """Dask cannot stop a running task: each trial asks whether its task is
     still wanted and kills its sim_host when the stopped sweep cancelled it,
     even one whose FMU hangs ignoring SIGINT and SIGTERM (fault kind 13)."""
-    import signal
     address, _ = cluster
     spec = sweep_file(tmp_path, [{"name": "deaf", "fail_kind": 13}])
     results = tmp_path / "results"
     part = results / "faults-quick" / "trials" / "deaf" / "atron-crawler" / "00" / "run.lcmlog.part"
-    p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick"], cwd=ROOT,
-                         env=plain_env(RESULTS=str(results), SCHEDULER=address), stdout=subprocess.PIPE,
-                         stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    deadline = time.monotonic() + 300
-    while not (part.is_file() and part.stat().st_size > 0):
-        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
-        time.sleep(0.1)
-    time.sleep(2)  # inside the hanging call by now (it starts at t = 10 s of 21)
-    assert sim_hosts_under(results)
-    os.killpg(p.pid, signal.SIGINT)
-    out, _ = p.communicate(timeout=120)
-    assert p.returncode == 130 and "interrupted;" in out and "Traceback" not in out, out
-    deadline = time.monotonic() + 5
-    while sim_hosts_under(results) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert sim_hosts_under(results) == []
+    interrupt_a_hanging_sweep(["run", str(spec), "--quick"], results, part,
+                              plain_env(RESULTS=str(results), SCHEDULER=address), start_s=300, leave_s=5)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import FAULT_ROBOT, ROOT, sim_hosts_under, sweep_file
+from helpers import FAULT_ROBOT, ROOT, interrupt_a_hanging_sweep, sim_hosts_under, sweep_file
 
 MANIFEST = tomllib.loads((ROOT / "tests" / "bad_inputs" / "manifest.toml").read_text())
 FAULTS = [c for c in MANIFEST["fmu_fault"] if "sweep" in c]
@@ -102,23 +102,9 @@ def test_ctrl_c_while_a_trial_hangs_leaves_no_process(tmp_path):
     hang = [c for c in FAULTS if c["sweep"]["outcome"] == "timed_out"]
     spec = sweep_file(tmp_path, hang)
     results = tmp_path / "results"
-    env = dict(os.environ, RESULTS=str(results))
-    p = subprocess.Popen([sys.executable, "-m", "sweep", "run", str(spec), "--quick", "--workers", "2"], cwd=ROOT,
-                         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     part = results / "faults-quick" / "trials" / hang[0]["name"] / "atron-crawler" / "00" / "run.lcmlog.part"
-    deadline = time.monotonic() + 120
-    while not (part.is_file() and part.stat().st_size > 0):
-        assert p.poll() is None and time.monotonic() < deadline, p.stdout.read() if p.poll() is not None else ""
-        time.sleep(0.1)
-    time.sleep(2)  # inside the hanging call by now (it starts at t = 10 s of 21)
-    assert sim_hosts_under(results)
-    os.killpg(p.pid, signal.SIGINT)
-    out, _ = p.communicate(timeout=120)
-    assert p.returncode == 130 and "interrupted;" in out and "Traceback" not in out, out
-    deadline = time.monotonic() + 10
-    while sim_hosts_under(results) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert sim_hosts_under(results) == []
+    interrupt_a_hanging_sweep(["run", str(spec), "--quick", "--workers", "2"], results, part,
+                              dict(os.environ, RESULTS=str(results)), start_s=120, leave_s=10)
     assert not (part.parent / "trial.json").exists()  # interrupted, not failed: it runs again
 
 
