@@ -48,6 +48,22 @@ static int trial(const char *events, sh_err *err)
     return cs_events_check(&r, err);
 }
 
+/* What trial() made, freed as cs_run's teardown does. */
+static void release(void)
+{
+    if (r.world)
+        ph_world_destroy(r.world);
+    rb_model_free(r.model);
+    for (int k = 0; k < CS_MAX_EVENTS; k++) {
+        rb_model_free(r.targets[k]);
+        free(r.seqs[k]);
+    }
+    free(r.faulted);
+    free(r.fault_angle);
+    free(r.latch);
+    memset(&r, 0, sizeof r);
+}
+
 static void apply(int iteration)
 {
     sh_err e;
@@ -90,7 +106,7 @@ Test(events, a_fault_holds_its_module_from_its_iteration_until_reactivated)
     cr_expect_eq(ev[0].utime, 7000000, "logged at the start of iteration 2");
     cr_expect_eq(ev[1].kind, GAITLEARN_EVENT_T_REACTIVATION);
     cr_expect_eq(ev[1].module, x3);
-    ph_world_destroy(r.world);
+    release();
 }
 
 Test(events, a_links_event_changes_the_link_model_from_its_iteration)
@@ -110,7 +126,7 @@ Test(events, a_links_event_changes_the_link_model_from_its_iteration)
     cr_expect_eq(ev[0].kind, GAITLEARN_EVENT_T_LINK_FAULTS);
     cr_expect_eq(ev[0].module, -1);
     cr_expect(strncmp(ev[0].detail, "loss 1 delay_steps 0 ", 21) == 0, "%s", ev[0].detail);
-    ph_world_destroy(r.world);
+    release();
 }
 
 /* x2.4 (male) is latched to x1.7 in the crawler: a disconnect opens it
@@ -135,7 +151,7 @@ Test(events, connector_commands_act_on_the_world_and_a_refusal_is_logged)
                      "or disconnect first)");
     cr_expect_eq(ev[1].kind, GAITLEARN_EVENT_T_DISCONNECT);
     cr_expect_str_eq(ev[1].detail, "connector 4");
-    ph_world_destroy(r.world);
+    release();
 }
 
 /* The crawler rebuilt as the quadruped (the same modules): the new world
@@ -166,8 +182,7 @@ Test(events, a_reconfiguration_rebuilds_the_world_in_place)
     cr_assert_eq(tc_bus_events(ev, 4), 2);
     cr_expect_eq(ev[1].kind, GAITLEARN_EVENT_T_RECONFIGURATION);
     cr_expect_str_eq(ev[1].detail, "robots/atron-quadruped.yaml");
-    ph_world_destroy(r.world);
-    rb_model_free(r.targets[1]);
+    release();
 }
 
 static void refused(const char *events, const char *why)
@@ -176,7 +191,7 @@ static void refused(const char *events, const char *why)
     cr_expect_neq(trial(events, &e), 0, "accepted: %s", events);
     cr_expect(strstr(e.msg, why), "%s: %s", events, e.msg);
     cr_expect(strstr(e.msg, "events-test.yaml:7: "), "the file and line: %s", e.msg);
-    ph_world_destroy(r.world);
+    release();
 }
 
 Test(events, events_the_robot_or_the_run_cannot_have_are_refused_before_it)
