@@ -99,8 +99,8 @@ $(CO_WORLD_TESTS): $(BUILD)/tests/%: tests/cosim/%.c tests/physics/tp_util.c $(T
                            $(BUILD)/lib/libsimhost.a $(LCM_C_OBJ)
 	@mkdir -p $(@D)
 	@echo "CC   $@"
-	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -DBUILD_DIR='"$(abspath $(BUILD))"' -o $@ $< \
-	  tests/physics/tp_util.c tests/cosim/tc_util.c $(CO_LIBA) \
+	$(Q)$(CC) $(CO_CFLAGS) -Itests/physics -o $@ $< tests/physics/tp_util.c tests/cosim/tc_util.c \
+	  $(CO_LIBA) \
 	  $(BUILD)/lib/libsimhost.a $(CO_LIBS) $(SH_LIBS) -lcriterion
 
 # The other cosim suites test one part on its own (test_folder.c, test_bus.c,

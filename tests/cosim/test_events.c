@@ -17,8 +17,9 @@
 #include "tc_util.h"
 #include "tp_util.h"
 
-#define ROOT BUILD_DIR "/.."
-#define EXP_FILE ROOT "/tools/experiments/events-test.yaml" /* never written: names the folder */
+/* Relative to the checkout's top, where the tests run; never written: it
+ * names the folder the experiment's paths are relative to. */
+#define EXP_FILE "tools/experiments/events-test.yaml"
 
 static cs_experiment experiment;
 static cs_trial r;
