@@ -149,6 +149,7 @@ static void release(fmu *f, blob *b)
     f->reused = NULL;
     free(b->bytes);
     b->bytes = NULL;
+    fh_unload(&f->api);
 }
 
 static unsigned char *copy(const blob *b)

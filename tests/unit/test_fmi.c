@@ -60,6 +60,7 @@ Test(fmi, wrong_guid_is_refused_with_a_message)
     cr_assert_null(c);
     cr_assert(strstr(fh_last_log, "GUID mismatch"), "log: %s", fh_last_log);
     cr_assert(strstr(fh_last_log, f.guid), "the message names the expected GUID: %s", fh_last_log);
+    fh_unload(&f);
 }
 
 Test(fmi, out_of_range_parameters_are_errors_naming_the_range)
@@ -80,6 +81,7 @@ Test(fmi, out_of_range_parameters_are_errors_naming_the_range)
                      "an instance in the Error state refuses to go on");
         f.fmi2FreeInstance(c);
     }
+    fh_unload(&f);
 }
 
 Test(fmi, calls_out_of_order_are_errors)
@@ -100,6 +102,7 @@ Test(fmi, calls_out_of_order_are_errors)
     cr_assert_eq(f.fmi2SetReal(c, &vr, 1, &a), fmi2Error);
     cr_assert(strstr(fh_last_log, "parameter alpha is fixed after initialisation"), "%s", fh_last_log);
     f.fmi2FreeInstance(c);
+    fh_unload(&f);
 }
 
 Test(fmi, many_instances_do_not_interfere)
@@ -121,6 +124,7 @@ Test(fmi, many_instances_do_not_interfere)
         }
     for (int i = 0; i < N; i++)
         f.fmi2FreeInstance(c[i]);
+    fh_unload(&f);
 }
 
 Test(fmi, state_restores_mid_run_from_serialised_bytes)
@@ -156,4 +160,5 @@ Test(fmi, state_restores_mid_run_from_serialised_bytes)
     free(bytes);
     f.fmi2FreeInstance(a);
     f.fmi2FreeInstance(b);
+    fh_unload(&f);
 }
