@@ -8,7 +8,7 @@ fastest runs (the least disturbed) are printed.  The FMU is driven from
 Python (fmpy), so each doStep's call costs are in its number; h = 1 s shows
 the FMU's own cost.
 
-    python tools/physics_fmu/bench.py [--robot atron-crawler] [--steps 3000] [--repeat 3]"""
+    python tools/physics_fmu/bench.py [--robot atron-crawler] [--steps 20000] [--repeat 9]"""
 from __future__ import annotations
 
 import argparse
@@ -45,8 +45,8 @@ def fmu_us(fmu: PhysicsFmu, steps: int, h: float, dt: float = 0.01) -> float:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--robot", default="atron-crawler")
-    ap.add_argument("--steps", type=int, default=3000)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=20000)  # shorter runs scatter by +-30 %
+    ap.add_argument("--repeat", type=int, default=9)
     a = ap.parse_args(argv)
     fmu = PhysicsFmu(fmu_path(a.robot))
     ratios, ratios_1s, best = [], [], {"host": [], "0.05": [], "1": []}
@@ -59,11 +59,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"physics-fmu {a.robot} run {r + 1}: sim_host {host:.1f} cpu us/step, FMU h=0.05 "
               f"{f05:.1f} ({f05 / host:.3f}x), h=1 {f1:.1f} ({f1 / host:.3f}x)", flush=True)
     fmu.close()
+    load = os.getloadavg()[0]
     print(f"physics-fmu {a.robot}: FMU/sim_host cost per physics step, median of {a.repeat}: "
           f"{statistics.median(ratios):.3f}x at h = 0.05 s, {statistics.median(ratios_1s):.3f}x at "
           f"h = 1 s; fastest runs' ratio {min(best['0.05']) / min(best['host']):.3f}x, "
-          f"{min(best['1']) / min(best['host']):.3f}x (load average {os.getloadavg()[0]:.1f}: "
-          f"measured under load)")
+          f"{min(best['1']) / min(best['host']):.3f}x (load average {load:.1f}"
+          f"{': measured under load' if load > 1.5 else ''})")
     return 0
 
 
