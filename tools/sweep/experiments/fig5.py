@@ -73,19 +73,16 @@ def comparisons(res) -> list[dict]:
                                     c["mean"], c["lo"], c["hi"], unit="cm/s", n=c["n"],
                                     how="t interval of the trials' final velocities"))
     for robot in m["final_velocity_cms"]:
-        lrn, rn, bl = (_finals(res, robot, c) for c in ("learning", "random", "blind"))
-        if lrn and rn:
-            d = stats.diff_ci(rn, lrn)
-            out.append(stats.comparison(f"Fig. 5: {robot}, learning beats random movement (final velocity, learning "
-                                        "minus random)", 0, d["mean"], d["lo"], d["hi"], claim="rise",
-                                        paper_text="yes, significantly", unit="cm/s", n=d["n"],
-                                        how="Welch t interval of the difference"))
-        if lrn and bl:
-            d = stats.diff_ci(bl, lrn)
-            out.append(stats.comparison(f"Fig. 5: {robot}, learning finds better gaits than blind random search (ours) "
-                                        "(learning minus blind)", 0, d["mean"], d["lo"], d["hi"], claim="rise",
-                                        paper_text="yes, significantly", unit="cm/s", n=d["n"],
-                                        how="Welch t interval of the difference"))
+        lrn = _finals(res, robot, "learning")
+        for other, claim in (("random", "learning beats random movement (final velocity, learning minus random)"),
+                             ("blind", "learning finds better gaits than blind random search (ours) "
+                                       "(learning minus blind)")):
+            base = _finals(res, robot, other)
+            if lrn and base:
+                d = stats.diff_ci(base, lrn)
+                out.append(stats.comparison(f"Fig. 5: {robot}, {claim}", 0, d["mean"], d["lo"], d["hi"], claim="rise",
+                                            paper_text="yes, significantly", unit="cm/s", n=d["n"],
+                                            how="Welch t interval of the difference"))
         t = (m.get("t90_s") or {}).get(robot, {})
         if t.get("learning") and t.get("blind"):
             d = stats.diff_ci(t["learning"], t["blind"])
