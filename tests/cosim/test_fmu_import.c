@@ -307,3 +307,60 @@ Test(fmu_import, an_inspected_fmu_makes_no_instance_and_says_why)
     cr_expect_str_eq(err.msg, "in-memory.fmu: the FMU was only inspected, not loaded (fix: use fi_fmu_open)");
     fi_fmu_close(fmu);
 }
+
+/* A modelDescription.xml with `attrs` on fmiModelDescription and `cs` on
+ * CoSimulation, one variable (`var`) on line 5. */
+static fi_fmu *described(const char *attrs, const char *cs, const char *var, sh_err *err)
+{
+    char xml[1024];
+    snprintf(xml, sizeof xml,
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+             "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"m\" guid=\"{1}\" %s>\n"
+             "  <CoSimulation modelIdentifier=\"m\" %s/>\n"
+             "  <ModelVariables>\n"
+             "    %s\n"
+             "  </ModelVariables>\n"
+             "  <ModelStructure/>\n"
+             "</fmiModelDescription>\n", attrs, cs, var);
+    return fi_fmu_from_description(xml, strlen(xml), "m.fmu", err);
+}
+
+#define GOOD_VAR "<ScalarVariable name=\"x\" valueReference=\"0\"><Real/></ScalarVariable>"
+
+/* The importer's errors name the file, the line and what is wrong
+ * (DEVELOPERS.md: a clear message naming the file, the place and the fix). */
+Test(fmu_import, a_bad_description_is_refused_naming_its_line_and_fault)
+{
+    sh_err err = {0};
+    cr_assert_not_null(described("", "", GOOD_VAR, &err), "%s", err.msg);
+    struct { const char *var, *msg; } bad[] = {
+        {"<ScalarVariable name=\"x\"><Real/></ScalarVariable>",
+         "m.fmu: modelDescription.xml line 5: <ScalarVariable> needs name and valueReference (fix: "
+         "rebuild the FMU)"},
+        {"<ScalarVariable name=\"x\" valueReference=\"-1\"><Real/></ScalarVariable>",
+         "m.fmu: modelDescription.xml line 5: valueReference \"-1\" of x is not an unsigned integer "
+         "(fix: rebuild the FMU)"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        memset(&err, 0, sizeof err);
+        cr_assert_null(described("", "", bad[i].var, &err), "%s", bad[i].var);
+        cr_assert_str_eq(err.msg, bad[i].msg);
+    }
+}
+
+/* needsExecutionTool="true": sim_host runs only PythonFMU's such FMUs
+ * (their tool is libpython, which it loads); its generationTool is
+ * "PythonFMU <version>". */
+Test(fmu_import, only_pythonfmu_may_need_an_execution_tool)
+{
+    sh_err err = {0};
+    const char *needs = "needsExecutionTool=\"true\"";
+    fi_fmu *f = described("generationTool=\"PythonFMU 0.6.5\"", needs, GOOD_VAR, &err);
+    cr_assert_not_null(f, "a PythonFMU FMU is refused: %s", err.msg);
+    fi_fmu_close(f);
+    memset(&err, 0, sizeof err);
+    cr_assert_null(described("generationTool=\"Dymola\"", needs, GOOD_VAR, &err));
+    cr_assert(strstr(err.msg, "m.fmu: needsExecutionTool is true"), "%s", err.msg);
+    memset(&err, 0, sizeof err);
+    cr_assert_null(described("", needs, GOOD_VAR, &err), "no generationTool is not PythonFMU");
+}

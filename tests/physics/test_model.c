@@ -146,3 +146,20 @@ Test(model, shapes_are_convex_hulls)
                 check_poly(&ty->part[p].shape[s]);
     }
 }
+
+/* A robot's own mass (rb_model.h): 0.8 kg an ATRON module (two 0.4 kg
+ * hemispheres), 0.42 kg an M-TRAN III module (two 0.2 kg blocks, a 0.02 kg
+ * link), as sim_host/README.md gives them. */
+Test(model, mass_is_the_modules_documented_masses)
+{
+    struct { const char *file; double per_module; } robots[] = {
+        {"robots/atron-crawler.yaml", 0.8}, {"robots/mtran-walker.yaml", 0.42},
+        {"robots/mtran-caterpillar.yaml", 0.42}};
+    for (size_t i = 0; i < sizeof robots / sizeof robots[0]; i++) {
+        rb_model *m = tp_load(robots[i].file);
+        cr_assert_gt(m->n_mod, 0);
+        cr_expect_float_eq(rb_model_mass(m), m->n_mod * robots[i].per_module, 1e-9, "%s: %g kg, %d modules",
+                           robots[i].file, rb_model_mass(m), m->n_mod);
+        rb_model_free(m);
+    }
+}

@@ -3,7 +3,8 @@
 # `run` entries are test binaries ("{build}" is the scratch tree's build
 # folder) or "pytest FILES"; a test source glob stands for the binaries
 # built from it, "!" drops some.  `make` lists extra goals rebuilt before the suites run (the
-# FMU binaries the FMI suites dlopen).
+# FMU binaries the FMI suites dlopen; the physics FMU, the one whose
+# instances read their resources folder).
 seed: 34
 per_folder: 20          # counted mutants per folder, drawn in a seeded order (MUTATE_ALL=1: every site)
 goal: 0.85              # the share of non-equivalent mutants to kill in each folder
@@ -19,10 +20,11 @@ folders:
            "{build}/tests/test_state_corpus_atron_basic",
            "{build}/stage/atron_gait_table/binaries/linux64/atron_gait_table.so",
            "{build}/stage/atron_gait_table/modelDescription.xml", "{build}/fmus/atron_basic.fmu",
-           "{build}/fmus/atron_gait_table.fmu"]
+           "{build}/fmus/atron_gait_table.fmu", "{build}/physics-fmus/atron-crawler.fmu"]
     run: ["tests/unit/test_fmi*.c", "{build}/tests/test_state_corpus_atron_basic",
           "pytest tests/python/fmu/test_fmu_interface.py tests/python/fmu/test_fmu_archives.py -k '(atron_basic or metadata or enumerations or (initial_unknowns and atron_gait_table)) and not shipped_sources'",
-          "pytest tests/python/fmu/test_fmu_stop_time.py", "pytest tests/python/cosim/test_run_leaks.py -k generator"]
+          "pytest tests/python/fmu/test_fmu_stop_time.py tests/python/fmu/test_resource_uris.py",
+          "pytest tests/python/cosim/test_run_leaks.py -k generator"]
     build_runs: false   # test_fmi* dlopen the .so files above: not relinked (their rule would rebuild every FMU)
   sim_host/cosim:
     make: ["{build}/bin/sim_host", "{build}/fmus/atron_basic.fmu", "{build}/test-fmus/fault_injector.fmu", "lcm-types"]
