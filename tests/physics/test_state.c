@@ -86,6 +86,12 @@ Test(state, refuses_bytes_that_do_not_fit)
     sh_err err = {0};
     cr_expect_eq(ph_world_state_restore(other, st, n, &err), -1);
     cr_expect(strstr(err.msg, "another robot"), "%s", err.msg);
+    /* "file: what (fix: ...)", the robot file without a line (sh_err.h) */
+    char want[600];
+    snprintf(want, sizeof want, "%s: physics state refused: ", s->file);
+    cr_expect(strncmp(err.msg, want, strlen(want)) == 0, "no '%s' at the start of: %s", want, err.msg);
+    cr_expect(strstr(err.msg, " (fix: restore a state saved from a world of this robot and profile)"),
+              "%s", err.msg);
     cr_expect_eq(ph_world_state_restore(a, st, n - 1, &err), -1);
     st[n - 1] ^= 0x7f; /* the broad phase's order */
     cr_expect_eq(ph_world_state_restore(a, st, n, &err), -1);

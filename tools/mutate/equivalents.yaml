@@ -28,7 +28,9 @@
   reason: a box's bounding sphere grows (z^2 becomes 1, every box is under 1 m), so the broad phase only passes more pairs that cannot touch; dCollide finds none for them (n_pairs counts touching pairs only), the sort is by centre z alone, and the contacts and their order are unchanged
 - key: "sim_host/robot/rb_check.c::rb_check_gender::const::char a[48], b[48];::48 -> 49"
   reason: a buffer one byte larger; rb_cname writes "name.connector", a name under RB_NAME_MAX (32), a dot and one digit, which fits either
-- key: "sim_host/fmu/fi_fmu.c::fi_fmu_inspect_buffer::sdl::zip_error_fini(&ze);::zip_error_fini(&ze); -> {}"
-  reason: on this success path ze was only set up by zip_error_init and passed to calls that succeeded; libzip allocates a zip_error_t's memory (its str) only in zip_error_strerror, called on the failure path alone, so zip_error_fini frees nothing here (libzip 1.7.3 zip_error.c)
+- key: "sim_host/fmu/fi_fmu.c::fi_fmu_inspect_buffer::sdl::zip_error_fini(&ze);::zip_error_fini(&ze); -> {}#1"
+  reason: the second of the two (#0, the failure path's, frees the message zip_error_strerror made); on this success path ze was only set up by zip_error_init and passed to calls that succeeded; libzip allocates a zip_error_t's memory (its str) only in zip_error_strerror, called on the failure path alone, so zip_error_fini frees nothing here (libzip 1.7.3 zip_error.c)
 - key: "sim_host/physics/ph_contact.c::ph_contact_spread::const::for (int i = k + 1; i < n; i++)::1 -> 0"
   reason: both loops of that line; the farthest-contact search starts with far = k, so also testing i = k compares near[k] with itself (never greater) and picks the same contact; the update loop then sets near[k] to 0, but near[k] is never read again (later rounds read near[j] for j > k only)
+- key: "sim_host/robot/rb_model.c::rb_model_mass::ror::for (int p = 0; p < t->n_part; p++)::< -> <="
+  reason: in the campaign's plain build the sum is the same; ATRON's part[2] is zero-initialised (mass 0), and M-TRAN has MT_MAX_PARTS parts, so part[3].mass reads past the array into joint[0].anchor[2], 0 in the table; that read is undefined behaviour, which UBSan's bounds check stops (checked by hand, "index 3 out of bounds for type mt_part [3]"), so make test-asan, whose test_physics runs test_model's mass test, fails on it

@@ -52,6 +52,13 @@ def base_key(key):
     return key.rsplit("#", 1)[0]
 
 
+def equivalent_reason(key, equivalents):
+    """The reason of the entry for this mutant: its key with the occurrence
+    (one of several identical lines, say the success path's of two) or
+    without it (every such line)."""
+    return equivalents.get(key) or equivalents.get(base_key(key))
+
+
 def folder_sites(folder):
     out = []
     for path in sorted(glob.glob(str(ROOT / folder / "*.c"))):
@@ -198,7 +205,7 @@ def main():
             for s in order:
                 if per is not None and counted == per:
                     break
-                eq = base_key(s.key) in equivalents
+                eq = equivalent_reason(s.key, equivalents) is not None
                 counted += not eq
                 shown.append(f"{s.key}   [line {s.line}]{'   (equivalent)' if eq else ''}")
             print(f"# {folder}: {counted} of {n} sites, in draw order")
@@ -263,7 +270,7 @@ def main():
                     break
                 k += 1
                 res = {"folder": folder, "key": s.key, "file": s.file, "line": s.line, "op": s.op}
-                reason = equivalents.get(base_key(s.key))
+                reason = equivalent_reason(s.key, equivalents)
                 if reason:
                     res.update(status="equivalent", reason=reason)
                 else:
