@@ -84,14 +84,14 @@ Test(fall_rules, the_verdict_comes_when_the_count_is_more_than_the_limit)
     }
 }
 
-/* Every body of the world turned by `deg` about the world x axis through
- * the centre of mass (the world is not stepped afterwards). */
-static void turn(ph_world *w, double deg)
+/* Every body of the world turned by `deg` about the horizontal world axis
+ * (x, 0, z) through the centre of mass (the world is not stepped afterwards). */
+static void turn_about(ph_world *w, double x, double z, double deg)
 {
     double c[3];
     ph_world_com(w, c);
     dMatrix3 T;
-    dRFromAxisAndAngle(T, 1, 0, 0, deg * SH_PI / 180);
+    dRFromAxisAndAngle(T, x, 0, z, deg * SH_PI / 180);
     for (int i = 0; i < w->n_body; i++) {
         const dReal *p = dBodyGetPosition(w->body[i]), *R = dBodyGetRotation(w->body[i]);
         dMatrix3 Rn;
@@ -102,6 +102,11 @@ static void turn(ph_world *w, double deg)
                          c[1] + T[4] * d[0] + T[5] * d[1] + T[6] * d[2],
                          c[2] + T[8] * d[0] + T[9] * d[1] + T[10] * d[2]);
     }
+}
+
+static void turn(ph_world *w, double deg)
+{
+    turn_about(w, 1, 0, deg);
 }
 
 static ph_world *crawler_turned(rb_model **m, double deg)
@@ -178,4 +183,23 @@ Test(fall_rules, a_robot_as_built_is_upright)
         ph_world_destroy(w);
         rb_model_free(m);
     }
+}
+
+/* ph_world.h: the tilt is the angle between the vertical and the robot's up
+ * axis turned as the robot turned since the build; a rigid turn by deg about
+ * any horizontal axis is a tilt of deg (180: upside down, pi). */
+Test(fall_rules, a_turn_about_a_horizontal_axis_is_a_tilt_of_its_angle)
+{
+    const double axes[][2] = {{1, 0}, {0, 1}, {1, 1}}, degs[] = {10, 45, 90, 135, 180};
+    for (size_t a = 0; a < sizeof axes / sizeof axes[0]; a++)
+        for (size_t i = 0; i < sizeof degs / sizeof degs[0]; i++) {
+            rb_model *m = tp_load("robots/atron-crawler.yaml");
+            ph_world *w = tp_world(m, ph_profile_find("ussr"));
+            turn_about(w, axes[a][0], axes[a][1], degs[i]);
+            double tilt = ph_world_up_tilt(w) * 180 / SH_PI;
+            cr_expect(fabs(tilt - degs[i]) < 1e-3, "turned %g deg about (%g, 0, %g): tilt %.6f deg", degs[i],
+                      axes[a][0], axes[a][1], tilt);
+            ph_world_destroy(w);
+            rb_model_free(m);
+        }
 }

@@ -9,6 +9,11 @@
 #include "gait/gt_gait.h"
 #include "tp_util.h"
 
+#define ROT_HEAD "name: t\nmodules:\n" \
+    "  - {name: a, type: atron, pos: [0, 0, 0], rot: [[z, 45], [y, 90], [x, 90]]}\n" \
+    "  - {name: b, type: atron, pos: [1, 1, 0], rot: [[z, 135], [x, 90]]}\n" \
+    "connections:\n  - [a.7, b.4]\n"
+
 #define DEG (SH_PI / 180.0)
 
 /* Two modules lying side by side (crawler x1-x2); b's free hemisphere is
@@ -200,6 +205,33 @@ Test(connectors, disconnect_separates_under_gravity)
     cr_log_info("released foot: %.1f mm from its leg after 3 s", gap * 1000);
     cr_expect(gap > MT_CONNECT_RANGE, "only %.1f mm apart", gap * 1000);
     cr_expect_eq(ph_world_n_connections(w), m->n_link - 1);
+    ph_world_destroy(w);
+    rb_model_free(m);
+}
+
+/* Modules that are not latched collide (sim_host/README.md: only latched
+ * ones do not): a pair, one module above and beside the other, released,
+ * ends with its centres at least the modules' touching distance apart
+ * (0.113 m at the lattice's neighbour spacing), not with the upper one
+ * fallen into the lower one (0.08 m straight below where it was). */
+Test(connectors, released_modules_collide)
+{
+    sh_err err;
+    rb_model *m = tp_load_text(ROT_HEAD, &err, NULL, 0);
+    cr_assert_not_null(m, "%s", err.msg);
+    ph_world *w = tp_world(m, ph_profile_default(m->mod[0].type));
+    double a[3], b[3], R[9];
+    ph_world_module_pose(w, 0, a, R);
+    ph_world_module_pose(w, 1, b, R);
+    cr_assert_gt(b[1] - a[1], 0.07, "b starts above a");
+    cr_assert_eq(ph_world_disconnect(w, 1, 4, &err), 0, "%s", err.msg);
+    tp_run(w, MT_DISCONNECT_TIME + 1.5); /* the latch opens after MT_DISCONNECT_TIME */
+    cr_assert_eq(ph_world_n_connections(w), 0, "the latch is still closed");
+    ph_world_module_pose(w, 0, a, R);
+    ph_world_module_pose(w, 1, b, R);
+    double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                    (a[2] - b[2]) * (a[2] - b[2]));
+    cr_expect_gt(d, 0.1, "the released modules' centres are %.4f m apart: one went into the other", d);
     ph_world_destroy(w);
     rb_model_free(m);
 }

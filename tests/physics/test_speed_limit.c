@@ -123,3 +123,40 @@ Test(speed_limit, a_nan_in_any_body_is_seen)
     ph_world_destroy(w);
     rb_model_free(m);
 }
+
+/* Glitches after one step with every body moving at `speed` along `axis`
+ * (its spin in rad/s if `spin`, else its velocity), then one still step. */
+static int glitches_along(int axis, double speed, int spin)
+{
+    rb_model *m;
+    ph_profile p;
+    ph_world *w = floating(&m, &p);
+    dReal u[3] = {0, 0, 0};
+    u[axis] = speed;
+    for (int i = 0; i < w->n_body; i++)
+        spin ? dBodySetAngularVel(w->body[i], u[0], u[1], u[2])
+             : dBodySetLinearVel(w->body[i], u[0], u[1], u[2]);
+    cr_assert_eq(ph_world_step(w, 1), 0);
+    for (int i = 0; i < w->n_body; i++) {
+        dBodySetAngularVel(w->body[i], 0, 0, 0);
+        dBodySetLinearVel(w->body[i], 0, 0, 0);
+    }
+    cr_assert_eq(ph_world_step(w, 1), 0);
+    int glitches = ph_world_glitches(w);
+    ph_world_destroy(w);
+    rb_model_free(m);
+    return glitches;
+}
+
+/* The limit is on the speed whatever its direction: along x, y or z, twice
+ * the limit (twice 10x it for a spin) is one glitch, half of it none. */
+Test(speed_limit, the_limit_holds_along_every_axis)
+{
+    double lim = ph_profile_find("ussr")->explode_speed;
+    for (int axis = 0; axis < 3; axis++) {
+        cr_expect_eq(glitches_along(axis, 2 * lim, 0), 1, "axis %d: a velocity of 2x the limit", axis);
+        cr_expect_eq(glitches_along(axis, 0.5 * lim, 0), 0, "axis %d: a velocity of half the limit", axis);
+        cr_expect_eq(glitches_along(axis, 20 * lim, 1), 1, "axis %d: a spin of 2x 10x the limit", axis);
+        cr_expect_eq(glitches_along(axis, 5 * lim, 1), 0, "axis %d: a spin of half 10x the limit", axis);
+    }
+}

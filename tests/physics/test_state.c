@@ -130,3 +130,44 @@ Test(state, broken_worlds_give_and_take_no_state)
     ph_world_destroy(good);
     rb_model_free(m);
 }
+
+/* Steps until the world has fewer than n connections (at most `limit`). */
+static int steps_to_open(ph_world *w, int n, int limit)
+{
+    int s = 0;
+    while (ph_world_n_connections(w) >= n && s < limit) {
+        cr_assert_eq(ph_world_step(w, 1), 0);
+        s++;
+    }
+    return s;
+}
+
+/* A state saved while a latch is releasing holds when the release ends
+ * (MT_DISCONNECT_TIME after it began): restored into a world releasing
+ * the same latch since another time, it opens when the saved one does. */
+Test(state, a_release_in_progress_ends_when_the_saved_one_would)
+{
+    rb_model *m = tp_load("robots/atron-crawler.yaml");
+    const ph_profile *p = ph_profile_default(m->mod[0].type);
+    ph_world *a = tp_world(m, p), *b = tp_world(m, p);
+    int mod = m->link[0].mod[0], con = m->link[0].con[0], n = ph_world_n_connections(a);
+    sh_err err = {0};
+    cr_assert_eq(ph_world_disconnect(a, mod, con, &err), 0, "%s", err.msg);
+    tp_run(a, 1.0);
+    tp_run(b, 0.3);
+    cr_assert_eq(ph_world_disconnect(b, mod, con, &err), 0, "%s", err.msg);
+    tp_run(b, 0.2);
+    size_t size = ph_world_state_size(a);
+    unsigned char *st = malloc(size);
+    ph_world_state_save(a, st);
+    cr_assert_eq(ph_world_state_restore(b, st, size, &err), 0, "%s", err.msg);
+    int limit = (int)lround(2 * MT_DISCONNECT_TIME / p->dt);
+    int in_a = steps_to_open(a, n, limit), in_b = steps_to_open(b, n, limit);
+    cr_assert_lt(in_a, limit, "the latch never opened");
+    cr_expect_eq(in_b, in_a, "restored: the latch opens after %d steps, saved: after %d", in_b, in_a);
+    cr_expect_float_eq(ph_world_time(b), ph_world_time(a), 1e-9);
+    free(st);
+    ph_world_destroy(a);
+    ph_world_destroy(b);
+    rb_model_free(m);
+}

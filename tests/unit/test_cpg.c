@@ -166,3 +166,30 @@ Test(cpg, bad_settings_are_named)
     cr_assert_eq(gl_cpg_config_check(&cfg, &f), -1);
     cr_assert_str_eq(f, "offset_range");
 }
+
+/* A phase is in [0, 2 pi) (gl_cpg.h's state): a new oscillator's state,
+ * its reference phase and every neighbour's at 0, passes the check, as
+ * does a phase just under 2 pi or 0.5; 2 pi itself and below 0 do not. */
+Test(cpg, state_check_takes_exactly_the_phases_in_0_to_2_pi)
+{
+    const char *what = NULL;
+    gl_cpg c;
+    gl_cpg_init(&c, 0, 0);
+    cr_assert_eq(gl_cpg_state_check(&c, &what), 0, "a new oscillator's state: %s", what);
+    const gl_real ok[] = {0, 0.5, 1, GL_PI, nextafter(GL_TWO_PI, 0)};
+    const gl_real bad[] = {-1e-12, -0.5, GL_TWO_PI, 7};
+    for (int which = 0; which < 2; which++) {
+        for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+            gl_cpg_init(&c, 0, 0);
+            *(which ? &c.heard_phi[3] : &c.phi) = ok[i];
+            cr_expect_eq(gl_cpg_state_check(&c, &what), 0, "%s %.17g refused: %s",
+                         which ? "a neighbour's phase" : "the phase", (double)ok[i], what);
+        }
+        for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            gl_cpg_init(&c, 0, 0);
+            *(which ? &c.heard_phi[3] : &c.phi) = bad[i];
+            cr_expect_eq(gl_cpg_state_check(&c, &what), -1, "%s %.17g taken",
+                         which ? "a neighbour's phase" : "the phase", (double)bad[i]);
+        }
+    }
+}
