@@ -15,7 +15,7 @@
 - key: "sim_host/physics/ph_group.c::ph_group_init::sdl::sh_v3_set(s->w, 0, 0, 0);::sh_v3_set(s->w, 0, 0, 0); -> {}"
   reason: ph_group_init runs once, from ph_world_create, on a world calloc'd there, so w is already zero
 - key: "tools/sweep/stats.py::versus::core/ReplaceComparisonOperator_Gt_GtE::return \"better\" if (d > 0) == higher_better else \"worse\""
-  reason: d == 0 has returned "no clear difference" just above (|d| <= 2 se with se >= 0 for finite inputs), so d > 0 and d >= 0 agree wherever this line runs
+  reason: d == 0 has returned "no clear difference" just above (|d| <= half with half >= 0 for finite inputs), so d > 0 and d >= 0 agree wherever this line runs
 - key: "controller_fmu/learner/gl_cpg.c::gl_cpg_normalise::ror::o.offset = o.offset < olo ? olo : (o.offset > ohi ? ohi : o.offset);::> -> >="
   reason: at offset == ohi both branches give ohi
 - key: "controller_fmu/fmi/fmu_deps.c::base_point::const::if (b == 0)::0 -> 1"

@@ -95,12 +95,6 @@ def _reserve(path: Path, size: int) -> None:
         pass  # no room for it: the disk is already full
 
 
-def _stop_on(signum, _frame):
-    """SIGTERM and SIGHUP end a sweep as Ctrl-C does, saying so."""
-    signal.signal(signum, signal.SIG_IGN)  # once: the shutdown must not be cut short
-    raise runner.Stopped(f"stopped by {signal.Signals(signum).name}", 128 + signum)
-
-
 def cmd_run(args) -> int:
     root = sp.results_root()
     sweeps = [sp.load(n, args.quick) for n in args.sweeps]
@@ -108,17 +102,23 @@ def cmd_run(args) -> int:
         print(f"sweep: note: {line}", file=sys.stderr)
     if args.dry_run:
         return dry_run(args, root, sweeps)
+    stop_signal = runner.StopSignal()  # SIGTERM and SIGHUP end a sweep as Ctrl-C does, saying so
     for sig in (signal.SIGTERM, signal.SIGHUP):
-        signal.signal(sig, _stop_on)
+        signal.signal(sig, stop_signal)
     try:
         with lock.held([sp.inside(root, root / s.tag) for s in sweeps]):
-            return _run_locked(args, root, sweeps)
-    except KeyboardInterrupt as exc:  # Ctrl-C or a signal before or after the trials ran
+            code = _run_locked(args, root, sweeps, stop_signal)
+    except KeyboardInterrupt as exc:  # Ctrl-C before or after the trials ran, or a stop told by the run
         stop = exc if isinstance(exc, runner.Stopped) else runner.Stopped()
         if not stop.told:
             print(f"sweep: {stop.why} before any trial ran or after all had finished; nothing is lost",
                   flush=True)
         return stop.code
+    late = stop_signal.stopped()  # arrived once every trial had finished: the results were written
+    if late:
+        print(f"sweep: {late.why} after all trials had finished; nothing is lost", flush=True)
+        return late.code
+    return code
 
 
 def dry_run(args, root: Path, sweeps: list) -> int:
@@ -134,7 +134,7 @@ def dry_run(args, root: Path, sweeps: list) -> int:
     return 0
 
 
-def _run_locked(args, root: Path, sweeps: list) -> int:
+def _run_locked(args, root: Path, sweeps: list, stop: runner.StopSignal) -> int:
     # As the run counts them: with --rerun-failed, failed trials are not done.
     before = {s.tag: sum(len(g.records) for g in runner.groups_of(s, root, True, args.rerun_failed))
               for s in sweeps}
@@ -142,7 +142,7 @@ def _run_locked(args, root: Path, sweeps: list) -> int:
     log = Sessions(sweeps, root, before, args.workers, reference)
     try:
         groups = runner.run(sweeps, root, args.workers, not args.no_logs, rerun_failed=args.rerun_failed,
-                            trial_timeout=args.trial_timeout, on_trial=log.update)
+                            trial_timeout=args.trial_timeout, on_trial=log.update, stop=stop)
     except runner.Stopped:  # finished trials are on disk: count them, write no results
         log.update([g for s in sweeps for g in runner.groups_of(s, root, True)], "interrupted")
         raise

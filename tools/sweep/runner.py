@@ -175,6 +175,28 @@ class Stopped(KeyboardInterrupt):
         self.why, self.code, self.told = why, code, False
 
 
+class StopSignal:
+    """A handler of SIGTERM and SIGHUP that only records the signal; the run
+    loop acts on it within a second (check).  Raising in the handler itself
+    could land in a finaliser of Dask's, where Python prints and drops the
+    exception, and the sweep would run on."""
+
+    def __init__(self):
+        self.signum: int | None = None
+
+    def __call__(self, signum, _frame):
+        self.signum = self.signum or signum
+
+    def stopped(self) -> Stopped | None:
+        if not self.signum:
+            return None
+        return Stopped(f"stopped by {signal.Signals(self.signum).name}", 128 + self.signum)
+
+    def check(self) -> None:
+        if self.signum:
+            raise self.stopped()
+
+
 def client_for(workers: int | None, stack: contextlib.ExitStack):
     """A Dask client, closed with `stack`: SCHEDULER's cluster, or a
     LocalCluster of one worker process per core (or `workers`)."""
@@ -223,11 +245,12 @@ def report_failed(groups: list[Group]) -> None:
 
 def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_logs: bool = True,
         client=None, rerun_failed: bool = False, trial_timeout: float | None = None,
-        on_trial=None) -> list[Group]:
+        on_trial=None, stop: StopSignal | None = None) -> list[Group]:
     """Runs what is missing of every sweep, low trial numbers first (in the
     order the sweeps are given), so a partial run covers every robot.  A
     given client is used and left open (the benchmark).  on_trial(groups)
-    is called after every finished trial."""
+    is called after every finished trial; a signal `stop` recorded ends the
+    run as Ctrl-C does."""
     groups = [g for s in sweeps for g in groups_of(s, root, keep_logs, rerun_failed, trial_timeout)]
     todo = [(g, t) for g in groups for t in g.next_trials()]
     n_done = sum(len(g.records) for g in groups)
@@ -240,7 +263,7 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
     stack = contextlib.ExitStack()
     try:
         return _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial,
-                    client or client_for(workers, stack))
+                    client or client_for(workers, stack), stop or StopSignal())
     except Stopped as stop:
         stack.close()  # the cluster's workers are gone, or the trials cancelled: nothing more is written
         kept = sum(len(g.records) for s in sweeps for g in groups_of(s, root, keep_logs))
@@ -251,7 +274,7 @@ def run(sweeps: list[sp.Sweep], root: Path, workers: int | None = None, keep_log
         stack.close()
 
 
-def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client) -> list[Group]:
+def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client, stop) -> list[Group]:
     from dask.distributed import wait
     prog = Progress(label, sum(g.cost for g, _ in todo), len(todo), n_done)
     futures, order = {}, 0
@@ -268,6 +291,7 @@ def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client)
         for g, t in sorted(todo, key=lambda gt: (gt[1], sweeps.index(gt[0].sweep))):
             submit(g, t)
         while futures:
+            stop.check()
             try:
                 finished, _ = wait(list(futures), timeout=1.0, return_when="FIRST_COMPLETED")
             except TimeoutError:  # nothing finished this second: refresh the bar

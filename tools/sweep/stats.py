@@ -45,8 +45,10 @@ Kaplan-Meier median never reached). API:
          "how", "effect", "claim", "null", "verdict"}. Every experiment's
         comparisons(res) returns a list of these; report.py renders them.
 
-And for comparisons among our own conditions (CPG, links): versus(a, b),
-fall_share(stats) -- the two-standard-error rule those tables state.
+And for comparisons among our own conditions (CPG, links), by VERSUS_RULE
+(the text those tables print): versus(a, b, higher_better) on two groups'
+{"mean", "std", "n"} (Welch t), versus_falls(a, b) on {"fell", "trials"}
+(Fisher's exact test).
 """
 from __future__ import annotations
 
@@ -251,25 +253,37 @@ def comparison(quantity: str, paper, est, lo, hi, *, effect=None, unit: str = ""
             "claim": claim, "null": null if claim else None, "verdict": v}
 
 
+VERSUS_RULE = ("better or worse when the 95 % Welch t interval of the difference of the means (completed "
+               "trials) excludes zero, otherwise no clear difference; fall counts by Fisher's exact test "
+               "(p < 0.05)")
+
+
 def versus(a: dict, b: dict, higher_better: bool = True) -> str:
-    """a against b ({"mean", "std", "n"}): better or worse when the means
-    differ by more than twice the standard error of the difference,
-    otherwise no clear difference."""
+    """a against b ({"mean", "std", "n"}, two groups of trials) by VERSUS_RULE:
+    Welch's t interval, so that a difference of two trials a side needs about
+    twice the margin it needs at ten (t with 2 degrees of freedom is 4.30)."""
     if not a["n"] or not b["n"]:
         return "no completed trial"
     if a.get("mean") is None or b.get("mean") is None or a["n"] < 2 or b["n"] < 2:
         return "not enough trials"
-    se = math.sqrt(a["std"] ** 2 / a["n"] + b["std"] ** 2 / b["n"])
+    va, vb = a["std"] ** 2 / a["n"], b["std"] ** 2 / b["n"]
     d = a["mean"] - b["mean"]
-    if abs(d) <= 2 * se:
+    half = 0.0
+    if va + vb > 0:
+        df = (va + vb) ** 2 / (va ** 2 / (a["n"] - 1) + vb ** 2 / (b["n"] - 1))
+        half = float(st.t.ppf(0.5 + LEVEL / 2, df)) * math.sqrt(va + vb)
+    if abs(d) <= half:
         return "no clear difference"
     return "better" if (d > 0) == higher_better else "worse"
 
 
-def fall_share(stats: dict) -> dict:
-    """The share of trials that fell as the mean of a 0/1 outcome, for versus."""
-    p = stats["fell"] / stats["trials"] if stats["trials"] else None
-    return {"mean": p, "std": math.sqrt(p * (1 - p)) if p is not None else None, "n": stats["trials"]}
+def versus_falls(a: dict, b: dict) -> str:
+    """a's falls against b's ({"fell", "trials"}) by VERSUS_RULE: fewer is better."""
+    if not a["trials"] or not b["trials"]:
+        return "no completed trial"
+    if fisher(a["fell"], a["trials"], b["fell"], b["trials"]) >= 1 - LEVEL:
+        return "no clear difference"
+    return "better" if a["fell"] / a["trials"] < b["fell"] / b["trials"] else "worse"
 
 
 def rate_ratio(k1: int, e1: float, k2: int, e2: float) -> dict:

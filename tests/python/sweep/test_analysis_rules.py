@@ -3,16 +3,16 @@ their definitions (tools/sweep/stats.py's RULE and docstring, records.py,
 experiments/fig4.py, results/REPORT.md), not from the code's output: the
 verdict against the paper (agrees inside an interval no wider than the
 effect, cannot tell when wider, differs outside), the shape-claim verdict,
-the two-standard-error rule among our own conditions, the final velocity
+the Welch and Fisher rule among our own conditions (VERSUS_RULE), the final velocity
 (mean of the last 10 % of iterations), convergence (c(k) >= 0.85),
 divergence (below 0.5 after convergence, re-armed at 0.85) and the time to
 90 %.  Part of `make mutate`'s Python campaign (tools/mutate/README.md)."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
+from scipy import stats as st
 
 from sweep import records, stats
 from sweep.experiments import fig4
@@ -22,29 +22,40 @@ def ms(mean, std, n):
     return {"mean": mean, "std": std, "n": n}
 
 
-# se = sqrt(0.3^2/9 + 0.4^2/16) = sqrt(0.01 + 0.01) = 0.141421...; 2 se = 0.282843
-SE2 = 2 * math.sqrt(0.02)
+# Equal n and sd: Welch's df is 2 (n - 1), the pooled t test's. n 2, sd 0.5:
+# se = sqrt(0.125 + 0.125) = 0.5, df 2, t(0.975, 2) = 4.302653 (the t table),
+# so the interval's half-width is 2.151326.
+HALF_N2 = 4.302653 * 0.5
 
 
 @pytest.mark.parametrize("d, expected", [
-    (SE2 * 0.999, "no clear difference"),
-    (SE2 * 0.5, "no clear difference"),
-    (SE2 * 1.001, "better"),
-    (-SE2 * 1.001, "worse"),
-    (-SE2 * 0.999, "no clear difference"),
+    (HALF_N2 * 0.999, "no clear difference"),
+    (2.0, "no clear difference"),      # beyond 2 se (1.0): the rule is t, not 2 se
+    (HALF_N2 * 1.001, "better"),
+    (-HALF_N2 * 1.001, "worse"),
+    (-HALF_N2 * 0.999, "no clear difference"),
     (0.0, "no clear difference"),
 ])
-def test_verdict_is_two_standard_errors_of_the_difference(d, expected):
-    a, b = ms(1.0 + d, 0.3, 9), ms(1.0, 0.4, 16)
-    assert stats.versus(a, b) == expected
+def test_verdict_is_the_welch_interval_of_the_difference(d, expected):
+    assert stats.versus(ms(1.0 + d, 0.5, 2), ms(1.0, 0.5, 2)) == expected
 
 
-def test_verdict_exactly_at_two_standard_errors_is_no_clear_difference():
-    # chosen so that 2 se is exact in binary: se = 0.5, 2 se = 1.0
-    a, b = ms(2.0, 0.5, 2), ms(1.0, 0.5, 2)     # se = sqrt(0.125 + 0.125) = 0.5
-    assert stats.versus(a, b) == "no clear difference"
-    a = ms(2.0 + 1e-9, 0.5, 2)
-    assert stats.versus(a, b) == "better"
+@pytest.mark.parametrize("seed", range(40))
+def test_verdict_agrees_with_welchs_test(seed):
+    # an interval excludes zero exactly when the two-sided test's p < 0.05
+    rng = np.random.default_rng(seed)
+    na, nb = rng.integers(2, 12, size=2)
+    sa, sb = rng.uniform(0.05, 1.0, size=2)
+    a, b = ms(rng.normal(0, 0.6), sa, int(na)), ms(0.0, sb, int(nb))
+    p = st.ttest_ind_from_stats(a["mean"], sa, na, 0.0, sb, nb, equal_var=False).pvalue
+    if abs(p - 0.05) < 1e-9:
+        pytest.skip("on the boundary")
+    assert (stats.versus(a, b) != "no clear difference") == (p < 0.05)
+
+
+def test_verdict_without_spread_is_the_sign_of_the_difference():
+    assert stats.versus(ms(2.0, 0.0, 3), ms(1.0, 0.0, 3)) == "better"
+    assert stats.versus(ms(1.0, 0.0, 3), ms(1.0, 0.0, 3)) == "no clear difference"
 
 
 def test_verdict_lower_is_better_turns_the_words():
@@ -64,10 +75,18 @@ def test_verdict_needs_two_trials_a_side():
     assert stats.versus(ms(None, None, 3), b) == "not enough trials"
 
 
-def test_fall_rate_is_a_bernoulli_mean():
-    r = stats.fall_share({"fell": 1, "trials": 4})
-    assert r == {"mean": 0.25, "std": pytest.approx(math.sqrt(0.25 * 0.75)), "n": 4}
-    assert stats.fall_share({"fell": 0, "trials": 0}) == {"mean": None, "std": None, "n": 0}
+def falls(fell, trials):
+    return {"fell": fell, "trials": trials}
+
+
+def test_fall_counts_are_judged_by_fishers_exact_test():
+    # 0 of 10 against 8 of 10: two-sided p = 0.00071 (hypergeometric tails)
+    assert stats.versus_falls(falls(0, 10), falls(8, 10)) == "better"
+    assert stats.versus_falls(falls(8, 10), falls(0, 10)) == "worse"
+    # 1 of 10 against 5 of 10: p = 0.141 > 0.05, though 2 standard errors of a Bernoulli mean would call it
+    assert stats.versus_falls(falls(1, 10), falls(5, 10)) == "no clear difference"
+    assert stats.versus_falls(falls(0, 10), falls(0, 10)) == "no clear difference"
+    assert stats.versus_falls(falls(0, 0), falls(2, 10)) == "no completed trial"
 
 
 def test_final_velocity_is_the_mean_of_the_last_tenth_in_cm():

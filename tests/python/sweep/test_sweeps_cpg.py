@@ -156,13 +156,13 @@ def test_links_figure_says_why_a_family_has_no_curve(tmp_path, monkeypatch):
     assert not fig.axes[0].texts, "the other robots completed"
 
 
-def test_fall_rates_are_judged_like_the_other_measures():
+def test_fall_rates_are_judged_by_their_counts():
     def rate(fell, trials):
-        return stats.fall_share({"fell": fell, "trials": trials})
-    assert stats.versus(rate(40, 40), rate(4, 14), higher_better=False) == "worse"
-    assert stats.versus(rate(0, 10), rate(0, 10), higher_better=False) == "no clear difference"
-    assert stats.versus(rate(1, 10), rate(2, 10), higher_better=False) == "no clear difference"
-    assert stats.versus(rate(0, 10), rate(8, 10), higher_better=False) == "better"
+        return {"fell": fell, "trials": trials}
+    assert stats.versus_falls(rate(40, 40), rate(4, 14)) == "worse"
+    assert stats.versus_falls(rate(0, 10), rate(0, 10)) == "no clear difference"
+    assert stats.versus_falls(rate(1, 10), rate(2, 10)) == "no clear difference"
+    assert stats.versus_falls(rate(0, 10), rate(8, 10)) == "better"
     assert stats.versus({"mean": None, "std": None, "n": 0}, {"mean": 2.5, "std": 0.3, "n": 10}) == \
         "no completed trial"
 

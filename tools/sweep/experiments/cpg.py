@@ -30,7 +30,7 @@ import numpy as np
 
 from ..plots import plt, title
 from ..records import rnd, window_of
-from ..stats import fall_share, mean_ci, versus, wilson
+from ..stats import VERSUS_RULE, mean_ci, versus, versus_falls, wilson
 from ..text import falls
 
 # Where the paper's strategy ran each robot: (sweep, condition).
@@ -183,7 +183,7 @@ def metrics(groups, objs, sweep) -> dict:
                         "final_velocity": versus(row[fam]["final_velocity_cms"], row["paper"]["final_velocity_cms"]),
                         "t90": versus(row[fam]["t90_s"], row["paper"]["t90_s"], higher_better=False),
                         "climb": versus(row[fam]["climb_factor"], row["paper"]["climb_factor"]),
-                        "falls": versus(fall_share(row[fam]), fall_share(row["paper"]), higher_better=False)}
+                        "falls": versus_falls(row[fam], row["paper"])}
     return {"robots": robots}
 
 
@@ -252,8 +252,7 @@ def table(res):
              "trials; fall shares Wilson. Fell by the authors' test: the robot file's falls test over the "
              "whole trial (ATRON robots have none: '-'); ended by a fall: trials the fall test stopped "
              "(Fig. 6 settings). Upside down: sim_host's watch (more than 120 deg for 3 s). Versus the "
-             "paper: better or worse when the means differ by more than twice the standard error of their "
-             "difference, otherwise no clear difference (shorter time and fewer falls are better).", ""]
+             f"paper: {VERSUS_RULE} (shorter time and fewer falls are better).", ""]
     return rows + tuning_table(list(res["metrics"]["robots"]))
 
 

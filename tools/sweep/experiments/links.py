@@ -3,7 +3,7 @@ reward loss), the paper's strategy against the CPG."""
 from __future__ import annotations
 
 from ..plots import plt, title
-from ..stats import versus
+from ..stats import VERSUS_RULE, versus
 from ..text import falls
 from .cpg import FAMILY, ci_text, eval_every, family_stats
 
@@ -50,9 +50,8 @@ def table(res):
                             f"{x['upside_down_s']['trials']}/{x['upside_down_s']['of']} | {x['completed']} |")
     rows += ["", "Final velocity, time to 90 % and climb factor as in the CPG table (the CPG's incumbent, "
              "measured in its greedy evaluation iterations; the paper's strategy over all iterations), "
-             "mean [95 % Student t interval] over completed trials. Against no loss: better or worse when "
-             "the means differ by more than twice the standard error of their difference (completed "
-             "trials), otherwise no clear difference.",
+             "mean [95 % Student t interval] over completed trials. Against no loss (final velocity): "
+             f"{VERSUS_RULE}.",
              "", "The paper's strategy sends messages only as its fallback clock (SYNC, when a reward "
              "broadcast is missed): with every reward received, message loss cannot change it, so its "
              "rows for message loss alone repeat the no-loss trials exactly. The CPG's coupling uses "
