@@ -51,7 +51,7 @@ python:
   targets:
     tools/sweep:
       modules:
-        tools/sweep/stats.py: [verdict, sign_verdict, comparison, versus, fall_share]
+        tools/sweep/stats.py: [verdict, sign_verdict, comparison, versus, versus_falls]
         tools/sweep/records.py: [window_of, final_velocity, time_to_90]
         tools/sweep/experiments/fig4.py: [converged_at, divergences]
       tests: [tests/python/sweep/test_analysis_rules.py]

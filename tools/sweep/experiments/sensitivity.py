@@ -14,7 +14,7 @@ from pathlib import Path
 from .. import stats
 from . import fig4, fig5, fig6
 
-SWEEPS = ["sens-fig5", "sens-fig4", "sens-fig6"]
+SWEEPS = ["sens-fig5", "sens-fig4", "sens-fig6", "sens-fig6-spheres"]
 # The last run of the ATRON sweeps with ODE's hash space (ussr-asran-hash):
 # the same physics as ussr-asran, its contacts found in another order.
 HASH_RUN = "5d64fe9"
@@ -68,7 +68,7 @@ def rows(root: Path) -> list[dict]:
     """One row per headline number: the paper's value, and per variant ours
     with its interval and the verdict against the paper."""
     f4, f5, f6 = (_load(root, t) for t in ("fig4", "fig5", "fig6"))
-    s4, s5, s6 = (_load(root, t) for t in ("sens-fig4", "sens-fig5", "sens-fig6"))
+    s5, s4, s6, s6s = (_load(root, t) for t in SWEEPS)
     h4, h5 = _from_git("fig4"), _from_git("fig5")
     out = [{"quantity": "Fig. 5: millipede-3 learning, cm per 7-s iteration", "paper": fig5.PAPER_MILLIPEDE3["learning"],
             "effect": None, "unit": "cm",
@@ -82,7 +82,8 @@ def rows(root: Path) -> list[dict]:
         out.append({"quantity": f"Fig. 6: {robot}, learning trials ended by a fall, %",
                     "paper": 100 * fig6.PAPER_FALL[robot], "effect": fig6.FALL_EFFECT, "unit": "%",
                     "variants": {"ussr-mtran-asran (as ran)": _falls(f6, robot),
-                                 "ussr-mtran-asran+contacts50": _falls(s6, robot)}})
+                                 "ussr-mtran-asran+contacts50": _falls(s6, robot),
+                                 "ussr-mtran-asran+spheres": _falls(s6s, robot)}})
     for r in out:
         for v in r["variants"].values():
             if v and v["lo"] is not None:
@@ -103,8 +104,10 @@ def section(root: Path) -> list[str]:
            "The headline numbers under the as-ran profiles and named alternatives (sim_host/physics/profiles.yaml): "
            "`ussr-asran-hash` is the same physics with ODE's hash space finding the contacts in another order (its "
            f"trials are the ATRON sweeps at git {HASH_RUN}); `+contacts50` keeps USSR's 50 contacts per pair instead "
-           "of 8; `realistic` drops USSR's quirks (no damping hack, real friction, dt 5 ms). Commands: `python -m "
-           "sweep run sens-fig5 sens-fig4 sens-fig6` (planned: 10 trials per variant, 5 per Fig. 4 size; n is what had run; a sweep stopped early keeps its finished trials). 95 % intervals and verdicts against the paper by the rule "
+           "of 8; `+spheres` finds M-TRAN's contacts by ATRON's broad phase of bounding spheres (another order "
+           "again); `realistic` drops USSR's quirks (no damping hack, real friction, dt 5 ms). Commands: `python -m "
+           f"sweep run {' '.join(SWEEPS)}` (planned: 10 trials per variant, 5 per Fig. 4 size; n is what had run; "
+           "a sweep stopped early keeps its finished trials). 95 % intervals and verdicts against the paper by the rule "
            "above (n: trials; for the fit, converged trials).", ""]
     for r in rows(root):
         nd = 0 if r["unit"] == "%" else 1
