@@ -10,7 +10,7 @@
  * replace malloc, calloc, realloc and free; the dlopened FMU binds to these
  * definitions): while `counting` is on in the test's thread it keeps every
  * live block and can refuse the n-th allocation.  ASan replaces the same
- * functions, so under it these tests are skipped (LeakSanitizer checks the
+ * functions, so under it this suite is disabled (LeakSanitizer checks the
  * build there). */
 #include <criterion/criterion.h>
 #include <errno.h>
@@ -106,7 +106,6 @@ static void watch(int fail)
     counting = 1;
 #else
     (void)fail;
-    cr_skip_test("the counting allocator cannot sit beside ASan's (LeakSanitizer checks this build)");
 #endif
 }
 
@@ -130,6 +129,9 @@ static int allocations(void)
     return 0;
 #endif
 }
+
+/* Under ASan the suite does not run (its allocator is ASan's). */
+TestSuite(fmi_memory, .disabled = !COUNTING_ALLOCATOR);
 
 static fmi2Component instantiate(const fh_fmu *f)
 {
