@@ -192,3 +192,44 @@ Test(learner, config_check_names_the_bad_field)
         cr_assert_str_eq(field, bad[i].field);
     }
 }
+
+/* gl_rng.h's generator is xoshiro128** 1.1: from the state {1, 2, 3, 4}
+ * its authors' C code (prng.di.unimi.it/xoshiro128starstar.c) gives these
+ * ten numbers (the values published with other ports, e.g. rand_xoshiro). */
+Test(learner, the_generator_is_xoshiro128starstar)
+{
+    const uint32_t want[10] = {11520, 0, 5927040, 70819200, 2031721883, 1637235492, 1287239034,
+                               3734860849u, 3729100597u, 4258142804u};
+    gl_rng r = {{1, 2, 3, 4}};
+    for (int i = 0; i < 10; i++)
+        cr_expect_eq(gl_rng_next(&r), want[i], "draw %d", i);
+}
+
+/* The initial order is a Fisher-Yates shuffle drawn from the learner's
+ * own generator, seeded (seed, stream): for i = n down to 2, swap entry
+ * i - 1 with a uniform j below i; n - 1 draws, then (the paper's
+ * strategy) the first action is the order's first, with no draw. */
+Test(learner, initial_order_is_fisher_yates_from_its_own_generator)
+{
+    for (uint8_t n = 1; n <= 5; n++)
+        for (uint32_t seed = 0; seed < 20; seed++) {
+            gl_learner_config c = {GL_STRATEGY_PAPER, 0.1, 0.2, n};
+            gl_learner l;
+            gl_learner_init(&l, &c, seed, 3);
+            gl_rng r;
+            gl_rng_seed(&r, seed, 3);
+            uint8_t order[GL_MAX_ACTIONS];
+            for (uint8_t i = 0; i < n; i++)
+                order[i] = i;
+            for (uint8_t i = n; i > 1; i--) {
+                uint8_t j = (uint8_t)gl_rng_below(&r, i), t = order[i - 1];
+                order[i - 1] = order[j];
+                order[j] = t;
+            }
+            for (uint8_t i = 0; i < n; i++)
+                cr_assert_eq(l.init_order[i], order[i], "n %d seed %u: entry %d", n, seed, i);
+            cr_assert_eq(gl_learner_action(&l), order[0]);
+            cr_assert_eq(gl_rng_next(&l.rng), gl_rng_next(&r), "n %d seed %u: the learner drew %s", n, seed,
+                         "another number of times than the shuffle's n - 1");
+        }
+}
