@@ -58,6 +58,14 @@ def test_verdict_without_spread_is_the_sign_of_the_difference():
     assert stats.versus(ms(1.0, 0.0, 3), ms(1.0, 0.0, 3)) == "no clear difference"
 
 
+def test_verdict_takes_numpy_means():
+    # a group's numbers may come straight from numpy (np.mean, np.std)
+    a, b = ms(np.float64(2.0), np.float64(0.1), 5), ms(np.float64(1.0), np.float64(0.1), 5)
+    assert stats.versus(a, b) == "better"
+    assert stats.versus(b, a) == "worse"
+    assert stats.versus(a, b, higher_better=False) == "worse"
+
+
 def test_verdict_lower_is_better_turns_the_words():
     a, b = ms(0.0, 0.1, 10), ms(1.0, 0.1, 10)
     assert stats.versus(a, b, higher_better=False) == "better"
@@ -87,6 +95,9 @@ def test_fall_counts_are_judged_by_fishers_exact_test():
     assert stats.versus_falls(falls(1, 10), falls(5, 10)) == "no clear difference"
     assert stats.versus_falls(falls(0, 10), falls(0, 10)) == "no clear difference"
     assert stats.versus_falls(falls(0, 0), falls(2, 10)) == "no completed trial"
+    # the shares are compared, not the counts: 2 of 20 (10 %) against 12 of 20 (60 %), p = 0.0022
+    assert stats.versus_falls(falls(2, 20), falls(12, 20)) == "better"
+    assert stats.versus_falls(falls(12, 20), falls(2, 20)) == "worse"
 
 
 def test_final_velocity_is_the_mean_of_the_last_tenth_in_cm():
