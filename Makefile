@@ -73,18 +73,38 @@ include tools/experiments.mk
 include tools/reconf/reconf.mk
 include tools/mutate/mutate.mk
 
-test: deps
-	@$(MAKE) --no-print-directory test-c
-	@$(MAKE) --no-print-directory test-py
+# TEST_JOBS processes (default: both cores) build what the tests need, run
+# each Criterion suite's tests and pytest's (pytest-xdist). The last line
+# is make test's wall time, installing and building included.
+TEST_JOBS ?= 2
+PYTEST_WORKERS ?= $(TEST_JOBS)
+TEST_PY_NEEDS = fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java $(VENV)/.pyproject.stamp
+.PHONY: test-build
+test-build: $(C_TESTS) $(TEST_PY_NEEDS)
+
+test:
+	@start=$$(date +%s); tools/install_deps.sh && \
+	  $(MAKE) --no-print-directory -j$(TEST_JOBS) test-build && \
+	  $(MAKE) --no-print-directory test-c && $(MAKE) --no-print-directory test-py; \
+	  rc=$$?; echo "make test: $$(( $$(date +%s) - start )) s wall, exit status $$rc"; exit $$rc
 
 test-c: $(C_TESTS)
-	@set -e; for t in $(C_TESTS); do echo "== $$t"; $$t --jobs 1; done
+	@set -e; for t in $(C_TESTS); do echo "== $$t"; $(RUN_C_TEST); done
+# Under the sanitisers a LeakSanitizer report fails the suite: Criterion
+# counts a test that leaked as passed (the report comes after its result),
+# so each suite's stderr is kept, shown, and searched.
+ifneq ($(findstring address,$(SAN)),)
+RUN_C_TEST = rc=0; $$t --jobs $(TEST_JOBS) 2> $$t.stderr || rc=$$?; cat $$t.stderr >&2; \
+  [ $$rc -eq 0 ] || exit $$rc; if grep -q "ERROR: LeakSanitizer" $$t.stderr; then \
+  echo "$$t: LeakSanitizer reported a leak (above): the suite fails" >&2; exit 1; fi
+else
+RUN_C_TEST = $$t --jobs $(TEST_JOBS)
+endif
 
-# pytest-xdist on PYTEST_WORKERS processes (default: both cores), a test
-# file per worker (--dist loadfile: a file's module fixtures run once); the
-# ten slowest tests are listed at the end.
-PYTEST_WORKERS ?= 2
-test-py: fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java $(VENV)/.pyproject.stamp | $(PY)
+# pytest-xdist on PYTEST_WORKERS processes, a test file per worker (--dist
+# loadfile: a file's module fixtures run once), the longest files first
+# (tests/python/conftest.py); the ten slowest tests are listed at the end.
+test-py: $(TEST_PY_NEEDS) | $(PY)
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadfile --durations=10 tests/python
 
 # The C tests (and the FMU binaries they load) under AddressSanitizer and

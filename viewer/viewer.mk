@@ -29,7 +29,7 @@ $(VIEWER_PAGE)/index.html: viewer/src/index.html
 viewer-page: $(VIEWER_PAGE)/viewer.js $(VIEWER_PAGE)/index.html
 
 # The end-to-end test (tests/python/viewer/test_viewer_e2e.py) loads the built page.
-test-py: viewer-page
+test-py test-build: viewer-page
 
 viewer-log-given:
 	@test -n "$(LOG)" || { echo "error: no log given (fix: give LOG=runs/crawler/run.lcmlog)" >&2; exit 2; }

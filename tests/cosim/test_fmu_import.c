@@ -332,7 +332,9 @@ static fi_fmu *described(const char *attrs, const char *cs, const char *var, sh_
 Test(fmu_import, a_bad_description_is_refused_naming_its_line_and_fault)
 {
     sh_err err = {0};
-    cr_assert_not_null(described("", "", GOOD_VAR, &err), "%s", err.msg);
+    fi_fmu *good = described("", "", GOOD_VAR, &err);
+    cr_assert_not_null(good, "%s", err.msg);
+    fi_fmu_close(good);
     struct { const char *var, *msg; } bad[] = {
         {"<ScalarVariable name=\"x\"><Real/></ScalarVariable>",
          "m.fmu: modelDescription.xml line 5: <ScalarVariable> needs name and valueReference (fix: "
