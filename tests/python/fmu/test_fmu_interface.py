@@ -19,6 +19,7 @@ import shutil
 import subprocess
 import sys
 import zipfile
+from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
@@ -271,6 +272,25 @@ def test_enumerations_name_every_value():
             assert all(v.name in enums for v in md.modelVariables if v.name.startswith("mode["))
 
 
+class _Elements(HTMLParser):
+    """The elements left open, and the end tags that close none, of an HTML page."""
+    VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
+
+    def __init__(self):
+        super().__init__()
+        self.open, self.stray = [], []
+
+    def handle_starttag(self, tag, attrs):
+        if tag not in self.VOID:
+            self.open.append(tag)
+
+    def handle_endtag(self, tag):
+        if self.open and self.open[-1] == tag:
+            self.open.pop()
+        else:
+            self.stray.append(tag)
+
+
 def test_metadata_stop_time_units_and_documentation():
     for fmu_id in FMU_IDS:
         path = fmu_path(fmu_id)
@@ -290,6 +310,10 @@ def test_metadata_stop_time_units_and_documentation():
             base = v.name.split("[")[0]
             assert f"<code>{base}" in html, f"{base} missing from documentation/index.html"
         assert md.guid in html
+        page = _Elements()
+        page.feed(html)
+        page.close()
+        assert (page.open, page.stray) == ([], []), f"{fmu_id}: documentation/index.html is not complete HTML"
         if "gait_table" in fmu_id:
             entry = next(v for v in md.modelVariables if v.name == "entry[1,1]")
             assert "0-based" in entry.description and int(entry.min) == -1
