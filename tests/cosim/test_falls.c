@@ -7,6 +7,7 @@
 
 #include "common/sh_math.h"
 #include "cosim/cs_falls.h"
+#include "gaitlearn_event_t.h"
 #include "physics/ph_internal.h"
 #include "tc_util.h"
 #include "tp_util.h"
@@ -14,17 +15,27 @@
 TestSuite(falls, .init = tc_bus_open, .fini = tc_bus_close);
 
 /* Steps the world `seconds` in communication steps of 0.01 s, watching;
- * returns how many steps the authors' verdict became "fell" in. */
-static int watch(cs_falls *f, ph_world *w, double seconds, int64_t *now_us)
+ * returns how many steps the authors' verdict became "fell" in, the time
+ * of the last in *verdict_us (if given). */
+static int watch_until(cs_falls *f, ph_world *w, double seconds, int64_t *now_us, int64_t *verdict_us)
 {
     int verdicts = 0, steps = (int)lround(seconds / 0.01);
     int n = (int)lround(0.01 / ph_world_profile(w)->dt);
     for (int s = 0; s < steps; s++) {
         ph_world_step(w, n);
         *now_us += 10000;
-        verdicts += cs_falls_watch(f, w, ph_world_health(w), tc_bus, *now_us, 1);
+        if (cs_falls_watch(f, w, ph_world_health(w), tc_bus, *now_us, 1)) {
+            verdicts++;
+            if (verdict_us)
+                *verdict_us = *now_us;
+        }
     }
     return verdicts;
+}
+
+static int watch(cs_falls *f, ph_world *w, double seconds, int64_t *now_us)
+{
+    return watch_until(f, w, seconds, now_us, NULL);
 }
 
 /* test_robots.c's tower (two M-TRAN modules stacked upright) with the
@@ -53,7 +64,8 @@ Test(falls, authors_test_counts_a_scripted_fall)
     cr_expect_eq(f.count, 0, "a standing tower counted %d", f.count);
     ph_world_set_command(w, 0, 0, PH_MODE_POSITION, -SH_PI / 2); /* as test_robots.c's */
     ph_world_set_command(w, 0, 1, PH_MODE_POSITION, SH_PI / 2);
-    int verdicts = watch(&f, w, 6.0, &now);
+    int64_t verdict_us = -1;
+    int verdicts = watch_until(&f, w, 6.0, &now, &verdict_us);
     ph_world_part_pose(w, 1, 0, pos, R);
     cr_log_info("tower: b's first block at %.1f mm, counted %d, fell at %.2f s, tilt %.0f deg",
                 pos[1] * 1000, f.count, f.fell_us * 1e-6, ph_world_up_tilt(w) * 180 / SH_PI);
@@ -63,6 +75,25 @@ Test(falls, authors_test_counts_a_scripted_fall)
               (long long)f.fell_us);
     cr_expect(f.tilt_fell_us > 2000000, "the tilt test saw it too");
     cr_expect_eq(f.episodes, 0, "a tower on its side is not upside down");
+    /* the summary gives the verdict's time in seconds */
+    json_t *sum = json_object();
+    cr_assert_eq(cs_falls_summary(&f, now, sum), 0);
+    cr_expect_float_eq(json_real_value(json_object_get(sum, "authors_fell_at_s")), verdict_us * 1e-6, 1e-9,
+                       "authors_fell_at_s %g against the verdict at %lld us",
+                       json_real_value(json_object_get(sum, "authors_fell_at_s")), (long long)verdict_us);
+    json_decref(sum);
+    /* the log holds the test's first count and its verdict, at least more_than samples of 0.5 s apart */
+    tc_event ev[16];
+    int n = tc_bus_events(ev, 16), k = 0;
+    const tc_event *authors[2] = {NULL, NULL};
+    for (int i = 0; i < n; i++)
+        if (ev[i].kind == GAITLEARN_EVENT_T_AUTHORS_FALL && k < 2)
+            authors[k++] = &ev[i];
+    cr_assert_eq(k, 2, "%d events of the authors' test", k);
+    cr_expect_str_eq(authors[0]->detail, "the authors' fall test counts b: 1");
+    cr_expect_eq(authors[1]->utime, verdict_us);
+    cr_expect(authors[1]->utime - authors[0]->utime >= 3 * 500000, "first count at %lld us, verdict at %lld us",
+              (long long)authors[0]->utime, (long long)authors[1]->utime);
     ph_world_destroy(w);
     rb_model_free(m);
 }
