@@ -44,3 +44,5 @@
   reason: "need is at least 1 (a channel name has 1 to CS_LOG_MAX_CHANNEL bytes, checked above), so need == cap only reallocates the buffer to its own size, which realloc returns with its bytes; the event read into it is the same"
 - key: "sim_host/robot/rb_overlap.c::rb_pair_depth::sdl::CCD_INIT(&ccd);::CCD_INIT(&ccd); -> {}"
   reason: "ccdMPRPenetration reads only the ccd_t's support and centre functions and mpr_tolerance (libccd's mpr.c), all set after it; the fields only CCD_INIT sets (first_dir, max_iterations, the EPA and distance tolerances) are GJK's and EPA's, which this function never calls"
+- key: "sim_host/cosim/cs_run.c::quat_of::const::if (tr > 0) {::0 -> 1"
+  reason: "for a trace t in (0, 1] it takes the largest-diagonal branch instead, as exact there: with R_ii the largest diagonal element (at least t / 3), 1 + R_ii - R_jj - R_kk = 1 + 2 R_ii - t is at least 2/3, so its s is at least 1.6; the quaternion is the same rotation, up to its sign and rounding, which the pose log's readers (and test_pose_log) accept"
