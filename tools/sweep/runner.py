@@ -17,6 +17,7 @@ import contextlib
 import os
 import signal
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -176,10 +177,11 @@ class Stopped(KeyboardInterrupt):
 
 
 class StopSignal:
-    """A handler of SIGTERM and SIGHUP that only records the signal; the run
-    loop acts on it within a second (check).  Raising in the handler itself
-    could land in a finaliser of Dask's, where Python prints and drops the
-    exception, and the sweep would run on."""
+    """A handler of SIGTERM and SIGHUP, and of SIGINT while trials run, that
+    only records the signal; the run loop acts on it within a second (check)
+    and once more when the last trial has finished.  Raising in the handler
+    itself could land in a finaliser of Dask's, where Python prints and
+    drops the exception, and the sweep would run on."""
 
     def __init__(self):
         self.signum: int | None = None
@@ -190,6 +192,8 @@ class StopSignal:
     def stopped(self) -> Stopped | None:
         if not self.signum:
             return None
+        if self.signum == signal.SIGINT:
+            return Stopped()  # Ctrl-C: "interrupted", 130
         return Stopped(f"stopped by {signal.Signals(self.signum).name}", 128 + self.signum)
 
     def check(self) -> None:
@@ -286,6 +290,8 @@ def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client,
         f = client.submit(run_trial, g.task(root, t, keep_logs), pure=False, priority=-order)
         futures[f] = (g, t)
 
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, stop) if main else None
     try:
         # trial-major order: a partial run has early trials of every sweep and robot
         for g, t in sorted(todo, key=lambda gt: (gt[1], sweeps.index(gt[0].sweep))):
@@ -307,6 +313,7 @@ def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client,
                     prog.grow(g.cost)
                     submit(g, t2)
             prog.show(_running(client, len(futures)))
+        stop.check()  # a signal during the last trial's wait
         prog.show(0, force=True)
     except Stopped:
         prog.close()
@@ -321,6 +328,8 @@ def _run(groups, todo, sweeps, root, keep_logs, label, n_done, on_trial, client,
         prog.close()
         raise
     finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
         # Running trials see their task cancelled and kill their sim_host
         # (trial._cancelled), on this machine's workers or a cluster's.
         client.cancel(list(futures))

@@ -1,7 +1,8 @@
-"""SIGTERM and SIGHUP stop a sweep through runner.StopSignal: the handler
-only records the signal and the run loop raises runner.Stopped within a
-second.  A handler that raised itself could be run inside a finaliser
-(Dask's futures have them), where Python prints and drops the exception."""
+"""SIGTERM and SIGHUP (and Ctrl-C while trials run) stop a sweep through
+runner.StopSignal: the handler only records the signal and the run loop
+raises runner.Stopped within a second.  A handler that raised itself could
+be run inside a finaliser (Dask's futures have them), where Python prints
+and drops the exception."""
 from __future__ import annotations
 
 import gc
@@ -43,3 +44,9 @@ def test_the_first_of_two_signals_is_the_one_said():
     stop(signal.SIGHUP, None)
     stop(signal.SIGTERM, None)
     assert stop.stopped().why == "stopped by SIGHUP" and stop.stopped().code == 129
+
+
+def test_ctrl_c_recorded_while_trials_run_is_an_interruption():
+    stop = runner.StopSignal()
+    stop(signal.SIGINT, None)
+    assert stop.stopped().why == "interrupted" and stop.stopped().code == 130
