@@ -77,6 +77,10 @@ class Instance:
             return self.slave.getReal([var.valueReference])[0]
         return self.slave.getInteger([var.valueReference])[0]
 
+    def get_reals(self, names) -> list[float]:
+        """Several Real variables in one fmi2GetReal call."""
+        return self.slave.getReal([self.fmu.vr(n) for n in names])
+
     def step(self, h: float):
         self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h

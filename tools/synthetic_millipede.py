@@ -71,9 +71,11 @@ def contributing_fraction(actions, side) -> float:
     return float(np.mean(c == direction)) if direction != 0 else 0.0
 
 
+Q_NAMES = [f"q[{a + 1}]" for a in range(3)]
+
+
 def greedy_action(leg) -> int:
-    q = [leg.get(f"q[{a + 1}]") for a in range(3)]
-    return int(np.argmax(q))
+    return int(np.argmax(leg.get_reals(Q_NAMES)))
 
 
 def converged_at(fractions) -> int | None:
@@ -86,14 +88,17 @@ def converged_at(fractions) -> int | None:
 
 
 def run_trial(fmu: ControllerFmu, n_legs: int, seed: int, iterations: int,
-              strategy: str = "paper", alpha: float = 0.1, epsilon: float = 0.2) -> dict:
-    """One trial; returns per-iteration rewards and contributing fractions."""
+              strategy: str = "paper", alpha: float = 0.1, epsilon: float = 0.2,
+              until_converged: bool = False) -> dict:
+    """One trial; returns per-iteration rewards and contributing fractions.
+    until_converged ends it at its convergence (converged_at is the same;
+    the curves are then shorter), which is all a test of the time needs."""
     rng = np.random.default_rng([seed, n_legs])  # the robot's noise
     side = sides(n_legs)
     legs = [fmu.instance(f"leg{i}", module_id=i, seed=seed, alpha=alpha, epsilon=epsilon,
                          period=T, strategy=STRATEGIES[strategy], connectors=0)
             for i in range(n_legs)]
-    rewards, fractions = [], []
+    rewards, fractions, run = [], [], 0
     try:
         for k in range(iterations):
             for leg in legs:
@@ -106,6 +111,9 @@ def run_trial(fmu: ControllerFmu, n_legs: int, seed: int, iterations: int,
             learned = played if strategy == "random" else [greedy_action(leg) for leg in legs]
             rewards.append(r)
             fractions.append(contributing_fraction(learned, side))
+            run = run + 1 if fractions[-1] >= CONVERGED else 0
+            if until_converged and run == SUSTAIN:
+                break
     finally:
         for leg in legs:
             leg.free()
@@ -119,12 +127,13 @@ def budget(n_legs: int) -> int:
     return 150 + 70 * n_legs
 
 
-def sweep(fmu_path: str, legs: list[int], trials: int, strategy: str, seed0: int = 1000) -> list[dict]:
+def sweep(fmu_path: str, legs: list[int], trials: int, strategy: str, seed0: int = 1000,
+          until_converged: bool = False) -> list[dict]:
     out = []
     with ControllerFmu(fmu_path) as fmu:
         for n in legs:
             for t in range(trials):
-                out.append(run_trial(fmu, n, seed0 + t, budget(n), strategy))
+                out.append(run_trial(fmu, n, seed0 + t, budget(n), strategy, until_converged=until_converged))
     return out
 
 

@@ -9,7 +9,7 @@ import pytest
 from helpers import FMU_IDS, fmu_path
 
 # The longest test files, longest first (seconds of one file on one worker,
-# measured in `make test`): started first, so the two workers of `make test`
+# measured in `make test`): started first, so the workers of `make test`
 # (--dist loadfile hands out whole files in collection order) end together
 # instead of one of them waiting on a long file begun last. Only the order
 # changes; a file missing here runs after these, in pytest's order.

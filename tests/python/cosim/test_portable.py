@@ -47,10 +47,10 @@ def clones(tmp_path_factory):
         sh(["git", "clone", "--quiet", "--no-hardlinks", ROOT, c], base)
     env = {k: v for k, v in os.environ.items() if k not in ("VENV", "MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
     # its own venv, from nothing: 17.6 min under load (README), most of it pip
-    run = sh(["nice", "make", "-j2", "run"], a, timeout=3600, env=env)
+    run = sh(["make", "-j2", "run"], a, timeout=3600, env=env)
     noise = [line for line in (run.stdout + run.stderr).splitlines() if NOISE.search(line)]
     assert noise == [], noise
-    sh(["nice", "make", "-j2", f"VENV={VENV}", "all"], b, env=env)
+    sh(["make", "-j2", f"VENV={VENV}", "all"], b, env=env)
     return a, b
 
 

@@ -147,6 +147,25 @@ def exchange(mods):
         m.set("msg_in[1]", out[i + 1][1] if i + 1 < len(mods) else 0)
 
 
+def test_reals_read_together_are_the_reals_read_one_by_one(basic):
+    """Instance.get_reals (one fmi2GetReal call: the synthetic millipede's
+    greedy action) after some learning, and an unknown name refused."""
+    from fmu_instances import FmuError
+    leg = basic.instance("together", module_id=0, seed=3, period=T, connectors=0)
+    try:
+        for k in range(6):
+            leg.step(T)
+            leg.set("reward", 0.01 * (k % 3))
+            leg.set("reward_count", k + 1)
+        names = ["q[1]", "q[2]", "q[3]"]
+        together = leg.get_reals(names)
+        assert together == [leg.get(n) for n in names] and len(set(together)) > 1
+        with pytest.raises(FmuError, match="no variable named 'q\\[4\\]'"):
+            leg.get_reals(["q[1]", "q[4]"])
+    finally:
+        leg.free()
+
+
 def test_lost_reward_is_recovered_from_neighbours_without_learning(basic):
     """Module 1 misses every other broadcast: its neighbours' SYNC starts
     its next iteration one step later, and it does not learn from a reward

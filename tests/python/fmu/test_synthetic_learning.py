@@ -7,7 +7,8 @@ Claims, for N = 4..36 legs in steps of 4, 10 trials each:
   - the random policy never converges;
   - the mean convergence time grows about linearly with N: a least-squares
     line explains at least 80 % of its variance (R^2 >= 0.8).
-The whole sweep takes about 100 s on one core."""
+The learning trials end at their convergence (run_trial's until_converged,
+checked against whole trials below); the random ones run their budget."""
 from __future__ import annotations
 
 import numpy as np
@@ -22,7 +23,16 @@ LEGS = list(range(4, 37, 4))
 @pytest.fixture(scope="module")
 def sweeps():
     path = str(fmu_path("atron_basic"))
-    return sm.sweep(path, LEGS, 10, "paper"), sm.sweep(path, LEGS, 10, "random")
+    return sm.sweep(path, LEGS, 10, "paper", until_converged=True), sm.sweep(path, LEGS, 10, "random")
+
+
+def test_a_trial_ended_at_its_convergence_converges_when_the_whole_trial_does():
+    whole = sm.sweep(str(fmu_path("atron_basic")), [8], 3, "paper")
+    cut = sm.sweep(str(fmu_path("atron_basic")), [8], 3, "paper", until_converged=True)
+    for w, c in zip(whole, cut):
+        assert w["converged_at"] is not None and c["converged_at"] == w["converged_at"]
+        assert len(c["fractions"]) == w["converged_at"] + sm.SUSTAIN
+        assert c["fractions"] == w["fractions"][:len(c["fractions"])]
 
 
 def test_learning_converges_within_budget(sweeps):
