@@ -26,7 +26,7 @@ def sweeps():
     return sm.sweep(path, LEGS, 10, "paper", until_converged=True), sm.sweep(path, LEGS, 10, "random")
 
 
-def test_a_trial_ended_at_its_convergence_converges_when_the_whole_trial_does():
+def test_a_trial_ended_at_its_convergence_is_the_whole_trial_up_to_there():
     whole = sm.sweep(str(fmu_path("atron_basic")), [8], 3, "paper")
     cut = sm.sweep(str(fmu_path("atron_basic")), [8], 3, "paper", until_converged=True)
     for w, c in zip(whole, cut):
