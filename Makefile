@@ -73,14 +73,13 @@ include tools/experiments.mk
 include tools/reconf/reconf.mk
 include tools/mutate/mutate.mk
 
-# TEST_JOBS processes (default: both cores) build what the tests need and
-# run each Criterion suite's tests; pytest-xdist runs one worker more: its
-# workers wait about 40 % of their time (on sim_host and make subprocesses,
-# Dask clusters, timeouts the tests provoke), and a third keeps both cores
-# busy (measured under load: 722 s of CPU in 1293 s of test time). The last
-# line is make test's wall time, installing and building included.
+# TEST_JOBS processes (default: both cores) build what the tests need, run
+# each Criterion suite's tests and pytest's (pytest-xdist). A third pytest
+# worker is slower here (idle, 2026-12-22: pytest 517 s on 3 workers against
+# 486 s on 2, with about 8 % more CPU time). The last line is make test's wall
+# time, installing and building included.
 TEST_JOBS ?= 2
-PYTEST_WORKERS ?= $(shell expr $(TEST_JOBS) + 1)
+PYTEST_WORKERS ?= $(TEST_JOBS)
 TEST_PY_NEEDS = fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java $(VENV)/.pyproject.stamp
 .PHONY: test-build
 test-build: $(C_TESTS) $(TEST_PY_NEEDS)
