@@ -98,7 +98,7 @@ def run_trial(fmu: ControllerFmu, n_legs: int, seed: int, iterations: int,
     legs = [fmu.instance(f"leg{i}", module_id=i, seed=seed, alpha=alpha, epsilon=epsilon,
                          period=T, strategy=STRATEGIES[strategy], connectors=0)
             for i in range(n_legs)]
-    rewards, fractions, run = [], [], 0
+    rewards, fractions = [], []
     try:
         for k in range(iterations):
             for leg in legs:
@@ -111,9 +111,8 @@ def run_trial(fmu: ControllerFmu, n_legs: int, seed: int, iterations: int,
             learned = played if strategy == "random" else [greedy_action(leg) for leg in legs]
             rewards.append(r)
             fractions.append(contributing_fraction(learned, side))
-            run = run + 1 if fractions[-1] >= CONVERGED else 0
-            if until_converged and run == SUSTAIN:
-                break
+            if until_converged and converged_at(fractions[-SUSTAIN:]) == 0:
+                break  # the first SUSTAIN-long run ends here: converged_at's rule
     finally:
         for leg in legs:
             leg.free()
