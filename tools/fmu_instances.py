@@ -9,7 +9,7 @@ import shutil
 from pathlib import Path
 
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import FMU2Slave, fmi2Integer, fmi2Real, fmi2ValueReference
 
 
 class FmuError(RuntimeError):
@@ -54,6 +54,7 @@ class Instance:
         self.slave = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.unzipdir,
                                modelIdentifier=fmu.md.coSimulation.modelIdentifier,
                                instanceName=name)
+        self.slots = {}
         self.slave.instantiate()
         self.slave.setupExperiment(startTime=start_time)
         self.slave.enterInitializationMode()
@@ -62,24 +63,47 @@ class Instance:
         self.slave.exitInitializationMode()
         self.time = start_time
 
+    def _slot(self, names: tuple[str, ...]) -> tuple:
+        """The variables' setter, getter, value-reference array, value
+        buffer and type, made once: fmpy's setReal and the like build two
+        ctypes arrays per call, most of a step's cost when a test drives
+        thousands of instances (the calls are the same fmi2SetReal and
+        fmi2GetReal, status checked)."""
+        slot = self.slots.get(names)
+        if slot is None:
+            vars_ = []
+            for name in names:
+                var = self.fmu.vars.get(name)
+                if var is None:
+                    raise FmuError(f"{self.fmu.path}: no variable named {name!r}")
+                vars_.append(var)
+            real = {v.type == "Real" for v in vars_}
+            if len(real) != 1:
+                raise FmuError(f"{self.fmu.path}: {', '.join(names)} are not all of one type")
+            s, real, n = self.slave, real.pop(), len(vars_)
+            slot = self.slots[names] = (s.fmi2SetReal if real else s.fmi2SetInteger,
+                                        s.fmi2GetReal if real else s.fmi2GetInteger,
+                                        (fmi2ValueReference * n)(*[v.valueReference for v in vars_]),
+                                        ((fmi2Real if real else fmi2Integer) * n)(), float if real else int)
+        return slot
+
     def set(self, name: str, value):
-        var = self.fmu.vars.get(name)
-        if var is None:
-            raise FmuError(f"{self.fmu.path}: no variable named {name!r}")
-        if var.type == "Real":
-            self.slave.setReal([var.valueReference], [float(value)])
-        else:
-            self.slave.setInteger([var.valueReference], [int(value)])
+        setter, _, vr, buf, kind = self._slot((name,))
+        buf[0] = kind(value)
+        setter(self.slave.component, vr, 1, buf)
 
     def get(self, name: str):
-        var = self.fmu.vars[name]
-        if var.type == "Real":
-            return self.slave.getReal([var.valueReference])[0]
-        return self.slave.getInteger([var.valueReference])[0]
+        _, getter, vr, buf, _ = self._slot((name,))
+        getter(self.slave.component, vr, 1, buf)
+        return buf[0]
 
     def get_reals(self, names) -> list[float]:
         """Several Real variables in one fmi2GetReal call."""
-        return self.slave.getReal([self.fmu.vr(n) for n in names])
+        _, getter, vr, buf, kind = self._slot(tuple(names))
+        if kind is not float:
+            raise FmuError(f"{self.fmu.path}: {', '.join(names)} are not Real variables")
+        getter(self.slave.component, vr, len(vr), buf)
+        return buf[:]
 
     def step(self, h: float):
         self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)

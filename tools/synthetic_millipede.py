@@ -71,11 +71,14 @@ def contributing_fraction(actions, side) -> float:
     return float(np.mean(c == direction)) if direction != 0 else 0.0
 
 
-Q_NAMES = [f"q[{a + 1}]" for a in range(3)]
+Q_NAMES = tuple(f"q[{a + 1}]" for a in range(3))
 
 
 def greedy_action(leg) -> int:
-    return int(np.argmax(leg.get_reals(Q_NAMES)))
+    """The action of the highest Q value, the first of equal ones (as
+    np.argmax, without building an array for three numbers)."""
+    q = leg.get_reals(Q_NAMES)
+    return max(range(len(q)), key=q.__getitem__)
 
 
 def converged_at(fractions) -> int | None:

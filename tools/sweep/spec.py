@@ -105,10 +105,15 @@ def plain_name(path, where, value) -> str:
     return value
 
 
+# libyaml's parser (the one sim_host reads these files with), ten times
+# faster than PyYAML's own: a report reads every trial's robot file.
+YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def read_yaml(path: Path, what: str):
     """A YAML file's document, or a SpecError naming the file."""
     try:
-        return yaml.safe_load(path.read_bytes().decode("utf-8"))
+        return yaml.load(path.read_bytes().decode("utf-8"), Loader=YAML_LOADER)
     except UnicodeDecodeError as exc:
         raise SpecError(f"{path}: not a text file (byte {exc.start} is not UTF-8) (fix: name {what})") from None
     except yaml.YAMLError as exc:

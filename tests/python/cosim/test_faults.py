@@ -57,10 +57,12 @@ def test_a_signal_flushes_the_log_and_marks_the_run_interrupted(tmp_path, sig):
     assert "interrupted; the log so far is" in stderr
     assert not (out / "run.lcmlog").exists() and not (out / "summary.json").exists()
     # Every event of the flushed log decodes and matches its checksum, the
-    # log is closed by its last CHECKSUM, and the event before says why it ended.
+    # log is closed by its last CHECKSUM, and the last event before says why
+    # it ended (one in 64 runs a block's CHECKSUM comes between: the END
+    # event was the block's 64th).
     events = list(lcm_log.events(part))
     assert events[0][1] == "RUN_INFO" and events[-1][1] == "CHECKSUM" and events[-1][2].last
-    events = events[:-1]
+    events = [e for e in events if e[1] != "CHECKSUM"]
     last = events[-1][2]
     assert events[-1][1] == "EVENT" and lcm_log.EVENT_KINDS[last.kind] == "END"
     assert last.detail == "interrupted"

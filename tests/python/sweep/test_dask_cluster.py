@@ -72,13 +72,16 @@ def cluster(tmp_path):
                                           stderr=subprocess.STDOUT))
         yield f"tcp://127.0.0.1:{port}", run
     finally:
-        for p in reversed(procs):
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        # The workers before their scheduler: a worker whose scheduler went
+        # first waits 8 s for its process before its nanny kills it.
+        for group in (procs[1:], procs[:1]):
+            for p in group:
+                p.terminate()
+            for p in group:
+                try:
+                    p.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    p.kill()
         for log in logs:
             log.close()
 

@@ -21,7 +21,7 @@ from helpers import FAULT_ROBOT, ROOT, interrupt_a_hanging_sweep, sim_hosts_unde
 
 MANIFEST = tomllib.loads((ROOT / "tests" / "bad_inputs" / "manifest.toml").read_text())
 FAULTS = [c for c in MANIFEST["fmu_fault"] if "sweep" in c]
-TIMEOUT = 10  # --trial-timeout: the hanging trial's wall-time limit, s
+TIMEOUT = 5  # --trial-timeout: the hanging trial's wall-time limit, s (the others take under 1 s)
 
 
 def sweep(args, results: Path) -> str:
@@ -56,9 +56,10 @@ def test_failed_trials_are_recorded_with_their_reason(runs):
     for c in FAULTS:
         folder = faulty / "faults-quick" / "trials" / c["name"] / "atron-crawler" / "00"
         rec = json.loads((folder / "trial.json").read_text())
+        reason = c["sweep"]["reason"].format(trial_timeout=TIMEOUT)
         assert rec["outcome"] == c["sweep"]["outcome"], rec
-        assert rec["failure"]["reason"] == c["sweep"]["reason"]
-        assert f"faults-quick/{c['name']}/atron-crawler/00: {c['sweep']['outcome']}: {c['sweep']['reason']}" in out
+        assert rec["failure"]["reason"] == reason
+        assert f"faults-quick/{c['name']}/atron-crawler/00: {c['sweep']['outcome']}: {reason}" in out
         assert rec["velocity_mps"] == [] and rec["failure"]["partial_log"]
         assert (folder / "run.lcmlog.part").stat().st_size > 0
         assert not (folder / "summary.json").exists()

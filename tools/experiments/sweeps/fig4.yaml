@@ -12,4 +12,4 @@ conditions:
              robots/atron-millipede-L28.yaml, robots/atron-millipede-L32.yaml,
              robots/atron-millipede-L36.yaml]
     trials: 10
-quick: {trials: 2, iterations: 80, robots: [robots/atron-millipede-L04.yaml, robots/atron-millipede-L08.yaml]}
+quick: {trials: 2, iterations: 40, robots: [robots/atron-millipede-L04.yaml, robots/atron-millipede-L08.yaml]}

@@ -13,4 +13,4 @@ conditions:
     until_completed: 10
     max_trials: 40
   - {label: random, experiment: tools/experiments/fig6-random.yaml, robots: *mtran, until_completed: 10, max_trials: 40}
-quick: {until_completed: 2, max_trials: 4, iterations: 200}
+quick: {until_completed: 2, max_trials: 4, iterations: 100}

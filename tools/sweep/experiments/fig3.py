@@ -85,9 +85,11 @@ def metrics(groups, objs, sweep) -> dict:
 
 
 def _effects(raw: dict, events: list, marks: list) -> list[dict]:
-    """Per event and condition: the velocity before it, the first 5 and 10
-    iterations after it, their paired differences, and the recovery over
-    the phase (its last 20 % minus the first 10 after the event), cm/s."""
+    """Per event and condition: the velocity before it (its last BEFORE
+    iterations, within its phase: a QUICK run's phases are shorter), the
+    first 5 and 10 iterations after it, their paired differences, and the
+    recovery over the phase (its last 20 % minus the first 10 after the
+    event), cm/s."""
     out = []
     for j, ev in enumerate(events):
         k, end = ev["iteration"], marks[j + 2]
@@ -96,7 +98,7 @@ def _effects(raw: dict, events: list, marks: list) -> list[dict]:
         row = {"event": EVENT_NAMES[_what(ev)], "iteration": k, "after_from": start}
         for label, vs in raw.items():
             vs = [np.asarray(v) * 100 for v in vs if len(v) >= end]
-            before = [float(v[k - BEFORE:k].mean()) for v in vs]
+            before = [float(v[max(marks[j], k - BEFORE):k].mean()) for v in vs]
             c = {"n": len(vs), "before_cms": _r(stats.mean_ci(before)), "late_cms": _r(stats.mean_ci([float(v[late:end].mean()) for v in vs]))}
             for w in AFTER:
                 after = [float(v[start:start + w].mean()) for v in vs]
