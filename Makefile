@@ -69,6 +69,7 @@ include physics_fmu/physics_fmu.mk
 include viewer/viewer.mk
 include tests/fuzz/fuzz.mk
 include tests/leak/leak.mk
+include tests/importers/fmi4j/fmi4j.mk
 include tools/experiments.mk
 include tools/reconf/reconf.mk
 include tools/mutate/mutate.mk
@@ -80,7 +81,8 @@ include tools/mutate/mutate.mk
 # time, installing and building included.
 TEST_JOBS ?= 2
 PYTEST_WORKERS ?= $(TEST_JOBS)
-TEST_PY_NEEDS = fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java $(VENV)/.pyproject.stamp
+TEST_PY_NEEDS = fmus $(TEST_FMUS) $(PY_FMU) sim_host physics-fmu lcm-types lcm-java fmi4j-harness \
+  $(VENV)/.pyproject.stamp
 .PHONY: test-build
 test-build: $(C_TESTS) $(TEST_PY_NEEDS)
 

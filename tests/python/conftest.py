@@ -14,14 +14,16 @@ from helpers import FMU_IDS, fmu_path
 # instead of one of them waiting on a long file begun last. Only the order
 # changes; a file missing here runs after these, in pytest's order.
 LONGEST_FIRST = (
-    "cosim/test_portable.py",
     "fmu/test_ssp_physics.py",
+    "cosim/test_portable.py",
     "sweep/test_sweeps.py",
-    "fmu/test_synthetic_learning.py",
     "sweep/test_sweep_faults.py",
-    "fmu/test_fmu_networks.py",
-    "viewer/test_viewer_e2e.py",
+    "fmu/test_synthetic_learning.py",
     "sweep/test_dask_cluster.py",
+    "viewer/test_viewer_e2e.py",
+    "sweep/test_sweep_inputs.py",
+    "fmu/test_fmu_networks.py",
+    "cosim/test_bad_inputs.py",
 )
 
 

@@ -61,13 +61,10 @@ def sim_host(*args, check=True) -> subprocess.CompletedProcess:
     return r
 
 
-# ---- The FMI4j harness (tests/importers/fmi4j): one JVM, FMUs by JNI.
-FMI4J_SRC = ROOT / "tests" / "importers" / "fmi4j"
-FMI4J_OUT = ROOT / "build" / "importers" / "fmi4j"
-FMI4J_JAR = FMI4J_OUT / "fmi4j-harness.jar"
-# Inside build/ so that CI fetches the Maven dependencies fresh and
-# `make clean` removes them.
-MAVEN_REPO = ROOT / "build" / "m2"
+# ---- The FMI4j harness (tests/importers/fmi4j): one JVM, FMUs by JNI, built
+# by `make fmi4j-harness` (tests/importers/fmi4j/fmi4j.mk; make test builds it
+# before pytest runs).
+FMI4J_JAR = ROOT / "build" / "importers" / "fmi4j" / "fmi4j-harness.jar"
 
 
 def _require(tool: str) -> str:
@@ -79,28 +76,18 @@ def _require(tool: str) -> str:
     return path
 
 
-def _fmi4j_stale() -> bool:
-    if not FMI4J_JAR.is_file() or not (FMI4J_OUT / "lib").is_dir():
-        return True
-    sources = [FMI4J_SRC / "pom.xml", *FMI4J_SRC.rglob("*.java")]
-    return max(p.stat().st_mtime for p in sources) > FMI4J_JAR.stat().st_mtime
-
-
 @functools.cache
 def fmi4j_harness() -> tuple[str, ...]:
-    """The command that runs the harness, built first if needed.  Not a
-    fixture: pytest.fail in a fixture reports an error, and a missing tool
-    must show as a failed test."""
-    java = _require("java")
-    if _fmi4j_stale():
-        mvn = _require("mvn")
-        build = subprocess.run(
-            [mvn, "-q", "-B", "-f", str(FMI4J_SRC / "pom.xml"),
-             f"-Dmaven.repo.local={MAVEN_REPO}", "package"],
-            capture_output=True, text=True, timeout=900)
-        if build.returncode != 0:
-            pytest.fail(f"building the FMI4j harness failed (mvn exit {build.returncode}):\n"
-                        f"{build.stdout[-4000:]}\n{build.stderr[-4000:]}", pytrace=False)
+    """The command that runs the harness, built first if it is not current.
+    Not a fixture: pytest.fail in a fixture reports an error, and a missing
+    tool must show as a failed test."""
+    java, _ = _require("java"), _require("mvn")
+    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
+    build = subprocess.run(["make", "--no-print-directory", "-C", str(ROOT), "fmi4j-harness"],
+                           capture_output=True, text=True, timeout=900, env=env)
+    if build.returncode != 0:
+        pytest.fail(f"building the FMI4j harness failed (`make fmi4j-harness` exit {build.returncode}):\n"
+                    f"{build.stdout[-4000:]}\n{build.stderr[-4000:]}", pytrace=False)
     return (java, "-jar", str(FMI4J_JAR))
 
 
