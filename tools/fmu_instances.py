@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
+from typing import Callable, NamedTuple
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2Integer, fmi2Real, fmi2ValueReference
@@ -14,6 +15,15 @@ from fmpy.fmi2 import FMU2Slave, fmi2Integer, fmi2Real, fmi2ValueReference
 
 class FmuError(RuntimeError):
     """A call into the FMU failed; the message names the FMU and the call."""
+
+
+class Slot(NamedTuple):
+    """Variables of one type as fmi2Get/SetReal or -Integer take them."""
+    setter: Callable
+    getter: Callable
+    vr: object      # ctypes array of their value references
+    buf: object     # ctypes array of their values
+    kind: type      # float or int
 
 
 class ControllerFmu:
@@ -63,47 +73,42 @@ class Instance:
         self.slave.exitInitializationMode()
         self.time = start_time
 
-    def _slot(self, names: tuple[str, ...]) -> tuple:
-        """The variables' setter, getter, value-reference array, value
-        buffer and type, made once: fmpy's setReal and the like build two
-        ctypes arrays per call, most of a step's cost when a test drives
+    def _slot(self, names: tuple[str, ...]) -> Slot:
+        """The variables' Slot, made once: fmpy's setReal and the like build
+        two ctypes arrays per call, most of a step's cost when a test drives
         thousands of instances (the calls are the same fmi2SetReal and
         fmi2GetReal, status checked)."""
         slot = self.slots.get(names)
         if slot is None:
-            vars_ = []
-            for name in names:
-                var = self.fmu.vars.get(name)
-                if var is None:
-                    raise FmuError(f"{self.fmu.path}: no variable named {name!r}")
-                vars_.append(var)
-            real = {v.type == "Real" for v in vars_}
-            if len(real) != 1:
+            vrs = [self.fmu.vr(n) for n in names]
+            reals = {self.fmu.vars[n].type == "Real" for n in names}
+            if len(reals) != 1:
                 raise FmuError(f"{self.fmu.path}: {', '.join(names)} are not all of one type")
-            s, real, n = self.slave, real.pop(), len(vars_)
-            slot = self.slots[names] = (s.fmi2SetReal if real else s.fmi2SetInteger,
-                                        s.fmi2GetReal if real else s.fmi2GetInteger,
-                                        (fmi2ValueReference * n)(*[v.valueReference for v in vars_]),
-                                        ((fmi2Real if real else fmi2Integer) * n)(), float if real else int)
+            s, real = self.slave, reals.pop()
+            slot = self.slots[names] = Slot(s.fmi2SetReal if real else s.fmi2SetInteger,
+                                            s.fmi2GetReal if real else s.fmi2GetInteger,
+                                            (fmi2ValueReference * len(vrs))(*vrs),
+                                            ((fmi2Real if real else fmi2Integer) * len(vrs))(),
+                                            float if real else int)
         return slot
 
     def set(self, name: str, value):
-        setter, _, vr, buf, kind = self._slot((name,))
-        buf[0] = kind(value)
-        setter(self.slave.component, vr, 1, buf)
+        slot = self._slot((name,))
+        slot.buf[0] = slot.kind(value)
+        slot.setter(self.slave.component, slot.vr, 1, slot.buf)
 
     def get(self, name: str):
-        _, getter, vr, buf, _ = self._slot((name,))
-        getter(self.slave.component, vr, 1, buf)
-        return buf[0]
+        slot = self._slot((name,))
+        slot.getter(self.slave.component, slot.vr, 1, slot.buf)
+        return slot.buf[0]
 
     def get_reals(self, names) -> list[float]:
         """Several Real variables in one fmi2GetReal call."""
-        _, getter, vr, buf, kind = self._slot(tuple(names))
-        if kind is not float:
+        slot = self._slot(tuple(names))
+        if slot.kind is not float:
             raise FmuError(f"{self.fmu.path}: {', '.join(names)} are not Real variables")
-        getter(self.slave.component, vr, len(vr), buf)
-        return buf[:]
+        slot.getter(self.slave.component, slot.vr, len(slot.buf), slot.buf)
+        return slot.buf[:]
 
     def step(self, h: float):
         self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)

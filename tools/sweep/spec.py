@@ -105,8 +105,8 @@ def plain_name(path, where, value) -> str:
     return value
 
 
-# libyaml's parser (the one sim_host reads these files with), ten times
-# faster than PyYAML's own: a report reads every trial's robot file.
+# libyaml's parser (the one sim_host reads these files with), several times
+# faster than PyYAML's own: a report reads the robot file of every group.
 YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 

@@ -18,4 +18,4 @@ conditions:
   - {label: basic, experiment: tools/experiments/fig5-basic.yaml, robots: [robots/atron-snake7-basic.yaml], trials: 10}
   - {label: basic-random, experiment: tools/experiments/fig5-basic-random.yaml,
      robots: [robots/atron-snake7-basic.yaml], trials: 10}
-quick: {trials: 2, iterations: 30}
+quick: {trials: 2, iterations: 15}
