@@ -92,17 +92,24 @@ test:
 	  $(MAKE) --no-print-directory test-c && $(MAKE) --no-print-directory test-py; \
 	  rc=$$?; echo "make test: $$(( $$(date +%s) - start )) s wall, exit status $$rc"; exit $$rc
 
+# Each Criterion suite is a target of its own, TEST_JOBS suites at once (each
+# on TEST_JOBS processes) with its output kept together (-Otarget), so the
+# physics suite's 15-s closed-loop test does not hold the other suites back.
+C_TEST_RUNS = $(addsuffix .run,$(C_TESTS))
+.PHONY: $(C_TEST_RUNS)
 test-c: $(C_TESTS)
-	@set -e; for t in $(C_TESTS); do echo "== $$t"; $(RUN_C_TEST); done
+	@$(MAKE) --no-print-directory -j$(TEST_JOBS) -Otarget $(C_TEST_RUNS)
 # Under the sanitisers a LeakSanitizer report fails the suite: Criterion
 # counts a test that leaked as passed (the report comes after its result),
 # so each suite's stderr is kept, shown, and searched.
+$(C_TEST_RUNS): %.run: %
+	@echo "== $<"; $(RUN_C_TEST)
 ifneq ($(findstring address,$(SAN)),)
-RUN_C_TEST = rc=0; $$t --jobs $(TEST_JOBS) 2> $$t.stderr || rc=$$?; cat $$t.stderr >&2; \
-  [ $$rc -eq 0 ] || exit $$rc; if grep -q "ERROR: LeakSanitizer" $$t.stderr; then \
-  echo "$$t: LeakSanitizer reported a leak (above): the suite fails" >&2; exit 1; fi
+RUN_C_TEST = rc=0; $< --jobs $(TEST_JOBS) 2> $<.stderr || rc=$$?; cat $<.stderr >&2; \
+  [ $$rc -eq 0 ] || exit $$rc; if grep -q "ERROR: LeakSanitizer" $<.stderr; then \
+  echo "$<: LeakSanitizer reported a leak (above): the suite fails" >&2; exit 1; fi
 else
-RUN_C_TEST = $$t --jobs $(TEST_JOBS)
+RUN_C_TEST = $< --jobs $(TEST_JOBS)
 endif
 
 # pytest-xdist on PYTEST_WORKERS processes, a test file per worker (--dist

@@ -81,7 +81,8 @@ def fmi4j_harness() -> tuple[str, ...]:
     """The command that runs the harness, built first if it is not current.
     Not a fixture: pytest.fail in a fixture reports an error, and a missing
     tool must show as a failed test."""
-    java, _ = _require("java"), _require("mvn")
+    java = _require("java")
+    _require("mvn")  # make builds the harness with it when it is not current
     env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
     build = subprocess.run(["make", "--no-print-directory", "-C", str(ROOT), "fmi4j-harness"],
                            capture_output=True, text=True, timeout=900, env=env)
