@@ -53,6 +53,7 @@ And for comparisons among our own conditions (CPG, links), by VERSUS_RULE
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 from scipy import stats as st
@@ -102,9 +103,13 @@ def diff_ci(a, b, paired: bool = False) -> dict:
     if len(a) < 2 or len(b) < 2:
         m = float(np.mean(b) - np.mean(a)) if a and b else None
         return {"mean": m, "lo": None, "hi": None, "n": len(a) + len(b)}
-    res = st.ttest_ind(b, a, equal_var=False)
-    ci = res.confidence_interval(LEVEL)
-    return {"mean": float(np.mean(b) - np.mean(a)), "lo": _f(ci.low), "hi": _f(ci.high), "n": len(a) + len(b)}
+    m, n = float(np.mean(b) - np.mean(a)), len(a) + len(b)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RuntimeWarning)
+        ci = st.ttest_ind(b, a, equal_var=False).confidence_interval(LEVEL)
+    if caught:  # samples (nearly) without spread: scipy calls its interval unreliable, so none
+        return {"mean": m, "lo": None, "hi": None, "n": n}
+    return {"mean": m, "lo": _f(ci.low), "hi": _f(ci.high), "n": n}
 
 
 def wilson(k: int, n: int) -> dict:

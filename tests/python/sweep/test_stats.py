@@ -81,6 +81,16 @@ def test_mean_and_difference_intervals():
     assert w["mean"] == 10 and w["lo"] > 7
 
 
+def test_samples_without_spread_have_no_difference_interval_and_no_warning():
+    """Two QUICK trials with the same time to 90 %: Welch's interval is
+    undefined, scipy warns; the difference is given without an interval."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        d = stats.diff_ci([42.0, 42.0], [49.0, 49.0])
+    assert d == {"mean": 7.0, "lo": None, "hi": None, "n": 4}
+
+
 @pytest.mark.parametrize("paper,lo,hi,effect,expected", [
     (52, 30, 66, None, "agrees"),          # inside, width 36 < 52
     (182, -193, 994, None, "cannot tell"),  # inside, width 1187 > 182
